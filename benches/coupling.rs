@@ -1,0 +1,2 @@
+//! Criterion bench `coupling`: filled in by its issue. Run with `cargo bench -p covib-benches --bench coupling`.
+fn main() {}

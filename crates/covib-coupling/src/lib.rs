@@ -1,0 +1,1 @@
+//! covib-coupling: work in progress.

@@ -1,0 +1,1 @@
+//! covib-doe: work in progress.

@@ -1,0 +1,1 @@
+//! covib-road: work in progress.

@@ -1,0 +1,1 @@
+//! covib-vehicle: work in progress.
