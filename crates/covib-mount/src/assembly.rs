@@ -37,3 +37,81 @@ pub struct Assembly {
     /// Global stiffness matrix `K`.
     pub k: DMatrix<f64>,
 }
+
+impl Assembly {
+    /// The total number of coordinates (size of `m`, `c`, `k`).
+    pub fn ndof(&self) -> usize {
+        self.m.nrows()
+    }
+
+    /// The index in [`bodies`](Self::bodies) of the body called `name`.
+    pub fn body_index(&self, name: &str) -> Option<usize> {
+        self.bodies.iter().position(|b| b.name == name)
+    }
+
+    fn ranges(
+        &self,
+        r: usize,
+        s: usize,
+    ) -> crate::Result<(std::ops::Range<usize>, std::ops::Range<usize>)> {
+        let count = self.bodies.len();
+        let size = self.m.nrows();
+        let mut out = [0..0, 0..0];
+        for (slot, index) in out.iter_mut().zip([r, s]) {
+            let block = self
+                .bodies
+                .get(index)
+                .ok_or(crate::Error::BodyIndexOutOfRange { index, count })?;
+            let range = block.range();
+            let fits = [&self.m, &self.c, &self.k]
+                .iter()
+                .all(|a| a.nrows() >= range.end && a.ncols() >= range.end);
+            if !fits {
+                return Err(crate::Error::InconsistentAssembly {
+                    body: block.name.clone(),
+                    end: range.end,
+                    size,
+                });
+            }
+            *slot = range;
+        }
+        let [a, b] = out;
+        Ok((a, b))
+    }
+
+    fn paper_block(&self, a: &DMatrix<f64>, r: usize, s: usize) -> crate::Result<DMatrix<f64>> {
+        let (rr, rs) = self.ranges(r, s)?;
+        let blk = a
+            .view((rr.start, rs.start), (rr.len(), rs.len()))
+            .into_owned();
+        Ok(if r == s { blk } else { -blk })
+    }
+
+    /// The mass block `M_b` of body `b`.
+    ///
+    /// # Errors
+    /// [`Error::BodyIndexOutOfRange`](crate::Error::BodyIndexOutOfRange),
+    /// [`Error::InconsistentAssembly`](crate::Error::InconsistentAssembly).
+    pub fn mass_block(&self, b: usize) -> crate::Result<DMatrix<f64>> {
+        self.paper_block(&self.m, b, b)
+    }
+
+    /// The stiffness block `K_rs` with the paper's sign (eqs 14-15): for `r = s` the block
+    /// `K_ss` of every mount touching `s`; for `r ≠ s` the coupling `K_rs = Σ E_rᵀ K_g E_s`
+    /// over the mounts joining them, which is minus block `(r, s)` of [`k`](Self::k).
+    ///
+    /// # Errors
+    /// As [`mass_block`](Self::mass_block).
+    pub fn stiffness_block(&self, r: usize, s: usize) -> crate::Result<DMatrix<f64>> {
+        self.paper_block(&self.k, r, s)
+    }
+
+    /// The damping block `C_rs` with the paper's sign, as
+    /// [`stiffness_block`](Self::stiffness_block).
+    ///
+    /// # Errors
+    /// As [`mass_block`](Self::mass_block).
+    pub fn damping_block(&self, r: usize, s: usize) -> crate::Result<DMatrix<f64>> {
+        self.paper_block(&self.c, r, s)
+    }
+}

@@ -1,0 +1,220 @@
+//! A multi-supported system: bodies, mounts, and the assembly of `M`, `C`, `K`.
+
+use nalgebra::{DMatrix, DVector, Matrix3, Matrix3x6, Vector3};
+
+use crate::{Assembly, Body, BodyBlock, End, Error, Mount, Result, displacement_transform_full};
+
+/// A set of rigid bodies joined to each other and to the ground by mounts (paper §2.1).
+///
+/// Bodies must be added before the mounts that refer to them. The bodies' coordinates
+/// appear in the global vector `q` in the order the bodies were added.
+#[derive(Debug, Clone, Default)]
+pub struct System {
+    bodies: Vec<Body>,
+    mounts: Vec<Mount>,
+    /// For each mount, the body index of each end (`None` = ground).
+    links: Vec<[Option<usize>; 2]>,
+}
+
+/// One mount end ready for assembly: body index, its coordinate offset and kept canonical
+/// indices, and the full 3x6 transform `E` of the attachment point.
+struct Side {
+    offset: usize,
+    idx: [usize; 6],
+    n: usize,
+    e: Matrix3x6<f64>,
+}
+
+impl System {
+    /// An empty system.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Adds a body and returns its index.
+    ///
+    /// # Errors
+    /// [`Error::DuplicateBody`] if a body of that name is already present.
+    pub fn add_body(&mut self, body: Body) -> Result<usize> {
+        if self.body_index(body.name()).is_some() {
+            return Err(Error::DuplicateBody {
+                name: body.name().to_owned(),
+            });
+        }
+        self.bodies.push(body);
+        Ok(self.bodies.len() - 1)
+    }
+
+    /// Adds a mount and returns its index.
+    ///
+    /// # Errors
+    /// [`Error::DuplicateMount`] if a mount of that name is present; [`Error::UnknownBody`]
+    /// if an end names a body not (yet) in the system.
+    pub fn add_mount(&mut self, mount: Mount) -> Result<usize> {
+        if self.mounts.iter().any(|m| m.name() == mount.name()) {
+            return Err(Error::DuplicateMount {
+                name: mount.name().to_owned(),
+            });
+        }
+        let mut link = [None, None];
+        for (slot, end) in link.iter_mut().zip([mount.first(), mount.second()]) {
+            if let Some(name) = end.body_name() {
+                match self.body_index(name) {
+                    Some(i) => *slot = Some(i),
+                    None => {
+                        let known: Vec<&str> = self.bodies.iter().map(Body::name).collect();
+                        return Err(Error::UnknownBody {
+                            mount: mount.name().to_owned(),
+                            body: name.to_owned(),
+                            known: known.join(", "),
+                        });
+                    }
+                }
+            }
+        }
+        self.mounts.push(mount);
+        self.links.push(link);
+        Ok(self.mounts.len() - 1)
+    }
+
+    /// The bodies, in coordinate order.
+    pub fn bodies(&self) -> &[Body] {
+        &self.bodies
+    }
+
+    /// The mounts, in the order added.
+    pub fn mounts(&self) -> &[Mount] {
+        &self.mounts
+    }
+
+    /// The index of the body called `name`.
+    pub fn body_index(&self, name: &str) -> Option<usize> {
+        self.bodies.iter().position(|b| b.name() == name)
+    }
+
+    /// The body called `name`.
+    pub fn body(&self, name: &str) -> Option<&Body> {
+        self.bodies.iter().find(|b| b.name() == name)
+    }
+
+    /// The total number of coordinates (length of `q`).
+    pub fn ndof(&self) -> usize {
+        self.bodies.iter().map(Body::ndof).sum()
+    }
+
+    /// The coordinates `q` of a common small rigid motion of the whole system: translation
+    /// `t` (m) and rotation `theta` (rad) about the global origin, so that the global point
+    /// `X` moves by `t + θ × X`.
+    ///
+    /// Body `b`, with CoG at global `p_b` (see [`Body::at`]), gets `(t + θ × p_b, θ)`
+    /// restricted to its kept DOFs. Moving every body so deforms no mount between bodies
+    /// when each body keeps the components that are non-zero.
+    pub fn rigid_motion(&self, t: &Vector3<f64>, theta: &Vector3<f64>) -> DVector<f64> {
+        let mut q = DVector::zeros(self.ndof());
+        let mut row = 0;
+        for b in &self.bodies {
+            let u = t + theta.cross(b.position());
+            let q6 = [u.x, u.y, u.z, theta.x, theta.y, theta.z];
+            for d in b.dofs().iter() {
+                q[row] = q6[d.index()];
+                row += 1;
+            }
+        }
+        q
+    }
+
+    /// Assembles the global `M`, `C` and `K` (paper eqs 12-15, MODEL.md §1).
+    ///
+    /// Every mount joining `s` and `b` adds `E_sᵀ G E_s` to block `(s, s)`, `E_bᵀ G E_b` to
+    /// `(b, b)`, and `−E_sᵀ G E_b`, `−E_bᵀ G E_s` to `(s, b)`, `(b, s)`, for `G = K_g` and
+    /// `G = C_g`; a ground end adds nothing. The result is exactly symmetric.
+    ///
+    /// # Errors
+    /// [`Error::EmptySystem`] if there are no bodies.
+    pub fn assemble(&self) -> Result<Assembly> {
+        if self.bodies.is_empty() {
+            return Err(Error::EmptySystem);
+        }
+        let mut blocks = Vec::with_capacity(self.bodies.len());
+        let mut offset = 0;
+        for b in &self.bodies {
+            blocks.push(BodyBlock {
+                name: b.name().to_owned(),
+                offset,
+                ndof: b.ndof(),
+            });
+            offset += b.ndof();
+        }
+        let n = offset;
+        let mut m = DMatrix::zeros(n, n);
+        let mut c = DMatrix::zeros(n, n);
+        let mut k = DMatrix::zeros(n, n);
+        for (b, blk) in self.bodies.iter().zip(&blocks) {
+            let m6 = b.mass_matrix_full();
+            let (idx, nd) = b.dofs().indices();
+            for i in 0..nd {
+                for j in 0..nd {
+                    m[(blk.offset + i, blk.offset + j)] = m6[(idx[i], idx[j])];
+                }
+            }
+        }
+        for (mount, link) in self.mounts.iter().zip(&self.links) {
+            let side = |slot: Option<usize>, end: &End| -> Option<Side> {
+                let (i, End::Body { point, .. }) = (slot?, end) else {
+                    return None;
+                };
+                let (idx, n) = self.bodies[i].dofs().indices();
+                Some(Side {
+                    offset: blocks[i].offset,
+                    idx,
+                    n,
+                    e: displacement_transform_full(point),
+                })
+            };
+            let s = side(link[0], mount.first());
+            let b = side(link[1], mount.second());
+            add_mount(&mut k, mount.global_stiffness(), s.as_ref(), b.as_ref());
+            add_mount(&mut c, mount.global_damping(), s.as_ref(), b.as_ref());
+        }
+        Ok(Assembly {
+            bodies: blocks,
+            m,
+            c,
+            k,
+        })
+    }
+}
+
+/// Adds one mount's contribution `G` (global 3x3 stiffness or damping) to `out`.
+fn add_mount(out: &mut DMatrix<f64>, g: &Matrix3<f64>, s: Option<&Side>, b: Option<&Side>) {
+    if g.iter().all(|&v| v == 0.0) {
+        return;
+    }
+    let ge_s = s.map(|s| g * s.e);
+    let ge_b = b.map(|b| g * b.e);
+    // Diagonal blocks E_rᵀ G E_r, symmetrized entry by entry so `out` stays exactly symmetric.
+    for (side, ge) in [(s, ge_s), (b, ge_b)] {
+        if let (Some(side), Some(ge)) = (side, ge) {
+            let blk = side.e.transpose() * ge;
+            for i in 0..side.n {
+                for j in 0..side.n {
+                    let (di, dj) = (side.idx[i], side.idx[j]);
+                    out[(side.offset + i, side.offset + j)] +=
+                        0.5 * (blk[(di, dj)] + blk[(dj, di)]);
+                }
+            }
+        }
+    }
+    // Off-diagonal blocks: (s, b) gets −E_sᵀ G E_b and (b, s) its transpose (eq 15 moved to
+    // the left-hand side).
+    if let (Some(s), Some(b), Some(ge_b)) = (s, b, ge_b) {
+        let blk = s.e.transpose() * ge_b;
+        for i in 0..s.n {
+            for j in 0..b.n {
+                let v = blk[(s.idx[i], b.idx[j])];
+                out[(s.offset + i, b.offset + j)] -= v;
+                out[(b.offset + j, s.offset + i)] -= v;
+            }
+        }
+    }
+}
