@@ -1,13 +1,16 @@
 //! The three-axle truck of Zhang, Guo, Lin & Wang (2015), §2.4 and Table 1.
 //!
-//! Work in progress (issue 4): the parameter registry is here; the assembly and the
-//! coupling analysis follow.
+//! Work in progress (issue 4): the parameter registry, the layout and the assembly are
+//! here; the coupling analysis follows.
 #![warn(missing_docs)]
 
 mod error;
+pub mod layout;
 mod params;
 pub mod registry;
+pub mod truck;
 
 pub use error::{ParamError, Result, VehicleError};
+pub use layout::{BodyId, Element, Layout};
 pub use params::Params;
 pub use registry::{ParamSpec, Quantity, REGISTRY, Role};
