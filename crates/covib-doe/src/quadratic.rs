@@ -1,0 +1,567 @@
+//! Full quadratic response surface fitted by Householder QR least squares (faer).
+
+use crate::contribution;
+use crate::error::{DoeError, Result, check_finite};
+use crate::interval::{Interval, check_bounds};
+use crate::split;
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::qr::no_pivoting::{factor, solve};
+use faer::{Mat, Par};
+use serde::{Deserialize, Serialize};
+
+/// Number of terms of the full quadratic model in `d` variables:
+/// `1 + d + d + d(d−1)/2` (1596 for `d = 55`).
+pub fn n_quadratic_terms(d: usize) -> usize {
+    1 + 2 * d + d * d.saturating_sub(1) / 2
+}
+
+/// Writes the regressors of scaled point `u` into `out` (length
+/// [`n_quadratic_terms`]): `1, u_1..u_d, u_1²..u_d², u_i·u_j (i < j, lexicographic)`.
+pub fn quadratic_features(u: &[f64], out: &mut [f64]) {
+    let d = u.len();
+    out[0] = 1.0;
+    out[1..=d].copy_from_slice(u);
+    for (o, &ui) in out[1 + d..=2 * d].iter_mut().zip(u) {
+        *o = ui * ui;
+    }
+    let mut k = 1 + 2 * d;
+    for i in 0..d {
+        for j in i + 1..d {
+            out[k] = u[i] * u[j];
+            k += 1;
+        }
+    }
+}
+
+/// Options of [`fit_quadratic`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct QuadraticOptions {
+    /// Fraction of the samples held out of the fit, in `[0, 1)` (choice: 0.2).
+    pub holdout_fraction: f64,
+    /// Seed of the random (ChaCha8) permutation choosing the held-out samples.
+    pub seed: u64,
+}
+
+impl Default for QuadraticOptions {
+    fn default() -> Self {
+        Self {
+            holdout_fraction: 0.2,
+            seed: 0,
+        }
+    }
+}
+
+/// Fit quality on the samples not used in the fit.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct HeldOut {
+    /// Number of held-out samples.
+    pub n: usize,
+    /// Root-mean-square prediction error, in response units.
+    pub rmse: f64,
+    /// `1 − SSE/SST` on the held-out samples (SST about their own mean).
+    pub r_squared: f64,
+}
+
+/// A fitted full quadratic model `ŷ = b_0 + Σ b_i u_i + Σ b_ii u_i² + Σ_{i<j} b_ij u_i u_j`
+/// on `u_i = 2 (x_i − lo_i)/(hi_i − lo_i) − 1`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct QuadraticSurface {
+    bounds: Vec<Interval>,
+    coefficients: Vec<f64>,
+    n_train: usize,
+    r_squared: f64,
+    rmse: f64,
+    held_out: Option<HeldOut>,
+}
+
+/// Fits the full quadratic model to `n = y.len()` samples `x` (row-major `n × d`,
+/// `d = bounds.len()`, original units) by least squares.
+///
+/// A seeded random `round(holdout_fraction · n)` samples are held out; the rest (at
+/// least as many as there are terms) are fitted by Householder QR of the
+/// `n_train × p` regression matrix, in place (the only large allocation,
+/// `8·n_train·p` bytes), then `Qᵀy` and back substitution with `R`. A pivot
+/// `|R_kk| ≤ max(n_train, p)·ε·max_j |R_jj|` is reported as rank deficiency.
+pub fn fit_quadratic(
+    x: &[f64],
+    y: &[f64],
+    bounds: &[Interval],
+    opts: &QuadraticOptions,
+) -> Result<QuadraticSurface> {
+    check_bounds(bounds)?;
+    let d = bounds.len();
+    let n = y.len();
+    if x.len() != n * d {
+        return Err(DoeError::SizeMismatch {
+            what: "length of x (samples × variables, with one sample per response)",
+            expected: n * d,
+            got: x.len(),
+        });
+    }
+    check_finite("x", x)?;
+    check_finite("y", y)?;
+    let h = opts.holdout_fraction;
+    if !(h.is_finite() && (0.0..1.0).contains(&h)) {
+        return Err(DoeError::InvalidParameter {
+            name: "holdout_fraction",
+            value: h,
+            allowed: "in [0, 1)",
+        });
+    }
+    let p = n_quadratic_terms(d);
+    let perm = split::permutation(n, opts.seed);
+    let n_hold = split::count(h, n);
+    let (hold, train) = perm.split_at(n_hold);
+    let m = train.len();
+    if m < p {
+        return Err(DoeError::TooFewSamples {
+            what: "the quadratic fit (training samples ≥ number of terms)",
+            needed: p,
+            got: m,
+        });
+    }
+    let scale = |i: usize, u: &mut [f64]| {
+        for ((uj, &xj), b) in u.iter_mut().zip(&x[i * d..(i + 1) * d]).zip(bounds) {
+            *uj = b.to_unit(xj);
+        }
+    };
+
+    // Scaled training inputs, column-major m × d (small: m·d values).
+    let mut uc = vec![0.0; m * d];
+    let mut row = vec![0.0; d];
+    for (r, &i) in train.iter().enumerate() {
+        scale(i, &mut row);
+        for j in 0..d {
+            uc[j * m + r] = row[j];
+        }
+    }
+    let ytr: Vec<f64> = train.iter().map(|&i| y[i]).collect();
+    let mean = ytr.iter().sum::<f64>() / m as f64;
+    let sst: f64 = ytr.iter().map(|v| (v - mean) * (v - mean)).sum();
+    if sst == 0.0 {
+        return Err(DoeError::ConstantColumn {
+            what: "response",
+            index: 0,
+            value: mean,
+        });
+    }
+
+    // Regression matrix, column by column (column-major, as faer's QR prefers).
+    let mut a = Mat::<f64>::zeros(m, p);
+    a.col_as_slice_mut(0).fill(1.0);
+    for j in 0..d {
+        let uj = &uc[j * m..(j + 1) * m];
+        a.col_as_slice_mut(1 + j).copy_from_slice(uj);
+        for (o, &v) in a.col_as_slice_mut(1 + d + j).iter_mut().zip(uj) {
+            *o = v * v;
+        }
+    }
+    let mut k = 1 + 2 * d;
+    for i in 0..d {
+        for j in i + 1..d {
+            let (ui, uj) = (&uc[i * m..(i + 1) * m], &uc[j * m..(j + 1) * m]);
+            for ((o, &a1), &a2) in a.col_as_slice_mut(k).iter_mut().zip(ui).zip(uj) {
+                *o = a1 * a2;
+            }
+            k += 1;
+        }
+    }
+    drop(uc);
+
+    let par = Par::rayon(0);
+    let bs = factor::recommended_block_size::<f64>(m, p);
+    let mut q_coeff = Mat::<f64>::zeros(bs, p);
+    let mut rhs = Mat::<f64>::from_fn(m, 1, |i, _| ytr[i]);
+    {
+        let req = factor::qr_in_place_scratch::<f64>(m, p, bs, par, Default::default())
+            .or(solve::solve_lstsq_in_place_scratch::<f64>(m, p, bs, 1, par));
+        let mut buf = MemBuffer::new(req);
+        let stack = MemStack::new(&mut buf);
+        factor::qr_in_place(a.as_mut(), q_coeff.as_mut(), par, stack, Default::default());
+        let rmax = (0..p).map(|k| a[(k, k)].abs()).fold(0.0, f64::max);
+        let tol = (m.max(p) as f64) * f64::EPSILON * rmax;
+        if let Some(k) = (0..p).find(|&k| !(a[(k, k)].abs() > tol)) {
+            return Err(DoeError::RankDeficient {
+                column: k,
+                pivot: a[(k, k)].abs(),
+                tolerance: tol,
+                terms: p,
+            });
+        }
+        solve::solve_lstsq_in_place(
+            a.as_ref(),
+            q_coeff.as_ref(),
+            a.as_ref(),
+            rhs.as_mut(),
+            par,
+            stack,
+        );
+    }
+    drop(a);
+    let coefficients: Vec<f64> = (0..p).map(|k| rhs[(k, 0)]).collect();
+
+    let mut surface = QuadraticSurface {
+        bounds: bounds.to_vec(),
+        coefficients,
+        n_train: m,
+        r_squared: f64::NAN,
+        rmse: f64::NAN,
+        held_out: None,
+    };
+    // Residuals recomputed from the coefficients (no stored matrix needed).
+    let mut feat = vec![0.0; p];
+    let mut sse_of = |idx: &[usize]| {
+        idx.iter()
+            .map(|&i| {
+                scale(i, &mut row);
+                let e = y[i] - surface.eval_scaled(&row, &mut feat);
+                e * e
+            })
+            .sum::<f64>()
+    };
+    let sse = sse_of(train);
+    let held = if hold.is_empty() {
+        None
+    } else {
+        let sse_h = sse_of(hold);
+        let mh = hold.iter().map(|&i| y[i]).sum::<f64>() / hold.len() as f64;
+        let sst_h: f64 = hold.iter().map(|&i| (y[i] - mh) * (y[i] - mh)).sum();
+        Some(HeldOut {
+            n: hold.len(),
+            rmse: (sse_h / hold.len() as f64).sqrt(),
+            r_squared: 1.0 - sse_h / sst_h,
+        })
+    };
+    surface.r_squared = 1.0 - sse / sst;
+    surface.rmse = (sse / m as f64).sqrt();
+    surface.held_out = held;
+    Ok(surface)
+}
+
+impl QuadraticSurface {
+    /// Number of variables `d`.
+    pub fn n_vars(&self) -> usize {
+        self.bounds.len()
+    }
+
+    /// The bounds used for scaling.
+    pub fn bounds(&self) -> &[Interval] {
+        &self.bounds
+    }
+
+    /// All coefficients, in the order of [`quadratic_features`].
+    pub fn coefficients(&self) -> &[f64] {
+        &self.coefficients
+    }
+
+    /// Intercept `b_0`.
+    pub fn intercept(&self) -> f64 {
+        self.coefficients[0]
+    }
+
+    /// Linear coefficient `b_i` (panics if `i ≥ d`).
+    pub fn linear(&self, i: usize) -> f64 {
+        assert!(i < self.n_vars(), "variable index {i} out of range");
+        self.coefficients[1 + i]
+    }
+
+    /// Square coefficient `b_ii` (panics if `i ≥ d`).
+    pub fn square(&self, i: usize) -> f64 {
+        assert!(i < self.n_vars(), "variable index {i} out of range");
+        self.coefficients[1 + self.n_vars() + i]
+    }
+
+    /// Product coefficient `b_ij`, symmetric in `i, j` (panics unless `i ≠ j < d`).
+    pub fn product(&self, i: usize, j: usize) -> f64 {
+        let d = self.n_vars();
+        assert!(
+            i != j && i < d && j < d,
+            "product ({i}, {j}) needs i ≠ j < {d}"
+        );
+        let (i, j) = (i.min(j), i.max(j));
+        // Products (a, b), a < i, come first: Σ_{a<i} (d − 1 − a) of them.
+        let before = i * (2 * d - i - 1) / 2;
+        self.coefficients[1 + 2 * d + before + (j - i - 1)]
+    }
+
+    /// Number of samples fitted.
+    pub fn n_train(&self) -> usize {
+        self.n_train
+    }
+
+    /// Coefficient of determination `R² = 1 − SSE/SST` on the fitted samples.
+    pub fn r_squared(&self) -> f64 {
+        self.r_squared
+    }
+
+    /// Root-mean-square residual on the fitted samples.
+    pub fn rmse(&self) -> f64 {
+        self.rmse
+    }
+
+    /// Fit quality on the held-out samples (`None` if `holdout_fraction` rounded to 0).
+    pub fn held_out(&self) -> Option<HeldOut> {
+        self.held_out
+    }
+
+    /// Contributions `C_i` in percent (see [`contributions`](crate::contributions)).
+    pub fn contributions(&self) -> Result<Vec<f64>> {
+        contribution::contributions(self.n_vars(), &self.coefficients)
+    }
+
+    /// Ranks of the contributions (1 = largest).
+    pub fn contribution_ranks(&self) -> Result<Vec<usize>> {
+        Ok(contribution::ranks(&self.contributions()?))
+    }
+
+    /// Prediction at `x` in original units.
+    pub fn predict(&self, x: &[f64]) -> Result<f64> {
+        if x.len() != self.n_vars() {
+            return Err(DoeError::SizeMismatch {
+                what: "length of the point to predict at",
+                expected: self.n_vars(),
+                got: x.len(),
+            });
+        }
+        check_finite("x", x)?;
+        let u: Vec<f64> = x
+            .iter()
+            .zip(&self.bounds)
+            .map(|(&v, b)| b.to_unit(v))
+            .collect();
+        let mut feat = vec![0.0; self.coefficients.len()];
+        Ok(self.eval_scaled(&u, &mut feat))
+    }
+
+    fn eval_scaled(&self, u: &[f64], feat: &mut [f64]) -> f64 {
+        quadratic_features(u, feat);
+        feat.iter()
+            .zip(&self.coefficients)
+            .map(|(f, b)| f * b)
+            .sum()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lhs::latin_hypercube;
+    use approx::assert_relative_eq;
+
+    fn unit_bounds(d: usize) -> Vec<Interval> {
+        (0..d)
+            .map(|i| Interval::new(-1.0 - i as f64, 2.0 + 0.5 * i as f64).unwrap())
+            .collect()
+    }
+
+    #[test]
+    fn term_count() {
+        assert_eq!(n_quadratic_terms(55), 1596);
+        assert_eq!(n_quadratic_terms(1), 3);
+        assert_eq!(n_quadratic_terms(2), 6);
+    }
+
+    #[test]
+    fn product_index_matches_feature_layout() {
+        let d = 5;
+        let p = n_quadratic_terms(d);
+        let s = QuadraticSurface {
+            bounds: unit_bounds(d),
+            coefficients: (0..p).map(|k| k as f64).collect(),
+            n_train: 0,
+            r_squared: 0.0,
+            rmse: 0.0,
+            held_out: None,
+        };
+        let mut k = 1 + 2 * d;
+        for i in 0..d {
+            for j in i + 1..d {
+                assert_eq!(s.product(i, j), k as f64);
+                assert_eq!(s.product(j, i), k as f64);
+                k += 1;
+            }
+        }
+    }
+
+    /// A noise-free quadratic in `u` is recovered to round-off, and the fit is exact
+    /// on the held-out samples too.
+    #[test]
+    fn recovers_noise_free_quadratic() {
+        let d = 6;
+        let p = n_quadratic_terms(d);
+        let truth: Vec<f64> = (0..p).map(|k| ((k * 7919) % 13) as f64 - 6.0).collect();
+        let bounds = unit_bounds(d);
+        let n = 200;
+        let x = latin_hypercube(n, d, 5).unwrap().map_to(&bounds).unwrap();
+        let mut feat = vec![0.0; p];
+        let y: Vec<f64> = x
+            .chunks_exact(d)
+            .map(|xi| {
+                let u: Vec<f64> = xi.iter().zip(&bounds).map(|(&v, b)| b.to_unit(v)).collect();
+                quadratic_features(&u, &mut feat);
+                feat.iter().zip(&truth).map(|(f, b)| f * b).sum()
+            })
+            .collect();
+        let s = fit_quadratic(&x, &y, &bounds, &QuadraticOptions::default()).unwrap();
+        assert_eq!(s.n_train(), 160);
+        for (b, t) in s.coefficients().iter().zip(&truth) {
+            assert!((b - t).abs() < 1e-10, "{b} vs {t}");
+        }
+        assert_relative_eq!(s.r_squared(), 1.0, epsilon = 1e-12);
+        let h = s.held_out().unwrap();
+        assert_eq!(h.n, 40);
+        assert!(h.rmse < 1e-10);
+        assert_relative_eq!(h.r_squared, 1.0, epsilon = 1e-12);
+        // Prediction in original units reproduces the generating function.
+        let x0: Vec<f64> = bounds.iter().map(|b| b.from_fraction(0.3)).collect();
+        let u0 = vec![-0.4; d];
+        quadratic_features(&u0, &mut feat);
+        let y0: f64 = feat.iter().zip(&truth).map(|(f, b)| f * b).sum();
+        assert_relative_eq!(s.predict(&x0).unwrap(), y0, epsilon = 1e-10);
+    }
+
+    /// Contributions of a designed function, by hand: in u-variables
+    /// f = 1 + 3u1 + 3u2² + 4u1u3 − 2u2u3 (d = 3), so Σ|b| = 3+3+4+2 = 12 and
+    /// C1 = (3 + ½·4)/12 = 5/12, C2 = (3 + ½·2)/12 = 4/12, C3 = ½(4 + 2)/12 = 3/12.
+    #[test]
+    fn contributions_of_designed_function() {
+        let bounds = vec![
+            Interval::new(0.0, 2.0).unwrap(),
+            Interval::new(10.0, 30.0).unwrap(),
+            Interval::new(-1.0, 1.0).unwrap(),
+        ];
+        let x = latin_hypercube(60, 3, 9).unwrap().map_to(&bounds).unwrap();
+        let y: Vec<f64> = x
+            .chunks_exact(3)
+            .map(|r| {
+                let (u1, u2, u3) = (r[0] - 1.0, (r[1] - 20.0) / 10.0, r[2]);
+                1.0 + 3.0 * u1 + 3.0 * u2 * u2 + 4.0 * u1 * u3 - 2.0 * u2 * u3
+            })
+            .collect();
+        let s = fit_quadratic(&x, &y, &bounds, &QuadraticOptions::default()).unwrap();
+        let c = s.contributions().unwrap();
+        assert_relative_eq!(c[0], 500.0 / 12.0, epsilon = 1e-9);
+        assert_relative_eq!(c[1], 400.0 / 12.0, epsilon = 1e-9);
+        assert_relative_eq!(c[2], 300.0 / 12.0, epsilon = 1e-9);
+        assert_eq!(s.contribution_ranks().unwrap(), vec![1, 2, 3]);
+        assert_relative_eq!(s.linear(0), 3.0, epsilon = 1e-10);
+        assert_relative_eq!(s.square(1), 3.0, epsilon = 1e-10);
+        assert_relative_eq!(s.product(2, 0), 4.0, epsilon = 1e-10);
+        assert_relative_eq!(s.intercept(), 1.0, epsilon = 1e-10);
+    }
+
+    #[test]
+    fn noisy_fit_reports_imperfect_r_squared() {
+        use rand::{Rng, SeedableRng};
+        let d = 2;
+        let bounds = unit_bounds(d);
+        let x = latin_hypercube(300, d, 1).unwrap().map_to(&bounds).unwrap();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        // Non-quadratic response: R² < 1 on both parts, but the fit is good.
+        let y: Vec<f64> = x
+            .chunks_exact(d)
+            .map(|r| (r[0]).sin() + r[1] + 0.01 * (rng.random::<f64>() - 0.5))
+            .collect();
+        let s = fit_quadratic(&x, &y, &bounds, &QuadraticOptions::default()).unwrap();
+        assert!(s.r_squared() < 1.0 && s.r_squared() > 0.9);
+        let h = s.held_out().unwrap();
+        assert!(h.r_squared < 1.0 && h.r_squared > 0.9);
+        assert!(h.rmse > 0.0);
+        let no_hold = QuadraticOptions {
+            holdout_fraction: 0.0,
+            seed: 0,
+        };
+        let s0 = fit_quadratic(&x, &y, &bounds, &no_hold).unwrap();
+        assert_eq!(s0.n_train(), 300);
+        assert!(s0.held_out().is_none());
+    }
+
+    #[test]
+    fn errors() {
+        let bounds = unit_bounds(2); // 6 terms
+        let x = latin_hypercube(10, 2, 0).unwrap().map_to(&bounds).unwrap();
+        let y: Vec<f64> = x.chunks_exact(2).map(|r| r[0] * r[1] + r[0]).collect();
+        let opts = QuadraticOptions::default();
+        // 10 samples, 2 held out → 8 ≥ 6 is fine; 7 samples → 6 − 1 = ... too few.
+        assert!(fit_quadratic(&x, &y, &bounds, &opts).is_ok());
+        assert!(matches!(
+            fit_quadratic(&x[..10], &y[..5], &bounds, &opts),
+            Err(DoeError::TooFewSamples {
+                needed: 6,
+                got: 4,
+                ..
+            })
+        ));
+        assert!(matches!(
+            fit_quadratic(&x[..9], &y, &bounds, &opts),
+            Err(DoeError::SizeMismatch {
+                expected: 20,
+                got: 9,
+                ..
+            })
+        ));
+        let mut xb = x.clone();
+        xb[3] = f64::NAN;
+        assert!(matches!(
+            fit_quadratic(&xb, &y, &bounds, &opts),
+            Err(DoeError::NonFinite {
+                what: "x",
+                index: 3,
+                ..
+            })
+        ));
+        let mut yb = y.clone();
+        yb[1] = f64::INFINITY;
+        assert!(matches!(
+            fit_quadratic(&x, &yb, &bounds, &opts),
+            Err(DoeError::NonFinite {
+                what: "y",
+                index: 1,
+                ..
+            })
+        ));
+        let zero = [bounds[0], Interval { lo: 1.0, hi: 1.0 }];
+        assert!(matches!(
+            fit_quadratic(&x, &y, &zero, &opts),
+            Err(DoeError::InvalidBounds { index: 1, .. })
+        ));
+        let bad = QuadraticOptions {
+            holdout_fraction: 1.0,
+            seed: 0,
+        };
+        assert!(matches!(
+            fit_quadratic(&x, &y, &bounds, &bad),
+            Err(DoeError::InvalidParameter {
+                name: "holdout_fraction",
+                ..
+            })
+        ));
+        assert!(matches!(
+            fit_quadratic(&x, &vec![2.0; 10], &bounds, &opts),
+            Err(DoeError::ConstantColumn {
+                what: "response",
+                ..
+            })
+        ));
+        // Duplicated samples: 8 rows but only 4 distinct points → rank deficient.
+        let xd: Vec<f64> = x[..8].iter().chain(&x[..8]).copied().collect();
+        let yd: Vec<f64> = y[..4].iter().chain(&y[..4]).copied().collect();
+        let all = QuadraticOptions {
+            holdout_fraction: 0.0,
+            seed: 0,
+        };
+        assert!(matches!(
+            fit_quadratic(&xd, &yd, &bounds, &all),
+            Err(DoeError::RankDeficient { terms: 6, .. })
+        ));
+        let s = fit_quadratic(&x, &y, &bounds, &opts).unwrap();
+        assert!(matches!(
+            s.predict(&[0.0]),
+            Err(DoeError::SizeMismatch { .. })
+        ));
+        assert!(matches!(
+            s.predict(&[0.0, f64::NAN]),
+            Err(DoeError::NonFinite { .. })
+        ));
+    }
+}
