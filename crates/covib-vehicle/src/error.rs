@@ -55,6 +55,9 @@ pub enum VehicleError {
     /// The system could not be built (a mount-model error).
     #[error(transparent)]
     Mount(#[from] covib_mount::Error),
+    /// The coupling analysis failed (for example the system is not asymptotically stable).
+    #[error(transparent)]
+    Coupling(#[from] covib_coupling::CouplingError),
 }
 
 struct ProblemList<'a>(&'a [ParamError]);

@@ -4,12 +4,14 @@
 //! here; the coupling analysis follows.
 #![warn(missing_docs)]
 
+pub mod analysis;
 mod error;
 pub mod layout;
 mod params;
 pub mod registry;
 pub mod truck;
 
+pub use analysis::{Analysis, TruckAnalyzer, TruckCoefficients, analyze};
 pub use error::{ParamError, Result, VehicleError};
 pub use layout::{BodyId, Element, Layout};
 pub use params::Params;
