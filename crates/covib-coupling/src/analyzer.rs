@@ -1,0 +1,192 @@
+//! The fast path for design studies: `γ_i` and `λ_i` of an assembly with a reusable
+//! workspace.
+//!
+//! Removing coupling `i` leaves `D_coupled − A_i` block diagonal after reordering the states:
+//! the sprung body `S_i` interacts with the basis only (anything else is rejected as
+//! [`crate::CouplingError::UncoveredInteraction`]), so its rows and columns decouple from the
+//! rest. The Lyapunov solution of a block-diagonal matrix is block diagonal, hence
+//! `‖H(D_coupled − A_i)‖₂ = max(‖H(D_Si)‖₂, ‖H(D_rest)‖₂)` with `D_rest` the principal
+//! submatrix of `D_coupled` without the states of `S_i`. Each `‖H‖₂` comes from the crate's
+//! own small-matrix Schur kernel (no orthogonal factor) and Bartels-Stewart; see
+//! [`crate::LyapunovWorkspace`].
+
+use covib_mount::Assembly;
+
+use crate::error::{CouplingError, Result};
+use crate::layout::{Slot, resolve, spd_inverse};
+use crate::lyapunov::{LyapunovWorkspace, default_iteration_cap};
+
+/// Coupling and attenuation coefficients, one entry per sprung body in the order given.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Coefficients {
+    /// `γ_i = ‖A_i‖_F / ‖D_coupled‖_F` (eq 26).
+    pub gamma: Vec<f64>,
+    /// `λ_i = ‖H(D_coupled)‖₂ / ‖H(D_coupled − A_i)‖₂` (eq 28, as written).
+    pub lambda: Vec<f64>,
+}
+
+/// Reusable workspace for [`Analyzer::analyze`]: after the first call with a given system
+/// size it allocates nothing.
+#[derive(Debug, Clone, Default)]
+pub struct Analyzer {
+    slots: Vec<Slot>,
+    d: Vec<f64>,
+    minv: Vec<f64>,
+    work: Vec<f64>,
+    idx_all: Vec<usize>,
+    idx_one: Vec<usize>,
+    idx_rest: Vec<usize>,
+    lyap: LyapunovWorkspace,
+}
+
+impl Analyzer {
+    /// An empty analyzer.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// `D_coupled` as last built by [`Analyzer::analyze_into`], column-major with
+    /// [`Analyzer::n_states`] rows (states in listed order, as in [`crate::StateSpace`]).
+    pub fn d_coupled(&self) -> &[f64] {
+        let n = self.n_states();
+        &self.d[..n * n]
+    }
+
+    /// Number of states of the last analysed system.
+    pub fn n_states(&self) -> usize {
+        self.idx_all.len()
+    }
+
+    /// `γ_i` and `λ_i` of `asm` with basis `basis` and sprung bodies `sprung`.
+    ///
+    /// # Errors
+    /// As [`crate::StateSpace::new`] and [`crate::inspection_matrix`].
+    pub fn analyze(
+        &mut self,
+        asm: &Assembly,
+        basis: &str,
+        sprung: &[&str],
+    ) -> Result<Coefficients> {
+        let mut out = Coefficients::default();
+        self.analyze_into(asm, basis, sprung, &mut out)?;
+        Ok(out)
+    }
+
+    /// As [`Analyzer::analyze`], writing into `out` (whose vectors are reused).
+    ///
+    /// # Errors
+    /// As [`Analyzer::analyze`].
+    pub fn analyze_into(
+        &mut self,
+        asm: &Assembly,
+        basis: &str,
+        sprung: &[&str],
+        out: &mut Coefficients,
+    ) -> Result<()> {
+        resolve(asm, basis, sprung, &mut self.slots)?;
+        self.build_d(asm)?;
+        let ns = self.n_states();
+        let d = &self.d[..ns * ns];
+        let d_norm2: f64 = d.iter().map(|v| v * v).sum();
+        out.gamma.clear();
+        out.lambda.clear();
+        let basis_slot = self.slots[0];
+        for s in &self.slots[1..] {
+            // A_i holds the blocks (S_i, B) and (B, S_i) of D_coupled (eq 25)
+            let mut a2 = 0.0;
+            for (r, c) in [(s, &basis_slot), (&basis_slot, s)] {
+                for j in c.state_offset..c.state_offset + 2 * c.ndof {
+                    for i in r.state_offset..r.state_offset + r.ndof {
+                        a2 += d[j * ns + i] * d[j * ns + i];
+                    }
+                }
+            }
+            out.gamma.push((a2 / d_norm2).sqrt());
+        }
+        let cap = default_iteration_cap(ns);
+        let h_full = self.lyap.norm_of_submatrix(d, ns, &self.idx_all, cap)?;
+        for s in &self.slots[1..] {
+            let states = s.state_offset..s.state_offset + 2 * s.ndof;
+            self.idx_one.clear();
+            self.idx_one.extend(states.clone());
+            self.idx_rest.clear();
+            self.idx_rest
+                .extend((0..ns).filter(|i| !states.contains(i)));
+            let h_s = self.lyap.norm_of_submatrix(d, ns, &self.idx_one, cap)?;
+            let h_rest = self.lyap.norm_of_submatrix(d, ns, &self.idx_rest, cap)?;
+            out.lambda.push(h_full / h_s.max(h_rest));
+        }
+        Ok(())
+    }
+
+    /// Builds `D_coupled` directly: block `(r, s)` of the velocity rows is
+    /// `-M_r⁻¹ [C_global(r, s), K_global(r, s)]` for `r = s` or a (basis, sprung) pair,
+    /// which is `D_r` on the diagonal (eqs 18-19) and `A_rs` off it (eqs 20-21).
+    fn build_d(&mut self, asm: &Assembly) -> Result<()> {
+        let ndof_total = asm.m.nrows();
+        let ndof: usize = self.slots.iter().map(|s| s.ndof).sum();
+        let ns = 2 * ndof;
+        self.idx_all.clear();
+        self.idx_all.extend(0..ns);
+        if self.d.len() < ns * ns {
+            self.d.resize(ns * ns, 0.0);
+        }
+        let nmax = self.slots.iter().map(|s| s.ndof).max().unwrap_or(0);
+        if self.minv.len() < nmax * nmax {
+            self.minv.resize(nmax * nmax, 0.0);
+            self.work.resize(nmax * nmax, 0.0);
+        }
+        let d = &mut self.d[..ns * ns];
+        d.fill(0.0);
+        let (c, k) = (asm.c.as_slice(), asm.k.as_slice());
+        for (ri, r) in self.slots.iter().enumerate() {
+            let nr = r.ndof;
+            let minv = &mut self.minv[..nr * nr];
+            if !spd_inverse(
+                asm.m.as_slice(),
+                ndof_total,
+                r.dof_offset,
+                nr,
+                minv,
+                &mut self.work,
+            ) {
+                return Err(CouplingError::MassNotPositiveDefinite {
+                    body: asm.bodies[r.body].name.clone(),
+                });
+            }
+            for (si, s) in self.slots.iter().enumerate() {
+                if !(ri == si || ri == 0 || si == 0) {
+                    continue;
+                }
+                for jj in 0..s.ndof {
+                    let gj = s.dof_offset + jj;
+                    let col_v = s.state_offset + jj;
+                    let col_q = s.state_offset + s.ndof + jj;
+                    for ii in 0..nr {
+                        let (mut vc, mut vk) = (0.0, 0.0);
+                        for kk in 0..nr {
+                            let m = minv[kk * nr + ii];
+                            let g = gj * ndof_total + r.dof_offset + kk;
+                            vc += m * c[g];
+                            vk += m * k[g];
+                        }
+                        d[col_v * ns + r.state_offset + ii] = -vc;
+                        d[col_q * ns + r.state_offset + ii] = -vk;
+                    }
+                }
+            }
+            for ii in 0..nr {
+                d[(r.state_offset + ii) * ns + r.state_offset + nr + ii] = 1.0;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// `γ_i` and `λ_i` in one call (a fresh [`Analyzer`]; reuse one in a loop instead).
+///
+/// # Errors
+/// As [`Analyzer::analyze`].
+pub fn analyze(asm: &Assembly, basis: &str, sprung: &[&str]) -> Result<Coefficients> {
+    Analyzer::new().analyze(asm, basis, sprung)
+}

@@ -1,0 +1,247 @@
+//! Bartels-Stewart back substitution for `Tᵀ X + X T + I = 0` with `T` in real Schur form.
+//!
+//! If `D = U T Uᵀ` (real Schur form, `U` orthogonal, `T` quasi-upper-triangular with 1x1 and
+//! 2x2 diagonal blocks), then `H = U X Uᵀ` solves the Lyapunov equation `Dᵀ H + H D + I = 0`
+//! (paper eq 29) exactly when `Tᵀ X + X T + I = 0`, because `Uᵀ I U = I`. `H` and `X` share
+//! their eigenvalues, so `‖H‖₂ = ‖X‖₂` needs no `U` at all. All matrices here are dense
+//! column-major slices of an `n x n` matrix.
+
+use num_complex::Complex64;
+
+/// Size of the diagonal block of `t` that starts at `i` (1 or 2), or `None` if `t` is not
+/// quasi-triangular there (two consecutive nonzero subdiagonal entries).
+#[inline]
+fn block_size(t: &[f64], n: usize, i: usize) -> Option<usize> {
+    if i + 1 < n && t[i * n + i + 1] != 0.0 {
+        if i + 2 < n && t[(i + 1) * n + i + 2] != 0.0 {
+            None
+        } else {
+            Some(2)
+        }
+    } else {
+        Some(1)
+    }
+}
+
+/// Checks that `t` is quasi-upper-triangular: zero below the first subdiagonal and no two
+/// consecutive nonzero subdiagonal entries.
+pub(crate) fn is_quasi_triangular(t: &[f64], n: usize) -> bool {
+    for j in 0..n {
+        for i in j + 2..n {
+            if t[j * n + i] != 0.0 {
+                return false;
+            }
+        }
+    }
+    let mut i = 0;
+    while i < n {
+        match block_size(t, n, i) {
+            Some(s) => i += s,
+            None => return false,
+        }
+    }
+    true
+}
+
+/// Calls `f` with every eigenvalue of the quasi-triangular `t` (a 2x2 block gives a pair).
+pub(crate) fn for_each_eigenvalue(t: &[f64], n: usize, mut f: impl FnMut(Complex64)) {
+    let mut i = 0;
+    while i < n {
+        if block_size(t, n, i) == Some(2) {
+            let (a, b, c, d) = (
+                t[i * n + i],
+                t[(i + 1) * n + i],
+                t[i * n + i + 1],
+                t[(i + 1) * n + i + 1],
+            );
+            let half_tr = 0.5 * (a + d);
+            let p = 0.5 * (a - d);
+            let disc = p * p + b * c;
+            if disc >= 0.0 {
+                let r = disc.sqrt();
+                f(Complex64::new(half_tr + r, 0.0));
+                f(Complex64::new(half_tr - r, 0.0));
+            } else {
+                let r = (-disc).sqrt();
+                f(Complex64::new(half_tr, r));
+                f(Complex64::new(half_tr, -r));
+            }
+            i += 2;
+        } else {
+            f(Complex64::new(t[i * n + i], 0.0));
+            i += 1;
+        }
+    }
+}
+
+/// Solves the `p x q` Sylvester equation `Aᵀ Y + Y B = R` (`p, q ∈ {1, 2}`) where `A` is the
+/// `p x p` block of `t` at `(k0, k0)` and `B` the `q x q` block at `(l0, l0)`, by Gaussian
+/// elimination with complete pivoting on its `pq x pq` Kronecker form. `r` holds `R`
+/// column-major (`p` rows) and receives `Y`. A pivot below `smin` is replaced by `smin`
+/// (as LAPACK's `dlasy2` does); with a Hurwitz `T` the system is nonsingular.
+#[inline]
+fn small_sylvester(
+    t: &[f64],
+    n: usize,
+    k0: usize,
+    p: usize,
+    l0: usize,
+    q: usize,
+    r: &mut [f64; 4],
+) {
+    let m = p * q;
+    let mut a = [[0.0_f64; 4]; 4];
+    let mut amax = 0.0_f64;
+    for b in 0..q {
+        for aa in 0..p {
+            let row = aa + b * p;
+            for d in 0..q {
+                for c in 0..p {
+                    let col = c + d * p;
+                    let mut v = 0.0;
+                    if d == b {
+                        v += t[(k0 + aa) * n + k0 + c];
+                    }
+                    if c == aa {
+                        v += t[(l0 + b) * n + l0 + d];
+                    }
+                    a[row][col] = v;
+                    amax = amax.max(v.abs());
+                }
+            }
+        }
+    }
+    let smin = (f64::EPSILON * amax).max(f64::MIN_POSITIVE);
+    let mut perm_col = [0usize, 1, 2, 3];
+    for k in 0..m {
+        // complete pivoting
+        let (mut pi, mut pj, mut best) = (k, k, -1.0);
+        for i in k..m {
+            for j in k..m {
+                if a[i][j].abs() > best {
+                    best = a[i][j].abs();
+                    pi = i;
+                    pj = j;
+                }
+            }
+        }
+        if pi != k {
+            a.swap(pi, k);
+            r.swap(pi, k);
+        }
+        if pj != k {
+            for row in a.iter_mut() {
+                row.swap(pj, k);
+            }
+            perm_col.swap(pj, k);
+        }
+        if a[k][k].abs() < smin {
+            a[k][k] = smin;
+        }
+        for i in k + 1..m {
+            let f = a[i][k] / a[k][k];
+            if f != 0.0 {
+                for j in k + 1..m {
+                    a[i][j] -= f * a[k][j];
+                }
+                r[i] -= f * r[k];
+            }
+        }
+    }
+    let mut y = [0.0_f64; 4];
+    for k in (0..m).rev() {
+        let mut s = r[k];
+        for j in k + 1..m {
+            s -= a[k][j] * y[j];
+        }
+        y[k] = s / a[k][k];
+    }
+    for k in 0..m {
+        r[perm_col[k]] = y[k];
+    }
+}
+
+/// Solves `Tᵀ X + X T + I = 0` for the symmetric `X` (written to `x`, `n x n`), `T`
+/// quasi-upper-triangular in `t`. Returns `false` if `t` is not quasi-triangular. Cost
+/// about `n³` flops; no allocation.
+pub(crate) fn solve(t: &[f64], n: usize, x: &mut [f64]) -> bool {
+    x[..n * n].fill(0.0);
+    let mut l0 = 0;
+    while l0 < n {
+        let Some(q) = block_size(t, n, l0) else {
+            return false;
+        };
+        let mut k0 = 0;
+        while k0 <= l0 {
+            let Some(p) = block_size(t, n, k0) else {
+                return false;
+            };
+            let mut r = [0.0_f64; 4];
+            for b in 0..q {
+                let j = l0 + b;
+                for a in 0..p {
+                    let i = k0 + a;
+                    let mut s = if i == j { -1.0 } else { 0.0 };
+                    // Σ_{m < k0} T[m, i] X[m, j]
+                    let ti = &t[i * n..i * n + k0];
+                    let xj = &x[j * n..j * n + k0];
+                    s -= ti.iter().zip(xj).map(|(u, v)| u * v).sum::<f64>();
+                    // Σ_{m < l0} X[i, m] T[m, j] = Σ X[m, i] T[m, j] (X symmetric)
+                    let xi = &x[i * n..i * n + l0];
+                    let tj = &t[j * n..j * n + l0];
+                    s -= xi.iter().zip(tj).map(|(u, v)| u * v).sum::<f64>();
+                    r[a + b * p] = s;
+                }
+            }
+            small_sylvester(t, n, k0, p, l0, q, &mut r);
+            for b in 0..q {
+                for a in 0..p {
+                    let (i, j) = (k0 + a, l0 + b);
+                    x[j * n + i] = r[a + b * p];
+                    x[i * n + j] = r[a + b * p];
+                }
+            }
+            if k0 == l0 && p == 2 {
+                // the diagonal block is symmetric in exact arithmetic
+                let s = 0.5 * (x[(k0 + 1) * n + k0] + x[k0 * n + k0 + 1]);
+                x[(k0 + 1) * n + k0] = s;
+                x[k0 * n + k0 + 1] = s;
+            }
+            k0 += p;
+        }
+        l0 += q;
+    }
+    true
+}
+
+/// Frobenius norm of a dense slice.
+pub(crate) fn frobenius(a: &[f64]) -> f64 {
+    a.iter().map(|v| v * v).sum::<f64>().sqrt()
+}
+
+/// `‖Tᵀ X + X T + I‖_F` for quasi-triangular `t` (entries below the first subdiagonal are
+/// zero) and symmetric `x`.
+pub(crate) fn residual(t: &[f64], n: usize, x: &[f64]) -> f64 {
+    let mut acc = 0.0;
+    for j in 0..n {
+        let tj_len = (j + 2).min(n);
+        for i in 0..n {
+            let ti_len = (i + 2).min(n);
+            let mut s = if i == j { 1.0 } else { 0.0 };
+            // (Tᵀ X)[i, j] = Σ_m T[m, i] X[m, j]
+            s += t[i * n..i * n + ti_len]
+                .iter()
+                .zip(&x[j * n..j * n + ti_len])
+                .map(|(u, v)| u * v)
+                .sum::<f64>();
+            // (X T)[i, j] = Σ_m X[i, m] T[m, j] = Σ_m X[m, i] T[m, j]
+            s += x[i * n..i * n + tj_len]
+                .iter()
+                .zip(&t[j * n..j * n + tj_len])
+                .map(|(u, v)| u * v)
+                .sum::<f64>();
+            acc += s * s;
+        }
+    }
+    acc.sqrt()
+}

@@ -1,0 +1,91 @@
+//! Dense complex LU with partial pivoting, for `(sI - D)⁻¹` and inverse iteration.
+
+use nalgebra::DMatrix;
+use num_complex::Complex64;
+
+/// `P A = L U` of a square complex matrix.
+pub(crate) struct ComplexLu {
+    lu: DMatrix<Complex64>,
+    perm: Vec<usize>,
+    /// Smallest `|u_kk|` relative to the largest entry of `A`.
+    pub(crate) min_rel_pivot: f64,
+}
+
+impl ComplexLu {
+    /// Factors `a`. If `floor` is set, a pivot smaller than `floor · max|a|` is replaced by
+    /// that size (for inverse iteration, where `a` is singular on purpose).
+    pub(crate) fn new(mut a: DMatrix<Complex64>, floor: Option<f64>) -> Self {
+        let n = a.nrows();
+        let amax = a.iter().fold(0.0_f64, |m, v| m.max(v.norm()));
+        let amax = if amax > 0.0 { amax } else { 1.0 };
+        let mut perm: Vec<usize> = (0..n).collect();
+        let mut min_rel_pivot = f64::INFINITY;
+        for k in 0..n {
+            let (mut p, mut best) = (k, -1.0);
+            for i in k..n {
+                let v = a[(i, k)].norm();
+                if v > best {
+                    best = v;
+                    p = i;
+                }
+            }
+            if p != k {
+                a.swap_rows(p, k);
+                perm.swap(p, k);
+            }
+            if let Some(f) = floor
+                && a[(k, k)].norm() < f * amax
+            {
+                a[(k, k)] = Complex64::new(f * amax, 0.0);
+            }
+            let piv = a[(k, k)];
+            min_rel_pivot = min_rel_pivot.min(piv.norm() / amax);
+            if piv.norm() == 0.0 {
+                continue;
+            }
+            for i in k + 1..n {
+                let f = a[(i, k)] / piv;
+                a[(i, k)] = f;
+                if f != Complex64::new(0.0, 0.0) {
+                    for j in k + 1..n {
+                        let u = a[(k, j)];
+                        a[(i, j)] -= f * u;
+                    }
+                }
+            }
+        }
+        Self {
+            lu: a,
+            perm,
+            min_rel_pivot,
+        }
+    }
+
+    /// Solves `A X = B` in place.
+    pub(crate) fn solve_in_place(&self, b: &mut DMatrix<Complex64>) {
+        let n = self.lu.nrows();
+        let mut tmp = vec![Complex64::new(0.0, 0.0); n];
+        for c in 0..b.ncols() {
+            for i in 0..n {
+                tmp[i] = b[(self.perm[i], c)];
+            }
+            for i in 0..n {
+                let mut s = tmp[i];
+                for k in 0..i {
+                    s -= self.lu[(i, k)] * tmp[k];
+                }
+                tmp[i] = s;
+            }
+            for i in (0..n).rev() {
+                let mut s = tmp[i];
+                for k in i + 1..n {
+                    s -= self.lu[(i, k)] * tmp[k];
+                }
+                tmp[i] = s / self.lu[(i, i)];
+            }
+            for i in 0..n {
+                b[(i, c)] = tmp[i];
+            }
+        }
+    }
+}

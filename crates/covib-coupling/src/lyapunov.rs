@@ -1,0 +1,272 @@
+//! The inspection matrix `H(D)` (paper eqs 27, 29): `Dᵀ H + H D + I = 0`, solved by
+//! Bartels-Stewart on the real Schur form.
+//!
+//! Two paths share the quasi-triangular back substitution of [`crate::bartels_stewart`]:
+//! - the reference path [`inspection_matrix`] / [`inspection_norm`]: nalgebra's
+//!   `Schur::try_new` (with an iteration cap), `H = U X Uᵀ`, residual checked on `D`
+//!   itself, `‖H‖₂` from nalgebra's capped symmetric eigen solver;
+//! - the fast path [`LyapunovWorkspace`]: the crate's own small-matrix Schur kernel
+//!   ([`crate::schur`]) without the orthogonal factor, residual checked on `T`, `‖X‖₂ = ‖H‖₂`
+//!   by tridiagonalization and bisection; no allocation once the workspace has grown.
+
+use nalgebra::{DMatrix, Schur, SymmetricEigen};
+use num_complex::Complex64;
+
+use crate::bartels_stewart;
+use crate::error::{CouplingError, Result};
+use crate::layout::check_finite;
+use crate::schur;
+use crate::symmetric;
+
+/// Residual bound factor: a solve is accepted when
+/// `‖Dᵀ H + H D + I‖_F ≤ RESIDUAL_FACTOR · n · ε · ‖D‖_F · ‖H‖_F`.
+pub const RESIDUAL_FACTOR: f64 = 64.0;
+
+/// The Hurwitz test of MODEL.md §2: every eigenvalue `s` must satisfy
+/// `Re(s) < -√ε · max|s|`. Returns the offending eigenvalue (largest real part) otherwise.
+pub(crate) fn check_hurwitz(eigs: impl Iterator<Item = Complex64>) -> Result<()> {
+    let mut tracker = HurwitzTracker::new();
+    eigs.for_each(|s| tracker.push(s));
+    tracker.check()
+}
+
+/// Running maximum of `Re(s)` and `|s|` over the eigenvalues.
+pub(crate) struct HurwitzTracker {
+    worst: Complex64,
+    max_abs: f64,
+}
+
+impl HurwitzTracker {
+    pub(crate) fn new() -> Self {
+        Self {
+            worst: Complex64::new(f64::NEG_INFINITY, 0.0),
+            max_abs: 0.0,
+        }
+    }
+
+    pub(crate) fn push(&mut self, s: Complex64) {
+        self.max_abs = self.max_abs.max(s.norm());
+        if s.re.is_nan() || s.re > self.worst.re || (s.re == self.worst.re && s.im > self.worst.im)
+        {
+            self.worst = s;
+        }
+    }
+
+    pub(crate) fn check(&self) -> Result<()> {
+        let (worst, max_abs) = (self.worst, self.max_abs);
+        let margin = -f64::EPSILON.sqrt() * max_abs;
+        if worst.re.is_nan() || worst.re >= margin {
+            return Err(CouplingError::NotHurwitz {
+                eigenvalue: worst,
+                margin,
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Iteration cap handed to nalgebra's Schur and symmetric eigen solvers for an `n x n` matrix.
+pub(crate) fn reference_iteration_cap(n: usize) -> usize {
+    30 * n.max(10) * n.max(1)
+}
+
+fn check_square(d: &DMatrix<f64>) -> Result<usize> {
+    if d.nrows() != d.ncols() || d.nrows() == 0 {
+        return Err(CouplingError::NotSquare {
+            rows: d.nrows(),
+            cols: d.ncols(),
+        });
+    }
+    check_finite("D", d)?;
+    Ok(d.nrows())
+}
+
+pub(crate) fn residual_bound(n: usize, d_norm: f64, h_norm: f64) -> f64 {
+    RESIDUAL_FACTOR * n as f64 * f64::EPSILON * d_norm * h_norm
+}
+
+pub(crate) fn inspection_matrix_capped(d: &DMatrix<f64>, max_niter: usize) -> Result<DMatrix<f64>> {
+    let n = check_square(d)?;
+    let schur =
+        Schur::try_new(d.clone(), f64::EPSILON, max_niter).ok_or(CouplingError::NoConvergence {
+            what: "real Schur form",
+            n,
+            max_iterations: max_niter,
+        })?;
+    let (u, mut t) = schur.unpack();
+    // nalgebra leaves round-off below the subdiagonal untouched in places: clear it.
+    for j in 0..n {
+        for i in j + 2..n {
+            t[(i, j)] = 0.0;
+        }
+    }
+    if !bartels_stewart::is_quasi_triangular(t.as_slice(), n) {
+        return Err(CouplingError::NoConvergence {
+            what: "real Schur form",
+            n,
+            max_iterations: max_niter,
+        });
+    }
+    let mut eigs = Vec::with_capacity(n);
+    bartels_stewart::for_each_eigenvalue(t.as_slice(), n, |s| eigs.push(s));
+    check_hurwitz(eigs.into_iter())?;
+    let mut x = DMatrix::<f64>::zeros(n, n);
+    bartels_stewart::solve(t.as_slice(), n, x.as_mut_slice());
+    let mut h = &u * x * u.transpose();
+    let ht = h.transpose();
+    h = (h + ht) * 0.5;
+    let mut r = d.transpose() * &h + &h * d;
+    for i in 0..n {
+        r[(i, i)] += 1.0;
+    }
+    let residual = r.norm();
+    let bound = residual_bound(n, d.norm(), h.norm());
+    check_residual(residual, bound)?;
+    Ok(h)
+}
+
+pub(crate) fn check_residual(residual: f64, bound: f64) -> Result<()> {
+    if residual.is_nan() || residual > bound {
+        return Err(CouplingError::LyapunovResidual { residual, bound });
+    }
+    Ok(())
+}
+
+/// The inspection matrix `H(D) = ∫₀^∞ exp(Dᵀt) exp(Dt) dt` (eq 27), the symmetric positive
+/// definite solution of `Dᵀ H + H D + I = 0` (eq 29), by Bartels-Stewart on nalgebra's real
+/// Schur form. This is the reference path.
+///
+/// # Errors
+/// [`CouplingError::NotSquare`] for a non-square or empty `d`, [`CouplingError::NonFinite`],
+/// [`CouplingError::NoConvergence`] if the Schur iteration hits its cap,
+/// [`CouplingError::NotHurwitz`] (naming the eigenvalue with the largest real part) unless
+/// `max Re(s) < -√ε·max|s|`, and [`CouplingError::LyapunovResidual`] if
+/// `‖DᵀH + HD + I‖_F > 64·n·ε·‖D‖_F·‖H‖_F`.
+pub fn inspection_matrix(d: &DMatrix<f64>) -> Result<DMatrix<f64>> {
+    inspection_matrix_capped(d, reference_iteration_cap(d.nrows()))
+}
+
+/// `‖H‖₂`, the largest eigenvalue of the SPD matrix `h` (nalgebra's symmetric eigen solver,
+/// capped). `h` must be square and non-empty.
+///
+/// # Errors
+/// [`CouplingError::NotSquare`], [`CouplingError::NonFinite`], or
+/// [`CouplingError::NoConvergence`].
+pub fn spectral_norm_spd(h: &DMatrix<f64>) -> Result<f64> {
+    let n = check_square(h)?;
+    let cap = reference_iteration_cap(n);
+    let eig = SymmetricEigen::try_new(h.clone(), f64::EPSILON, cap).ok_or(
+        CouplingError::NoConvergence {
+            what: "symmetric eigenvalues",
+            n,
+            max_iterations: cap,
+        },
+    )?;
+    Ok(eig
+        .eigenvalues
+        .iter()
+        .fold(f64::NEG_INFINITY, |m, &v| m.max(v)))
+}
+
+/// `‖H(D)‖₂` by the reference path: [`inspection_matrix`] then [`spectral_norm_spd`].
+///
+/// # Errors
+/// As [`inspection_matrix`].
+pub fn inspection_norm(d: &DMatrix<f64>) -> Result<f64> {
+    spectral_norm_spd(&inspection_matrix(d)?)
+}
+
+/// Reusable buffers for the fast `‖H(D)‖₂`: own Schur kernel without the orthogonal factor,
+/// Bartels-Stewart on `T`, the largest eigenvalue of `X` (which equals that of `H`).
+#[derive(Debug, Clone, Default)]
+pub struct LyapunovWorkspace {
+    t: Vec<f64>,
+    x: Vec<f64>,
+    v: Vec<f64>,
+    w: Vec<f64>,
+    d: Vec<f64>,
+    e: Vec<f64>,
+}
+
+impl LyapunovWorkspace {
+    /// An empty workspace; it grows to the largest size asked for and then stays.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    fn grow(&mut self, n: usize) {
+        if self.t.len() < n * n {
+            self.t.resize(n * n, 0.0);
+            self.x.resize(n * n, 0.0);
+        }
+        if self.v.len() < n {
+            for b in [&mut self.v, &mut self.w, &mut self.d, &mut self.e] {
+                b.resize(n, 0.0);
+            }
+        }
+    }
+
+    /// `‖H(D)‖₂` for `D` the principal submatrix of the column-major `src` (leading
+    /// dimension `ld`) on the rows and columns `idx`, through the fast path. The checks are
+    /// those of [`inspection_matrix`], the residual being that of `Tᵀ X + X T + I = 0`.
+    pub(crate) fn norm_of_submatrix(
+        &mut self,
+        src: &[f64],
+        ld: usize,
+        idx: &[usize],
+        max_iter_per_deflation: usize,
+    ) -> Result<f64> {
+        let n = idx.len();
+        if n == 0 {
+            return Err(CouplingError::NotSquare { rows: 0, cols: 0 });
+        }
+        self.grow(n);
+        let t = &mut self.t[..n * n];
+        for (jj, &j) in idx.iter().enumerate() {
+            for (ii, &i) in idx.iter().enumerate() {
+                t[jj * n + ii] = src[j * ld + i];
+            }
+        }
+        let d_norm = bartels_stewart::frobenius(t);
+        schur::hessenberg(t, n, &mut self.v, &mut self.w);
+        if !schur::hqr(t, n, max_iter_per_deflation) {
+            return Err(CouplingError::NoConvergence {
+                what: "real Schur form",
+                n,
+                max_iterations: max_iter_per_deflation,
+            });
+        }
+        let mut tracker = HurwitzTracker::new();
+        bartels_stewart::for_each_eigenvalue(t, n, |s| tracker.push(s));
+        tracker.check()?;
+        let x = &mut self.x[..n * n];
+        bartels_stewart::solve(t, n, x);
+        let residual = bartels_stewart::residual(t, n, x);
+        let bound = residual_bound(n, d_norm, bartels_stewart::frobenius(x));
+        check_residual(residual, bound)?;
+        Ok(symmetric::max_eigenvalue(
+            x,
+            n,
+            &mut self.v,
+            &mut self.w,
+            &mut self.d,
+            &mut self.e,
+        ))
+    }
+
+    /// `‖H(D)‖₂` of a whole matrix through the fast path (own Schur kernel, no orthogonal
+    /// factor). Agrees with [`inspection_norm`] to about `1e-12` relative.
+    ///
+    /// # Errors
+    /// As [`inspection_matrix`].
+    pub fn inspection_norm(&mut self, d: &DMatrix<f64>) -> Result<f64> {
+        let n = check_square(d)?;
+        let idx: Vec<usize> = (0..n).collect();
+        self.norm_of_submatrix(d.as_slice(), n, &idx, default_iteration_cap(n))
+    }
+}
+
+/// LAPACK's iteration cap per deflation, `30·max(10, n)`.
+pub(crate) fn default_iteration_cap(n: usize) -> usize {
+    30 * n.max(10)
+}

@@ -1,0 +1,418 @@
+//! A real Schur kernel for small dense matrices: Householder reduction to upper Hessenberg
+//! form, then Francis double-shift QR (a port of LAPACK's `dlahqr` with `wantt = true`,
+//! `wantz = false`, and `dlanv2` for the 2x2 blocks), on contiguous column-major storage.
+//!
+//! Only the quasi-triangular factor `T` is formed: `Lyapunov` needs `‖H‖₂ = ‖X‖₂` with
+//! `Tᵀ X + X T + I = 0`, which does not involve the orthogonal factor. The iteration is
+//! capped; exceeding the cap is reported, never looped on.
+
+/// `x` with the sign of `y` (Fortran `SIGN`).
+#[inline]
+fn sign(x: f64, y: f64) -> f64 {
+    if y >= 0.0 { x.abs() } else { -x.abs() }
+}
+
+/// Reduces the `n x n` column-major `a` in place to upper Hessenberg form by Householder
+/// similarity transforms (entries below the subdiagonal are set to zero). `v` needs `n`
+/// entries, `w` needs `n` entries.
+pub(crate) fn hessenberg(a: &mut [f64], n: usize, v: &mut [f64], w: &mut [f64]) {
+    if n < 3 {
+        return;
+    }
+    for k in 0..n - 2 {
+        // Householder vector for a[k+1.., k]
+        let m = n - k - 1;
+        let col = &a[k * n + k + 1..k * n + n];
+        let alpha = col[0];
+        let xnorm = col[1..].iter().map(|x| x * x).sum::<f64>().sqrt();
+        if xnorm == 0.0 {
+            continue;
+        }
+        let beta = -sign(alpha.hypot(xnorm), alpha);
+        let tau = (beta - alpha) / beta;
+        let scal = 1.0 / (alpha - beta);
+        let v = &mut v[..m];
+        v[0] = 1.0;
+        for (vi, ci) in v[1..].iter_mut().zip(&col[1..]) {
+            *vi = ci * scal;
+        }
+        a[k * n + k + 1] = beta;
+        for i in k + 2..n {
+            a[k * n + i] = 0.0;
+        }
+        // left: A[k+1.., j] -= tau v (vᵀ A[k+1.., j]) for j > k
+        for j in k + 1..n {
+            let c = &mut a[j * n + k + 1..j * n + n];
+            let s = tau * c.iter().zip(v.iter()).map(|(x, y)| x * y).sum::<f64>();
+            for (ci, vi) in c.iter_mut().zip(v.iter()) {
+                *ci -= s * vi;
+            }
+        }
+        // right: A[.., k+1..] -= tau (A[.., k+1..] v) vᵀ
+        let w = &mut w[..n];
+        w.fill(0.0);
+        for (jj, vj) in v.iter().enumerate() {
+            let c = &a[(k + 1 + jj) * n..(k + 2 + jj) * n];
+            for (wi, ci) in w.iter_mut().zip(c) {
+                *wi += ci * vj;
+            }
+        }
+        for (jj, vj) in v.iter().enumerate() {
+            let f = tau * vj;
+            let c = &mut a[(k + 1 + jj) * n..(k + 2 + jj) * n];
+            for (ci, wi) in c.iter_mut().zip(w.iter()) {
+                *ci -= f * wi;
+            }
+        }
+    }
+}
+
+/// Standardizes the 2x2 block `[a b; c d]` (LAPACK `dlanv2`): on return either `c = 0`
+/// (real eigenvalues `a`, `d`) or `a = d` and `b c < 0` (a complex pair). Returns the
+/// rotation `(cs, sn)` applied: `[a b; c d] ← [cs sn; -sn cs] [a b; c d] [cs -sn; sn cs]`.
+fn lanv2(a: &mut f64, b: &mut f64, c: &mut f64, d: &mut f64) -> (f64, f64) {
+    const MULTPL: f64 = 4.0;
+    let eps = f64::EPSILON;
+    let (cs, sn);
+    if *c == 0.0 {
+        cs = 1.0;
+        sn = 0.0;
+    } else if *b == 0.0 {
+        cs = 0.0;
+        sn = 1.0;
+        std::mem::swap(a, d);
+        *b = -*c;
+        *c = 0.0;
+    } else if *a - *d == 0.0 && sign(1.0, *b) != sign(1.0, *c) {
+        cs = 1.0;
+        sn = 0.0;
+    } else {
+        let temp = *a - *d;
+        let mut p = 0.5 * temp;
+        let bcmax = b.abs().max(c.abs());
+        let bcmis = b.abs().min(c.abs()) * sign(1.0, *b) * sign(1.0, *c);
+        let scale = p.abs().max(bcmax);
+        let mut z = (p / scale) * p + (bcmax / scale) * bcmis;
+        if z >= MULTPL * eps {
+            // real eigenvalues
+            z = p + sign(scale.sqrt() * z.sqrt(), p);
+            *a = *d + z;
+            *d -= (bcmax / z) * bcmis;
+            let tau = c.hypot(z);
+            cs = z / tau;
+            sn = *c / tau;
+            *b -= *c;
+            *c = 0.0;
+        } else {
+            // complex or nearly equal real eigenvalues: make the diagonal equal
+            let sigma = *b + *c;
+            let tau = sigma.hypot(temp);
+            let mut cs0 = (0.5 * (1.0 + sigma.abs() / tau)).sqrt();
+            let mut sn0 = -(p / (tau * cs0)) * sign(1.0, sigma);
+            let aa = *a * cs0 + *b * sn0;
+            let bb = -*a * sn0 + *b * cs0;
+            let cc = *c * cs0 + *d * sn0;
+            let dd = -*c * sn0 + *d * cs0;
+            *a = aa * cs0 + cc * sn0;
+            *b = bb * cs0 + dd * sn0;
+            *c = -aa * sn0 + cc * cs0;
+            *d = -bb * sn0 + dd * cs0;
+            let temp = 0.5 * (*a + *d);
+            *a = temp;
+            *d = temp;
+            if *c != 0.0 {
+                if *b != 0.0 {
+                    if sign(1.0, *b) == sign(1.0, *c) {
+                        // real eigenvalues: reduce to upper triangular form
+                        let sab = b.abs().sqrt();
+                        let sac = c.abs().sqrt();
+                        p = sign(sab * sac, *c);
+                        let tau = 1.0 / (*b + *c).abs().sqrt();
+                        *a = temp + p;
+                        *d = temp - p;
+                        *b -= *c;
+                        *c = 0.0;
+                        let cs1 = sab * tau;
+                        let sn1 = sac * tau;
+                        let t = cs0 * cs1 - sn0 * sn1;
+                        sn0 = cs0 * sn1 + sn0 * cs1;
+                        cs0 = t;
+                    }
+                } else {
+                    *b = -*c;
+                    *c = 0.0;
+                    let t = cs0;
+                    cs0 = -sn0;
+                    sn0 = t;
+                }
+            }
+            cs = cs0;
+            sn = sn0;
+        }
+    }
+    (cs, sn)
+}
+
+/// Francis double-shift QR on the upper Hessenberg `h` (`n x n`, column-major), in place,
+/// to real Schur form (quasi-upper-triangular, standardized 2x2 blocks, exact zeros below).
+/// `max_iter` caps the iterations spent on each deflation (LAPACK uses `30·max(10, n)`).
+/// Returns `false` if the cap is reached.
+pub(crate) fn hqr(h: &mut [f64], n: usize, max_iter: usize) -> bool {
+    if n == 0 {
+        return true;
+    }
+    let idx = |i: usize, j: usize| i + j * n;
+    for j in 0..n.saturating_sub(2) {
+        for i in j + 2..n {
+            h[idx(i, j)] = 0.0;
+        }
+    }
+    if n == 1 {
+        return true;
+    }
+    const DAT1: f64 = 0.75;
+    const DAT2: f64 = -0.4375;
+    const KEXSH: usize = 10;
+    let safmin = f64::MIN_POSITIVE;
+    let ulp = f64::EPSILON;
+    let smlnum = safmin * (n as f64 / ulp);
+    let (i1, i2) = (0usize, n - 1);
+    let mut kdefl = 0usize;
+    // i: last row of the active block (inclusive), 0-based; loop until i < 0.
+    let mut i_opt: Option<usize> = Some(n - 1);
+    while let Some(i) = i_opt {
+        let mut l = 0usize;
+        let mut converged = false;
+        for _its in 0..=max_iter {
+            // look for a single small subdiagonal element
+            let mut k = i;
+            while k > l {
+                let hkk1 = h[idx(k, k - 1)].abs();
+                if hkk1 <= smlnum {
+                    break;
+                }
+                let mut tst = h[idx(k - 1, k - 1)].abs() + h[idx(k, k)].abs();
+                if tst == 0.0 {
+                    if k >= 2 {
+                        tst += h[idx(k - 1, k - 2)].abs();
+                    }
+                    if k < n - 1 {
+                        tst += h[idx(k + 1, k)].abs();
+                    }
+                }
+                if hkk1 <= ulp * tst {
+                    let hk1k = h[idx(k - 1, k)].abs();
+                    let ab = hkk1.max(hk1k);
+                    let ba = hkk1.min(hk1k);
+                    let hkk = h[idx(k, k)].abs();
+                    let dif = (h[idx(k - 1, k - 1)] - h[idx(k, k)]).abs();
+                    let aa = hkk.max(dif);
+                    let bb = hkk.min(dif);
+                    let s = aa + ab;
+                    if ba * (ab / s) <= smlnum.max(ulp * (bb * (aa / s))) {
+                        break;
+                    }
+                }
+                k -= 1;
+            }
+            l = k;
+            if l > 0 {
+                h[idx(l, l - 1)] = 0.0;
+            }
+            if l + 1 >= i {
+                converged = true;
+                break;
+            }
+            kdefl += 1;
+            let (mut h11, mut h12, mut h21, mut h22);
+            if kdefl % (2 * KEXSH) == 0 {
+                let s = h[idx(i, i - 1)].abs() + h[idx(i - 1, i - 2)].abs();
+                h11 = DAT1 * s + h[idx(i, i)];
+                h12 = DAT2 * s;
+                h21 = s;
+                h22 = h11;
+            } else if kdefl % KEXSH == 0 {
+                let s = h[idx(l + 1, l)].abs() + h[idx(l + 2, l + 1)].abs();
+                h11 = DAT1 * s + h[idx(l, l)];
+                h12 = DAT2 * s;
+                h21 = s;
+                h22 = h11;
+            } else {
+                h11 = h[idx(i - 1, i - 1)];
+                h21 = h[idx(i, i - 1)];
+                h12 = h[idx(i - 1, i)];
+                h22 = h[idx(i, i)];
+            }
+            let s = h11.abs() + h12.abs() + h21.abs() + h22.abs();
+            let (rt1r, rt1i, rt2r, rt2i);
+            if s == 0.0 {
+                rt1r = 0.0;
+                rt1i = 0.0;
+                rt2r = 0.0;
+                rt2i = 0.0;
+            } else {
+                h11 /= s;
+                h21 /= s;
+                h12 /= s;
+                h22 /= s;
+                let tr = (h11 + h22) / 2.0;
+                let det = (h11 - tr) * (h22 - tr) - h12 * h21;
+                let rtdisc = det.abs().sqrt();
+                if det >= 0.0 {
+                    rt1r = tr * s;
+                    rt2r = rt1r;
+                    rt1i = rtdisc * s;
+                    rt2i = -rt1i;
+                } else {
+                    let a1 = tr + rtdisc;
+                    let a2 = tr - rtdisc;
+                    let r = if (a1 - h22).abs() <= (a2 - h22).abs() {
+                        a1 * s
+                    } else {
+                        a2 * s
+                    };
+                    rt1r = r;
+                    rt2r = r;
+                    rt1i = 0.0;
+                    rt2i = 0.0;
+                }
+            }
+            // look for two consecutive small subdiagonal elements
+            let mut v = [0.0_f64; 3];
+            let mut m = i - 2;
+            loop {
+                let h21s = h[idx(m + 1, m)];
+                let s = (h[idx(m, m)] - rt2r).abs() + rt2i.abs() + h21s.abs();
+                let h21s = h[idx(m + 1, m)] / s;
+                v[0] = h21s * h[idx(m, m + 1)]
+                    + (h[idx(m, m)] - rt1r) * ((h[idx(m, m)] - rt2r) / s)
+                    - rt1i * (rt2i / s);
+                v[1] = h21s * (h[idx(m, m)] + h[idx(m + 1, m + 1)] - rt1r - rt2r);
+                v[2] = h21s * h[idx(m + 2, m + 1)];
+                let s = v[0].abs() + v[1].abs() + v[2].abs();
+                v[0] /= s;
+                v[1] /= s;
+                v[2] /= s;
+                if m == l {
+                    break;
+                }
+                let h00 = h[idx(m, m - 1)].abs() * (v[1].abs() + v[2].abs());
+                let h01 = ulp
+                    * v[0].abs()
+                    * (h[idx(m - 1, m - 1)].abs()
+                        + h[idx(m, m)].abs()
+                        + h[idx(m + 1, m + 1)].abs());
+                if h00 <= h01 {
+                    break;
+                }
+                m -= 1;
+            }
+            // double-shift QR step
+            for k in m..i {
+                let nr = 3.min(i - k + 1);
+                if k > m {
+                    for (jj, vj) in v.iter_mut().enumerate().take(nr) {
+                        *vj = h[idx(k + jj, k - 1)];
+                    }
+                }
+                // dlarfg(nr, v[0], v[1..nr])
+                let alpha = v[0];
+                let xnorm = if nr == 3 {
+                    v[1].hypot(v[2])
+                } else {
+                    v[1].abs()
+                };
+                let t1;
+                if xnorm == 0.0 {
+                    t1 = 0.0;
+                } else {
+                    let beta = -sign(alpha.hypot(xnorm), alpha);
+                    t1 = (beta - alpha) / beta;
+                    let sc = 1.0 / (alpha - beta);
+                    v[1] *= sc;
+                    if nr == 3 {
+                        v[2] *= sc;
+                    }
+                    v[0] = beta;
+                }
+                if k > m {
+                    h[idx(k, k - 1)] = v[0];
+                    h[idx(k + 1, k - 1)] = 0.0;
+                    if k < i - 1 {
+                        h[idx(k + 2, k - 1)] = 0.0;
+                    }
+                } else if m > l {
+                    h[idx(k, k - 1)] *= 1.0 - t1;
+                }
+                let v2 = v[1];
+                let t2 = t1 * v2;
+                if nr == 3 {
+                    let v3 = v[2];
+                    let t3 = t1 * v3;
+                    for j in k..=i2 {
+                        let c = &mut h[idx(k, j)..idx(k, j) + 3];
+                        let sum = c[0] + v2 * c[1] + v3 * c[2];
+                        c[0] -= sum * t1;
+                        c[1] -= sum * t2;
+                        c[2] -= sum * t3;
+                    }
+                    let jmax = (k + 3).min(i);
+                    let (ck, rest) = h.split_at_mut(idx(0, k + 1));
+                    let ck = &mut ck[idx(i1, k)..idx(jmax + 1, k)];
+                    let (ck1, rest) = rest.split_at_mut(n);
+                    let ck1 = &mut ck1[i1..=jmax];
+                    let ck2 = &mut rest[i1..=jmax];
+                    for ((a0, a1), a2) in ck.iter_mut().zip(ck1.iter_mut()).zip(ck2.iter_mut()) {
+                        let sum = *a0 + v2 * *a1 + v3 * *a2;
+                        *a0 -= sum * t1;
+                        *a1 -= sum * t2;
+                        *a2 -= sum * t3;
+                    }
+                } else if nr == 2 {
+                    for j in k..=i2 {
+                        let sum = h[idx(k, j)] + v2 * h[idx(k + 1, j)];
+                        h[idx(k, j)] -= sum * t1;
+                        h[idx(k + 1, j)] -= sum * t2;
+                    }
+                    for j in i1..=i {
+                        let sum = h[idx(j, k)] + v2 * h[idx(j, k + 1)];
+                        h[idx(j, k)] -= sum * t1;
+                        h[idx(j, k + 1)] -= sum * t2;
+                    }
+                }
+            }
+        }
+        if !converged {
+            return false;
+        }
+        if l + 1 == i {
+            // a 2x2 block has split off: standardize it and apply the rotation to the rest
+            let (mut a, mut b, mut c, mut d) = (
+                h[idx(i - 1, i - 1)],
+                h[idx(i - 1, i)],
+                h[idx(i, i - 1)],
+                h[idx(i, i)],
+            );
+            let (cs, sn) = lanv2(&mut a, &mut b, &mut c, &mut d);
+            h[idx(i - 1, i - 1)] = a;
+            h[idx(i - 1, i)] = b;
+            h[idx(i, i - 1)] = c;
+            h[idx(i, i)] = d;
+            for j in i + 1..=i2 {
+                let x = h[idx(i - 1, j)];
+                let y = h[idx(i, j)];
+                h[idx(i - 1, j)] = cs * x + sn * y;
+                h[idx(i, j)] = cs * y - sn * x;
+            }
+            for j in i1..i - 1 {
+                let x = h[idx(j, i - 1)];
+                let y = h[idx(j, i)];
+                h[idx(j, i - 1)] = cs * x + sn * y;
+                h[idx(j, i)] = cs * y - sn * x;
+            }
+        }
+        kdefl = 0;
+        i_opt = l.checked_sub(1);
+    }
+    true
+}

@@ -1,0 +1,129 @@
+//! Largest eigenvalue of a dense symmetric matrix: Householder tridiagonalization, then
+//! Sturm-sequence bisection. Used for `‖H‖₂ = λ_max(H)` of the SPD inspection matrix.
+
+/// Largest eigenvalue of the symmetric `n x n` column-major `a` (destroyed). `v`, `p`, `d`,
+/// `e` need `n` entries each. No allocation. Accurate to a few ulps of `‖a‖₂`.
+pub(crate) fn max_eigenvalue(
+    a: &mut [f64],
+    n: usize,
+    v: &mut [f64],
+    p: &mut [f64],
+    d: &mut [f64],
+    e: &mut [f64],
+) -> f64 {
+    if n == 0 {
+        return 0.0;
+    }
+    // Tridiagonalize: T = Qᵀ A Q, diagonal d, subdiagonal e.
+    for k in 0..n.saturating_sub(2) {
+        let m = n - k - 1;
+        let alpha = a[k * n + k + 1];
+        let xnorm = a[k * n + k + 2..k * n + n]
+            .iter()
+            .map(|x| x * x)
+            .sum::<f64>()
+            .sqrt();
+        d[k] = a[k * n + k];
+        if xnorm == 0.0 {
+            e[k] = alpha;
+            continue;
+        }
+        let beta = if alpha >= 0.0 {
+            -alpha.hypot(xnorm)
+        } else {
+            alpha.hypot(xnorm)
+        };
+        let tau = (beta - alpha) / beta;
+        let scal = 1.0 / (alpha - beta);
+        let v = &mut v[..m];
+        v[0] = 1.0;
+        for (i, vi) in v.iter_mut().enumerate().skip(1) {
+            *vi = a[k * n + k + 1 + i] * scal;
+        }
+        e[k] = beta;
+        // p = tau A22 v
+        let p = &mut p[..m];
+        p.fill(0.0);
+        for (jj, vj) in v.iter().enumerate() {
+            let c = &a[(k + 1 + jj) * n + k + 1..(k + 1 + jj) * n + n];
+            for (pi, ci) in p.iter_mut().zip(c) {
+                *pi += ci * vj;
+            }
+        }
+        for pi in p.iter_mut() {
+            *pi *= tau;
+        }
+        // w = p - (tau/2)(pᵀv) v, stored in p
+        let alpha2 = -0.5 * tau * p.iter().zip(v.iter()).map(|(x, y)| x * y).sum::<f64>();
+        for (pi, vi) in p.iter_mut().zip(v.iter()) {
+            *pi += alpha2 * vi;
+        }
+        // A22 -= v wᵀ + w vᵀ
+        for jj in 0..m {
+            let (vj, wj) = (v[jj], p[jj]);
+            let c = &mut a[(k + 1 + jj) * n + k + 1..(k + 1 + jj) * n + n];
+            for ((ci, vi), wi) in c.iter_mut().zip(v.iter()).zip(p.iter()) {
+                *ci -= vi * wj + wi * vj;
+            }
+        }
+    }
+    if n >= 2 {
+        d[n - 2] = a[(n - 2) * n + n - 2];
+        e[n - 2] = a[(n - 2) * n + n - 1];
+    }
+    d[n - 1] = a[(n - 1) * n + n - 1];
+    if n == 1 {
+        return d[0];
+    }
+    // Gershgorin interval
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for i in 0..n {
+        let r = if i > 0 { e[i - 1].abs() } else { 0.0 } + if i + 1 < n { e[i].abs() } else { 0.0 };
+        lo = lo.min(d[i] - r);
+        hi = hi.max(d[i] + r);
+    }
+    let norm = lo.abs().max(hi.abs());
+    if norm == 0.0 {
+        return 0.0;
+    }
+    let pivmin = f64::MIN_POSITIVE * norm.max(1.0);
+    // number of eigenvalues below x
+    let count_below = |x: f64| -> usize {
+        let mut c = 0;
+        let mut q = d[0] - x;
+        if q.abs() < pivmin {
+            q = -pivmin;
+        }
+        if q < 0.0 {
+            c += 1;
+        }
+        for i in 1..n {
+            q = d[i] - x - e[i - 1] * e[i - 1] / q;
+            if q.abs() < pivmin {
+                q = -pivmin;
+            }
+            if q < 0.0 {
+                c += 1;
+            }
+        }
+        c
+    };
+    let tol = 2.0 * f64::EPSILON * norm;
+    lo -= tol;
+    hi += tol;
+    for _ in 0..200 {
+        if hi - lo <= tol {
+            break;
+        }
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if count_below(mid) == n {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}

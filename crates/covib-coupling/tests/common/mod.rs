@@ -1,0 +1,216 @@
+//! Test systems built directly as `Assembly` values, and an independent Lyapunov solve.
+#![allow(dead_code)]
+
+use covib_mount::{Assembly, BodyBlock};
+use nalgebra::DMatrix;
+use rand::Rng;
+use rand_chacha::ChaCha8Rng;
+
+/// An assembly from bodies `(name, ndof)` (in `q` order) and global matrices.
+pub fn assembly(
+    bodies: &[(&str, usize)],
+    m: DMatrix<f64>,
+    c: DMatrix<f64>,
+    k: DMatrix<f64>,
+) -> Assembly {
+    let mut offset = 0;
+    let bodies = bodies
+        .iter()
+        .map(|&(name, ndof)| {
+            let b = BodyBlock {
+                name: name.to_string(),
+                offset,
+                ndof,
+            };
+            offset += ndof;
+            b
+        })
+        .collect();
+    Assembly { bodies, m, c, k }
+}
+
+/// Chassis `m1` on a ground spring-damper `(k1, c1)`, one sprung mass `m2` on `(k2, c2)`:
+/// `M = diag(m1, m2)`, `K = [k1 + k2, -k2; -k2, k2]`, `C` alike.
+pub fn two_mass(m1: f64, m2: f64, k1: f64, c1: f64, k2: f64, c2: f64) -> Assembly {
+    assembly(
+        &[("chassis", 1), ("sprung", 1)],
+        DMatrix::from_row_slice(2, 2, &[m1, 0.0, 0.0, m2]),
+        DMatrix::from_row_slice(2, 2, &[c1 + c2, -c2, -c2, c2]),
+        DMatrix::from_row_slice(2, 2, &[k1 + k2, -k2, -k2, k2]),
+    )
+}
+
+/// Adds a mount of stiffness `k` and damping `c` with rows `e_s` on body `s` and `e_b` on
+/// body `b` (`None` = ground): deformation `Δ = e_s q_s - e_b q_b` (MODEL.md §1).
+pub fn add_mount(
+    asm: &mut Assembly,
+    s: usize,
+    e_s: &[f64],
+    b: Option<(usize, &[f64])>,
+    k: f64,
+    c: f64,
+) {
+    let n = asm.m.nrows();
+    let mut e = vec![0.0; n];
+    let os = asm.bodies[s].offset;
+    for (i, v) in e_s.iter().enumerate() {
+        e[os + i] += v;
+    }
+    if let Some((b, e_b)) = b {
+        let ob = asm.bodies[b].offset;
+        for (i, v) in e_b.iter().enumerate() {
+            e[ob + i] -= v;
+        }
+    }
+    for i in 0..n {
+        for j in 0..n {
+            asm.k[(i, j)] += k * e[i] * e[j];
+            asm.c[(i, j)] += c * e[i] * e[j];
+        }
+    }
+}
+
+/// A random SPD mass block.
+fn random_spd(rng: &mut ChaCha8Rng, n: usize, scale: f64) -> DMatrix<f64> {
+    let g = DMatrix::from_fn(n, n, |_, _| rng.random_range(-1.0..1.0));
+    (&g * g.transpose() + DMatrix::identity(n, n) * (0.5 * n as f64)) * scale
+}
+
+fn random_row(rng: &mut ChaCha8Rng, n: usize) -> Vec<f64> {
+    (0..n).map(|_| rng.random_range(-1.0..1.0)).collect()
+}
+
+/// A random basis with `sprung.len()` sprung bodies (DOF counts given), each joined to the
+/// basis by `nb + ns` mounts with random rows, the basis on `nb + 1` ground mounts; damping
+/// per mount a random multiple of its stiffness (non-proportional), so the system is
+/// asymptotically stable.
+pub fn random_layout(rng: &mut ChaCha8Rng, nb: usize, sprung: &[usize]) -> Assembly {
+    let mut bodies = vec![("basis".to_string(), nb)];
+    for (i, &n) in sprung.iter().enumerate() {
+        bodies.push((format!("s{i}"), n));
+    }
+    let names: Vec<(&str, usize)> = bodies.iter().map(|(s, n)| (s.as_str(), *n)).collect();
+    let ntot: usize = names.iter().map(|b| b.1).sum();
+    let mut m = DMatrix::zeros(ntot, ntot);
+    let mut off = 0;
+    for &(_, n) in &names {
+        let scale = rng.random_range(0.5..5.0);
+        m.view_mut((off, off), (n, n))
+            .copy_from(&random_spd(rng, n, scale));
+        off += n;
+    }
+    let mut asm = assembly(
+        &names,
+        m,
+        DMatrix::zeros(ntot, ntot),
+        DMatrix::zeros(ntot, ntot),
+    );
+    for _ in 0..nb + 1 {
+        let e = random_row(rng, nb);
+        let k = rng.random_range(1.0..20.0);
+        let c = k * rng.random_range(0.05..0.3);
+        add_mount(&mut asm, 0, &e, None, k, c);
+    }
+    for (i, &n) in sprung.iter().enumerate() {
+        for _ in 0..nb + n {
+            let es = random_row(rng, n);
+            let eb = random_row(rng, nb);
+            let k = rng.random_range(1.0..20.0);
+            let c = k * rng.random_range(0.05..0.3);
+            add_mount(&mut asm, i + 1, &es, Some((0, &eb)), k, c);
+        }
+    }
+    asm
+}
+
+/// `H` from the Kronecker form `(I⊗Dᵀ + Dᵀ⊗I) vec(H) = -vec(I)` by dense LU (an algorithm
+/// independent of Bartels-Stewart).
+pub fn kronecker_lyapunov(d: &DMatrix<f64>) -> DMatrix<f64> {
+    let n = d.nrows();
+    let i = DMatrix::<f64>::identity(n, n);
+    let dt = d.transpose();
+    let op = i.kronecker(&dt) + dt.kronecker(&i);
+    let rhs =
+        -DMatrix::<f64>::identity(n, n).reshape_generic(nalgebra::Dyn(n * n), nalgebra::Dyn(1));
+    let h = op
+        .lu()
+        .solve(&rhs)
+        .expect("Lyapunov operator is nonsingular for Hurwitz D");
+    h.reshape_generic(nalgebra::Dyn(n), nalgebra::Dyn(n))
+}
+
+/// Largest eigenvalue of a symmetric matrix by nalgebra's symmetric eigen solver.
+pub fn max_eig(h: &DMatrix<f64>) -> f64 {
+    let hs = (h + h.transpose()) * 0.5;
+    hs.symmetric_eigenvalues().max()
+}
+
+/// The 18-state truck of MODEL.md §3 at baseline: chassis (basis, on 4 ground suspensions),
+/// cab (4 mounts), carriage (8 mounts), each with DOFs (z, α, β); all mounts vertical, a
+/// spring at plan point (x, y) relative to a body's CoG has row (1, y, -x).
+pub fn truck() -> Assembly {
+    let m = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![
+        3500.0, 800.0, 20000.0, 2280.0, 314.0, 478.0, 10000.0, 1257.0, 1519.0,
+    ]));
+    let mut asm = assembly(
+        &[("chassis", 3), ("cab", 3), ("carriage", 3)],
+        m,
+        DMatrix::zeros(9, 9),
+        DMatrix::zeros(9, 9),
+    );
+    let row = |x: f64, y: f64| [1.0, y, -x];
+    let (l1, l2, l3, l4, l5, l6) = (3.2, 0.875, 0.9, 0.9, 2.704, 0.2);
+    for (x, y, k, c) in [
+        (l1, l3, 595390.0, 12000.0),
+        (l1, -l3, 595390.0, 12000.0),
+        (-l2, l4, 1552200.0, 24000.0),
+        (-l2, -l4, 1552200.0, 24000.0),
+    ] {
+        add_mount(&mut asm, 0, &row(x, y), None, k, c);
+    }
+    for (x, y, k, c) in [
+        (0.977, 0.8, 48000.0, 5300.0),
+        (0.977, -0.8, 48000.0, 5300.0),
+        (-0.977, 0.8, 30000.0, 6100.0),
+        (-0.977, -0.8, 30000.0, 6100.0),
+    ] {
+        add_mount(&mut asm, 1, &row(x, y), Some((0, &row(l5 + x, y))), k, c);
+    }
+    for (x, y) in [
+        (2.0, 1.0),
+        (2.0, -1.0),
+        (1.1, 1.0),
+        (1.1, -1.0),
+        (-1.1, 1.0),
+        (-1.1, -1.0),
+        (-2.0, 1.0),
+        (-2.0, -1.0),
+    ] {
+        add_mount(
+            &mut asm,
+            2,
+            &row(x, y),
+            Some((0, &row(-l6 + x, y))),
+            4.83e6,
+            1300.0,
+        );
+    }
+    asm
+}
+
+/// A random Hurwitz matrix: a Gaussian matrix shifted so that its spectral abscissa is
+/// `-shift` (mixed real and complex eigenvalues, non-normal).
+pub fn random_hurwitz(rng: &mut ChaCha8Rng, n: usize, shift: f64) -> DMatrix<f64> {
+    let g = DMatrix::from_fn(n, n, |_, _| rng.random_range(-1.0..1.0));
+    let schur = nalgebra::Schur::try_new(g.clone(), f64::EPSILON, 100_000).expect("Schur");
+    let abscissa = schur
+        .complex_eigenvalues()
+        .iter()
+        .fold(f64::NEG_INFINITY, |m, s| m.max(s.re));
+    g - DMatrix::identity(n, n) * (abscissa + shift)
+}
+
+/// Relative difference `‖a - b‖_F / ‖b‖_F`.
+pub fn rel(a: &DMatrix<f64>, b: &DMatrix<f64>) -> f64 {
+    (a - b).norm() / b.norm()
+}
