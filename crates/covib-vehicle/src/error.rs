@@ -52,6 +52,9 @@ pub enum VehicleError {
     /// The configuration is valid JSON but not an object of name → number.
     #[error("the configuration must be a JSON object of parameter name -> number, got {0}")]
     NotAnObject(&'static str),
+    /// A sweep was asked for with invalid settings.
+    #[error("{0}")]
+    Sweep(String),
     /// The system could not be built (a mount-model error).
     #[error(transparent)]
     Mount(#[from] covib_mount::Error),

@@ -9,6 +9,7 @@ mod error;
 pub mod layout;
 mod params;
 pub mod registry;
+pub mod sweep;
 pub mod truck;
 
 pub use analysis::{Analysis, TruckAnalyzer, TruckCoefficients, analyze};
@@ -16,3 +17,4 @@ pub use error::{ParamError, Result, VehicleError};
 pub use layout::{BodyId, Element, Layout};
 pub use params::Params;
 pub use registry::{ParamSpec, Quantity, REGISTRY, Role};
+pub use sweep::{Curve, FIGURE_GROUPS, FigureGroup, Sweep, SweepPoint, sweep};
