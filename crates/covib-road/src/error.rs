@@ -1,0 +1,167 @@
+//! The crate's error type.
+
+/// Errors of `covib-road`: every invalid input is reported with the value given and the
+/// rule it breaks.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RoadError {
+    /// The road class is not one of ISO 8608's A..H.
+    #[error("unknown road class `{given}`: ISO 8608 classes are A, B, C, D, E, F, G, H")]
+    UnknownClass {
+        /// What was given.
+        given: String,
+    },
+    /// The vehicle speed is not finite and > 0.
+    #[error("speed must be finite and > 0 m/s, got {value}")]
+    InvalidSpeed {
+        /// The speed given, m/s.
+        value: f64,
+    },
+    /// The simulated duration is not finite and > 0.
+    #[error("duration must be finite and > 0 s, got {value}")]
+    InvalidDuration {
+        /// The duration given, s.
+        value: f64,
+    },
+    /// The time step is not finite and > 0.
+    #[error("time step must be finite and > 0 s, got {value}")]
+    InvalidTimeStep {
+        /// The step given, s.
+        value: f64,
+    },
+    /// The time step cannot resolve the highest excitation frequency `v·n_hi`.
+    #[error(
+        "time step {dt} s is too coarse: the road band reaches v·n_hi = {f_max} Hz, and the rule \
+         dt <= 1/(10·v·n_hi) allows at most {limit} s"
+    )]
+    TimeStepTooCoarse {
+        /// The step given, s.
+        dt: f64,
+        /// The highest excitation frequency `v·n_hi`, Hz.
+        f_max: f64,
+        /// The largest admissible step `1/(10·v·n_hi)`, s.
+        limit: f64,
+    },
+    /// The profile length is not finite and > 0.
+    #[error("profile length must be finite and > 0 m, got {value}")]
+    InvalidLength {
+        /// The length given, m.
+        value: f64,
+    },
+    /// The sample spacing is not finite and > 0.
+    #[error("sample spacing dx must be finite and > 0 m, got {value}")]
+    InvalidSpacing {
+        /// The spacing given, m.
+        value: f64,
+    },
+    /// The sample spacing cannot resolve the shortest wavelength `1/n_hi`.
+    #[error(
+        "sample spacing dx = {dx} m is too coarse for the band's n_hi = {n_hi} cycles/m: the rule \
+         dx <= 1/(4·n_hi) allows at most {limit} m"
+    )]
+    SpacingTooCoarse {
+        /// The spacing given, m.
+        dx: f64,
+        /// The upper band edge, cycles/m.
+        n_hi: f64,
+        /// The largest admissible spacing `1/(4·n_hi)`, m.
+        limit: f64,
+    },
+    /// The spatial-frequency band is not `0 < n_lo < n_hi`, both finite.
+    #[error("road band must satisfy 0 < n_lo < n_hi (finite, cycles/m), got n_lo = {n_lo}, n_hi = {n_hi}")]
+    InvalidBand {
+        /// Lower edge given.
+        n_lo: f64,
+        /// Upper edge given.
+        n_hi: f64,
+    },
+    /// The waviness exponent is not finite and > 0.
+    #[error("waviness exponent w must be finite and > 0, got {value}")]
+    InvalidWaviness {
+        /// The exponent given.
+        value: f64,
+    },
+    /// The number of harmonic components is zero or too large.
+    #[error("number of harmonic components must be between 1 and {max}, got {value}")]
+    InvalidComponents {
+        /// The count given (or implied by the length).
+        value: usize,
+        /// The largest count allowed.
+        max: usize,
+    },
+    /// A profile or time history would have too many samples.
+    #[error("{what} would need {value} samples; at most {max} are allowed")]
+    TooManySamples {
+        /// What was being sampled.
+        what: &'static str,
+        /// The number of samples needed.
+        value: usize,
+        /// The largest count allowed.
+        max: usize,
+    },
+    /// The left-right coherence is not in `[0, 1]`.
+    #[error("left-right coherence must be finite and in [0, 1], got {value}")]
+    InvalidCoherence {
+        /// The value given.
+        value: f64,
+    },
+    /// The simulated duration does not exceed the settling time.
+    #[error(
+        "duration {duration} s must exceed the settling time {settling} s (statistics use only \
+         the time after settling)"
+    )]
+    DurationShorterThanSettling {
+        /// The duration given, s.
+        duration: f64,
+        /// The settling time, s.
+        settling: f64,
+    },
+    /// The settling time is not finite and >= 0.
+    #[error("settling time must be finite and >= 0 s, got {value}")]
+    InvalidSettling {
+        /// The settling time given, s.
+        value: f64,
+    },
+    /// Newmark parameters outside the implicit family.
+    #[error("Newmark parameters must satisfy beta > 0 and gamma >= 0 (finite), got beta = {beta}, gamma = {gamma}")]
+    InvalidNewmark {
+        /// β given.
+        beta: f64,
+        /// γ given.
+        gamma: f64,
+    },
+    /// Matrices or vectors of mismatched sizes.
+    #[error("{what} has size {got}, expected {expected}")]
+    DimensionMismatch {
+        /// Which input.
+        what: &'static str,
+        /// The size expected.
+        expected: usize,
+        /// The size given.
+        got: usize,
+    },
+    /// A matrix that must be inverted is singular or not finite.
+    #[error("{what} is singular (or not finite) and cannot be inverted")]
+    Singular {
+        /// Which matrix.
+        what: &'static str,
+    },
+    /// A signal is too short for the requested analysis.
+    #[error("{what}: signal has {got} samples, at least {needed} are needed")]
+    SignalTooShort {
+        /// Which analysis.
+        what: &'static str,
+        /// Samples given.
+        got: usize,
+        /// Samples needed.
+        needed: usize,
+    },
+    /// The sampling rate is not finite and > 0.
+    #[error("sampling rate must be finite and > 0 Hz, got {value}")]
+    InvalidSampleRate {
+        /// The rate given, Hz.
+        value: f64,
+    },
+}
+
+/// `Result` with [`RoadError`].
+pub type Result<T> = std::result::Result<T, RoadError>;
