@@ -91,7 +91,7 @@ impl Body {
         if !rot.is_empty() {
             let sub = DMatrix::from_fn(rot.len(), rot.len(), |i, j| inertia[(rot[i], rot[j])]);
             let min_eigenvalue = SymmetricEigen::new(sub).eigenvalues.min();
-            if !(min_eigenvalue > 0.0) {
+            if min_eigenvalue.is_nan() || min_eigenvalue <= 0.0 {
                 let rotations: Vec<&str> = dofs
                     .iter()
                     .filter(|d| d.is_rotation())
