@@ -25,7 +25,7 @@ fn block_size(t: &[f64], n: usize, i: usize) -> Option<usize> {
 
 /// Checks that `t` is quasi-upper-triangular: zero below the first subdiagonal and no two
 /// consecutive nonzero subdiagonal entries.
-pub(crate) fn is_quasi_triangular(t: &[f64], n: usize) -> bool {
+pub fn is_quasi_triangular(t: &[f64], n: usize) -> bool {
     for j in 0..n {
         for i in j + 2..n {
             if t[j * n + i] != 0.0 {
@@ -44,7 +44,7 @@ pub(crate) fn is_quasi_triangular(t: &[f64], n: usize) -> bool {
 }
 
 /// Calls `f` with every eigenvalue of the quasi-triangular `t` (a 2x2 block gives a pair).
-pub(crate) fn for_each_eigenvalue(t: &[f64], n: usize, mut f: impl FnMut(Complex64)) {
+pub fn for_each_eigenvalue(t: &[f64], n: usize, mut f: impl FnMut(Complex64)) {
     let mut i = 0;
     while i < n {
         if block_size(t, n, i) == Some(2) {
@@ -90,6 +90,12 @@ fn small_sylvester(
     r: &mut [f64; 4],
 ) {
     let m = p * q;
+    if m == 1 {
+        let a = t[k0 * n + k0] + t[l0 * n + l0];
+        let smin = (f64::EPSILON * a.abs()).max(f64::MIN_POSITIVE);
+        r[0] /= if a.abs() < smin { smin } else { a };
+        return;
+    }
     let mut a = [[0.0_f64; 4]; 4];
     let mut amax = 0.0_f64;
     for b in 0..q {
@@ -164,7 +170,7 @@ fn small_sylvester(
 /// Solves `Tᵀ X + X T + I = 0` for the symmetric `X` (written to `x`, `n x n`), `T`
 /// quasi-upper-triangular in `t`. Returns `false` if `t` is not quasi-triangular. Cost
 /// about `n³` flops; no allocation.
-pub(crate) fn solve(t: &[f64], n: usize, x: &mut [f64]) -> bool {
+pub fn solve(t: &[f64], n: usize, x: &mut [f64]) -> bool {
     x[..n * n].fill(0.0);
     let mut l0 = 0;
     while l0 < n {
@@ -183,13 +189,9 @@ pub(crate) fn solve(t: &[f64], n: usize, x: &mut [f64]) -> bool {
                     let i = k0 + a;
                     let mut s = if i == j { -1.0 } else { 0.0 };
                     // Σ_{m < k0} T[m, i] X[m, j]
-                    let ti = &t[i * n..i * n + k0];
-                    let xj = &x[j * n..j * n + k0];
-                    s -= ti.iter().zip(xj).map(|(u, v)| u * v).sum::<f64>();
+                    s -= dot(&t[i * n..i * n + k0], &x[j * n..j * n + k0]);
                     // Σ_{m < l0} X[i, m] T[m, j] = Σ X[m, i] T[m, j] (X symmetric)
-                    let xi = &x[i * n..i * n + l0];
-                    let tj = &t[j * n..j * n + l0];
-                    s -= xi.iter().zip(tj).map(|(u, v)| u * v).sum::<f64>();
+                    s -= dot(&x[i * n..i * n + l0], &t[j * n..j * n + l0]);
                     r[a + b * p] = s;
                 }
             }
@@ -214,14 +216,35 @@ pub(crate) fn solve(t: &[f64], n: usize, x: &mut [f64]) -> bool {
     true
 }
 
+/// Dot product with four independent accumulators (lets the compiler use SIMD lanes).
+#[inline]
+pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let mut acc = [0.0_f64; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        acc[0] += x[0] * y[0];
+        acc[1] += x[1] * y[1];
+        acc[2] += x[2] * y[2];
+        acc[3] += x[3] * y[3];
+    }
+    let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    for (x, y) in ra.iter().zip(rb) {
+        s += x * y;
+    }
+    s
+}
+
 /// Frobenius norm of a dense slice.
-pub(crate) fn frobenius(a: &[f64]) -> f64 {
+pub fn frobenius(a: &[f64]) -> f64 {
     a.iter().map(|v| v * v).sum::<f64>().sqrt()
 }
 
 /// `‖Tᵀ X + X T + I‖_F` for quasi-triangular `t` (entries below the first subdiagonal are
 /// zero) and symmetric `x`.
-pub(crate) fn residual(t: &[f64], n: usize, x: &[f64]) -> f64 {
+pub fn residual(t: &[f64], n: usize, x: &[f64]) -> f64 {
     let mut acc = 0.0;
     for j in 0..n {
         let tj_len = (j + 2).min(n);
@@ -229,17 +252,9 @@ pub(crate) fn residual(t: &[f64], n: usize, x: &[f64]) -> f64 {
             let ti_len = (i + 2).min(n);
             let mut s = if i == j { 1.0 } else { 0.0 };
             // (Tᵀ X)[i, j] = Σ_m T[m, i] X[m, j]
-            s += t[i * n..i * n + ti_len]
-                .iter()
-                .zip(&x[j * n..j * n + ti_len])
-                .map(|(u, v)| u * v)
-                .sum::<f64>();
+            s += dot(&t[i * n..i * n + ti_len], &x[j * n..j * n + ti_len]);
             // (X T)[i, j] = Σ_m X[i, m] T[m, j] = Σ_m X[m, i] T[m, j]
-            s += x[i * n..i * n + tj_len]
-                .iter()
-                .zip(&t[j * n..j * n + tj_len])
-                .map(|(u, v)| u * v)
-                .sum::<f64>();
+            s += dot(&x[i * n..i * n + tj_len], &t[j * n..j * n + tj_len]);
             acc += s * s;
         }
     }

@@ -8,7 +8,7 @@ mod error;
 mod layout;
 mod lyapunov;
 mod modes;
-mod schur;
+pub mod schur;
 mod state_space;
 mod symmetric;
 mod transfer;

@@ -43,7 +43,7 @@ pub(crate) fn hessenberg(a: &mut [f64], n: usize, v: &mut [f64], w: &mut [f64]) 
         // left: A[k+1.., j] -= tau v (vᵀ A[k+1.., j]) for j > k
         for j in k + 1..n {
             let c = &mut a[j * n + k + 1..j * n + n];
-            let s = tau * c.iter().zip(v.iter()).map(|(x, y)| x * y).sum::<f64>();
+            let s = tau * crate::bartels_stewart::dot(c, v);
             for (ci, vi) in c.iter_mut().zip(v.iter()) {
                 *ci -= s * vi;
             }

@@ -3,7 +3,7 @@
 
 /// Largest eigenvalue of the symmetric `n x n` column-major `a` (destroyed). `v`, `p`, `d`,
 /// `e` need `n` entries each. No allocation. Accurate to a few ulps of `‖a‖₂`.
-pub(crate) fn max_eigenvalue(
+pub fn max_eigenvalue(
     a: &mut [f64],
     n: usize,
     v: &mut [f64],
@@ -76,54 +76,63 @@ pub(crate) fn max_eigenvalue(
         return d[0];
     }
     // Gershgorin interval
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    let (mut glo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for i in 0..n {
         let r = if i > 0 { e[i - 1].abs() } else { 0.0 } + if i + 1 < n { e[i].abs() } else { 0.0 };
-        lo = lo.min(d[i] - r);
+        glo = glo.min(d[i] - r);
         hi = hi.max(d[i] + r);
     }
-    let norm = lo.abs().max(hi.abs());
+    let norm = glo.abs().max(hi.abs());
     if norm == 0.0 {
         return 0.0;
     }
     let pivmin = f64::MIN_POSITIVE * norm.max(1.0);
-    // number of eigenvalues below x
-    let count_below = |x: f64| -> usize {
-        let mut c = 0;
-        let mut q = d[0] - x;
-        if q.abs() < pivmin {
-            q = -pivmin;
-        }
-        if q < 0.0 {
-            c += 1;
-        }
-        for i in 1..n {
-            q = d[i] - x - e[i - 1] * e[i - 1] / q;
-            if q.abs() < pivmin {
-                q = -pivmin;
-            }
-            if q < 0.0 {
-                c += 1;
-            }
-        }
-        c
-    };
+    // λ_max ≥ max d_i (a Rayleigh quotient) and ≤ the Gershgorin bound.
+    let mut lo = d[..n].iter().fold(f64::NEG_INFINITY, |m, &v| m.max(v));
     let tol = 2.0 * f64::EPSILON * norm;
     lo -= tol;
     hi += tol;
-    for _ in 0..200 {
+    // Multisection with four points per pass: four independent Sturm sequences run
+    // interleaved (the divisions pipeline), and each pass shrinks the bracket five-fold.
+    for _ in 0..100 {
         if hi - lo <= tol {
             break;
         }
-        let mid = 0.5 * (lo + hi);
-        if mid <= lo || mid >= hi {
+        let h = (hi - lo) / 5.0;
+        let x = [lo + h, lo + 2.0 * h, lo + 3.0 * h, lo + 4.0 * h];
+        let mut q = [d[0] - x[0], d[0] - x[1], d[0] - x[2], d[0] - x[3]];
+        let mut c = [0usize; 4];
+        for lane in 0..4 {
+            if q[lane].abs() < pivmin {
+                q[lane] = -pivmin;
+            }
+            c[lane] += (q[lane] < 0.0) as usize;
+        }
+        for i in 1..n {
+            let e2 = e[i - 1] * e[i - 1];
+            for lane in 0..4 {
+                q[lane] = d[i] - x[lane] - e2 / q[lane];
+                if q[lane].abs() < pivmin {
+                    q[lane] = -pivmin;
+                }
+                c[lane] += (q[lane] < 0.0) as usize;
+            }
+        }
+        // c[lane] = number of eigenvalues below x[lane]; λ_max is in the first subinterval
+        // whose right end has all n below.
+        let (mut new_lo, mut new_hi) = (x[3], hi);
+        for lane in 0..4 {
+            if c[lane] == n {
+                new_hi = x[lane];
+                new_lo = if lane == 0 { lo } else { x[lane - 1] };
+                break;
+            }
+        }
+        if new_hi - new_lo >= hi - lo {
             break;
         }
-        if count_below(mid) == n {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
+        lo = new_lo;
+        hi = new_hi;
     }
     0.5 * (lo + hi)
 }
