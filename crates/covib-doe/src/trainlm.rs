@@ -1,0 +1,476 @@
+//! Levenberg-Marquardt training with MATLAB `trainlm` semantics.
+
+use crate::error::{DoeError, Result};
+use crate::mlp::{Dims, Mlp, forward, n_weights};
+use nalgebra::{DMatrix, DVector};
+use serde::{Deserialize, Serialize};
+
+/// Parameters of [`crate::train_bpnn`]'s Levenberg-Marquardt loop, defaults as
+/// MATLAB `trainlm` except `goal` (the paper's 1e-8; `trainlm`'s own default is 0).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct LmParams {
+    /// Maximum number of epochs (`epochs`, 1000).
+    pub epochs: usize,
+    /// Stop when the training MSE is `≤ goal` (`goal`, 1e-8 here; `trainlm`: 0).
+    pub goal: f64,
+    /// Stop when the gradient norm `‖Jᵀe‖` is below this (`min_grad`, 1e-7).
+    pub min_grad: f64,
+    /// Initial damping `μ` (`mu`, 1e-3).
+    pub mu: f64,
+    /// Factor applied to `μ` after a successful step (`mu_dec`, 0.1).
+    pub mu_dec: f64,
+    /// Factor applied to `μ` after a failed step (`mu_inc`, 10).
+    pub mu_inc: f64,
+    /// Stop when `μ` exceeds this (`mu_max`, 1e10).
+    pub mu_max: f64,
+    /// Stop after this many consecutive validation failures (`max_fail`, 6).
+    pub max_fail: usize,
+}
+
+impl Default for LmParams {
+    fn default() -> Self {
+        Self {
+            epochs: 1000,
+            goal: 1e-8,
+            min_grad: 1e-7,
+            mu: 1e-3,
+            mu_dec: 0.1,
+            mu_inc: 10.0,
+            mu_max: 1e10,
+            max_fail: 6,
+        }
+    }
+}
+
+impl LmParams {
+    /// Error unless every parameter is in its allowed range (the checks of
+    /// `trainlm.m`).
+    pub fn check(&self) -> Result<()> {
+        let bad = |name, value: f64, allowed| {
+            Err(DoeError::InvalidParameter {
+                name,
+                value,
+                allowed,
+            })
+        };
+        if self.epochs == 0 {
+            return bad("epochs", 0.0, "an integer ≥ 1");
+        }
+        if !(self.goal >= 0.0) {
+            return bad("goal", self.goal, "≥ 0");
+        }
+        if !(self.min_grad >= 0.0) {
+            return bad("min_grad", self.min_grad, "≥ 0");
+        }
+        if !(self.mu > 0.0 && self.mu.is_finite()) {
+            return bad("mu", self.mu, "finite and > 0");
+        }
+        if !(self.mu_dec > 0.0 && self.mu_dec < 1.0) {
+            return bad("mu_dec", self.mu_dec, "in (0, 1)");
+        }
+        if !(self.mu_inc > 1.0 && self.mu_inc.is_finite()) {
+            return bad("mu_inc", self.mu_inc, "finite and > 1");
+        }
+        if !(self.mu_max >= self.mu && self.mu_max.is_finite()) {
+            return bad("mu_max", self.mu_max, "finite and ≥ mu");
+        }
+        if self.max_fail == 0 {
+            return bad("max_fail", 0.0, "an integer ≥ 1");
+        }
+        Ok(())
+    }
+}
+
+/// Why training stopped (the `trainlm` stopping criteria, checked in this order).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum StopReason {
+    /// Training MSE reached `goal`.
+    Goal,
+    /// `epochs` epochs done.
+    MaxEpochs,
+    /// Gradient norm below `min_grad`.
+    MinGradient,
+    /// `μ` exceeded `mu_max`.
+    MuMax,
+    /// `max_fail` consecutive epochs without a validation improvement.
+    ValidationStop,
+}
+
+/// What the training did.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrainReport {
+    /// Epochs run.
+    pub epochs: usize,
+    /// Why it stopped.
+    pub stop: StopReason,
+    /// Epoch of the returned weights (best validation MSE; the last epoch without
+    /// a validation set).
+    pub best_epoch: usize,
+    /// Training MSE (scaled targets, all outputs) of the returned weights.
+    pub train_mse: f64,
+    /// Validation MSE of the returned weights (`None` without a validation set).
+    pub val_mse: Option<f64>,
+    /// Final gradient norm `‖Jᵀe‖`.
+    pub gradient: f64,
+    /// Final `μ`.
+    pub mu: f64,
+}
+
+/// Row-major scaled inputs `x` (`n × n_in`) and targets `t` (`n × n_out`).
+#[derive(Clone, Copy)]
+pub(crate) struct Data<'a> {
+    pub x: &'a [f64],
+    pub t: &'a [f64],
+    pub n: usize,
+}
+
+/// Sum of squared errors over `data`; activations into `a` (`n × n_hidden`), errors
+/// `e = t − y` into `e` (`n × n_out`).
+fn sse(dm: Dims, w: &[f64], d: Data, a: &mut [f64], e: &mut [f64], y: &mut [f64]) -> f64 {
+    let (ni, nh, no) = (dm.n_in, dm.n_hidden, dm.n_out);
+    let mut s = 0.0;
+    for k in 0..d.n {
+        let a_k = &mut a[k * nh..(k + 1) * nh];
+        forward(dm, w, &d.x[k * ni..(k + 1) * ni], a_k, y);
+        for o in 0..no {
+            let err = d.t[k * no + o] - y[o];
+            e[k * no + o] = err;
+            s += err * err;
+        }
+    }
+    s
+}
+
+/// Gauss-Newton normal matrix `JᵀJ` and `Jᵀe` for `J = ∂y/∂w` over all samples and
+/// outputs, from the activations `a` and errors `e` of the current weights.
+///
+/// Uses the structure of `J` instead of forming it: with `φ = (g_h x̃_i; ã)`,
+/// `g = 1 − a²`, `x̃ = (x, 1)`, `ã = (a, 1)` and `G = Σ_samples φ φᵀ`,
+/// `JᵀJ[(h,i),(h',i')] = (W2ᵀW2)_{hh'} G`, `JᵀJ[(h,i),(k,h'')] = W2[k,h] G`,
+/// `JᵀJ[(k,h),(k',h')] = δ_{kk'} G`; cost per sample `O((n_hidden·(n_in+2))²/2)`
+/// instead of `O(n_out·n_weights²/2)`. Returns `‖Jᵀe‖`.
+pub(crate) fn normal_equations(
+    dm: Dims,
+    w: &[f64],
+    d: Data,
+    a: &[f64],
+    e: &[f64],
+    g: &mut [f64],
+    jj: &mut DMatrix<f64>,
+    je: &mut DVector<f64>,
+) -> f64 {
+    let (ni, nh, no) = (dm.n_in, dm.n_hidden, dm.n_out);
+    let (ri, na, nb) = (ni + 1, nh * (ni + 1), nh + 1);
+    let m = na + nb;
+    let off_w2 = nh * ri;
+    let w2 = &w[off_w2..off_w2 + no * nh];
+    let mut phi = vec![0.0; m];
+    let mut je_a = vec![0.0; na];
+    let mut je_b = vec![0.0; no * nb];
+    g.fill(0.0);
+    for k in 0..d.n {
+        let x = &d.x[k * ni..(k + 1) * ni];
+        let a_k = &a[k * nh..(k + 1) * nh];
+        let e_k = &e[k * no..(k + 1) * no];
+        for h in 0..nh {
+            let gh = 1.0 - a_k[h] * a_k[h];
+            for i in 0..ni {
+                phi[h * ri + i] = gh * x[i];
+            }
+            phi[h * ri + ni] = gh;
+            phi[na + h] = a_k[h];
+        }
+        phi[na + nh] = 1.0;
+        for p in 0..m {
+            let v = phi[p];
+            for (gq, &f) in g[p * m + p..(p + 1) * m].iter_mut().zip(&phi[p..]) {
+                *gq += v * f;
+            }
+        }
+        for h in 0..nh {
+            let r: f64 = (0..no).map(|o| w2[o * nh + h] * e_k[o]).sum();
+            for i in 0..ri {
+                je_a[h * ri + i] += phi[h * ri + i] * r;
+            }
+        }
+        for o in 0..no {
+            for h in 0..nb {
+                je_b[o * nb + h] += phi[na + h] * e_k[o];
+            }
+        }
+    }
+    // Flat weight index of first-layer entry (h, i) (i = n_in: bias) and of
+    // second-layer entry (o, h) (h = n_hidden: bias).
+    let ia = |h: usize, i: usize| if i < ni { h * ni + i } else { nh * ni + h };
+    let ib = |o: usize, h: usize| {
+        if h < nh {
+            off_w2 + o * nh + h
+        } else {
+            off_w2 + no * nh + o
+        }
+    };
+    let gs = |p: usize, q: usize| if p <= q { g[p * m + q] } else { g[q * m + p] };
+    let mut w2tw2 = vec![0.0; nh * nh];
+    for h in 0..nh {
+        for h2 in 0..nh {
+            w2tw2[h * nh + h2] = (0..no).map(|o| w2[o * nh + h] * w2[o * nh + h2]).sum();
+        }
+    }
+    for h in 0..nh {
+        for i in 0..ri {
+            let p = h * ri + i;
+            let wp = ia(h, i);
+            for h2 in 0..nh {
+                for i2 in 0..ri {
+                    let q = h2 * ri + i2;
+                    jj[(wp, ia(h2, i2))] = w2tw2[h * nh + h2] * gs(p, q);
+                }
+            }
+            for o in 0..no {
+                for hb in 0..nb {
+                    let v = w2[o * nh + h] * gs(p, na + hb);
+                    jj[(wp, ib(o, hb))] = v;
+                    jj[(ib(o, hb), wp)] = v;
+                }
+            }
+            je[wp] = je_a[p];
+        }
+    }
+    for o in 0..no {
+        for hb in 0..nb {
+            for o2 in 0..no {
+                for hb2 in 0..nb {
+                    jj[(ib(o, hb), ib(o2, hb2))] =
+                        if o == o2 { gs(na + hb, na + hb2) } else { 0.0 };
+                }
+            }
+            je[ib(o, hb)] = je_b[o * nb + hb];
+        }
+    }
+    je.norm()
+}
+
+/// Trains `net` on scaled `train` data with `trainlm`'s loop; with a validation set,
+/// returns the weights of the best validation MSE (early stopping).
+pub(crate) fn train_lm(net: &mut Mlp, train: Data, val: Option<Data>, p: &LmParams) -> TrainReport {
+    let dm = net.dims();
+    let (nh, no) = (dm.n_hidden, dm.n_out);
+    let nw = n_weights(dm.n_in, nh, no);
+    let m = nh * (dm.n_in + 1) + nh + 1;
+    let norm_t = (train.n * no) as f64;
+    let mut y = vec![0.0; no];
+    let (mut a_cur, mut a_try) = (vec![0.0; train.n * nh], vec![0.0; train.n * nh]);
+    let (mut e_cur, mut e_try) = (vec![0.0; train.n * no], vec![0.0; train.n * no]);
+    let (mut a_val, mut e_val) = match val {
+        Some(v) => (vec![0.0; v.n * nh], vec![0.0; v.n * no]),
+        None => (Vec::new(), Vec::new()),
+    };
+    let mut val_mse = |w: &[f64], y: &mut [f64]| {
+        val.map(|v| sse(dm, w, v, &mut a_val, &mut e_val, y) / (v.n * no) as f64)
+    };
+    let mut g = vec![0.0; m * m];
+    let mut jj = DMatrix::<f64>::zeros(nw, nw);
+    let mut je = DVector::<f64>::zeros(nw);
+    let mut w = net.weights().to_vec();
+    let mut w_try = w.clone();
+    let mut perf = sse(dm, &w, train, &mut a_cur, &mut e_cur, &mut y) / norm_t;
+    let mut best_v = val_mse(&w, &mut y);
+    let mut best_w = w.clone();
+    let (mut best_epoch, mut val_fail) = (0, 0);
+    let mut mu = p.mu;
+    let mut epoch = 0;
+    let (stop, gradient) = loop {
+        let grad = normal_equations(dm, &w, train, &a_cur, &e_cur, &mut g, &mut jj, &mut je);
+        let stop = if perf <= p.goal {
+            Some(StopReason::Goal)
+        } else if epoch == p.epochs {
+            Some(StopReason::MaxEpochs)
+        } else if grad < p.min_grad {
+            Some(StopReason::MinGradient)
+        } else if mu > p.mu_max {
+            Some(StopReason::MuMax)
+        } else if val.is_some() && val_fail >= p.max_fail {
+            Some(StopReason::ValidationStop)
+        } else {
+            None
+        };
+        if let Some(s) = stop {
+            break (s, grad);
+        }
+        while mu <= p.mu_max {
+            let mut mat = jj.clone();
+            for q in 0..nw {
+                mat[(q, q)] += mu;
+            }
+            if let Some(ch) = mat.cholesky() {
+                let delta = ch.solve(&je);
+                if delta.iter().all(|v| v.is_finite()) {
+                    for q in 0..nw {
+                        w_try[q] = w[q] + delta[q];
+                    }
+                    let perf2 = sse(dm, &w_try, train, &mut a_try, &mut e_try, &mut y) / norm_t;
+                    if perf2 < perf {
+                        std::mem::swap(&mut w, &mut w_try);
+                        std::mem::swap(&mut a_cur, &mut a_try);
+                        std::mem::swap(&mut e_cur, &mut e_try);
+                        perf = perf2;
+                        mu = (mu * p.mu_dec).max(1e-20);
+                        break;
+                    }
+                }
+            }
+            mu *= p.mu_inc;
+        }
+        epoch += 1;
+        if let (Some(v), Some(b)) = (val_mse(&w, &mut y), best_v) {
+            if v < b {
+                best_v = Some(v);
+                best_w.copy_from_slice(&w);
+                best_epoch = epoch;
+                val_fail = 0;
+            } else if v > b {
+                val_fail += 1;
+            }
+        }
+    };
+    let (final_w, train_mse) = if val.is_some() {
+        let tm = sse(dm, &best_w, train, &mut a_try, &mut e_try, &mut y) / norm_t;
+        (best_w, tm)
+    } else {
+        best_epoch = epoch;
+        (w, perf)
+    };
+    net.weights_mut().copy_from_slice(&final_w);
+    TrainReport {
+        epochs: epoch,
+        stop,
+        best_epoch,
+        train_mse,
+        val_mse: best_v,
+        gradient,
+        mu,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mlp::output_jacobian;
+    use rand::{Rng, SeedableRng};
+
+    /// The structured `JᵀJ`, `Jᵀe` equal the sums over explicit Jacobian rows.
+    #[test]
+    fn structured_normal_equations_match_explicit_jacobian() {
+        for (ni, nh, no) in [(2, 10, 2), (1, 3, 1), (3, 4, 2), (2, 1, 3)] {
+            let net = Mlp::nguyen_widrow(ni, nh, no, 5).unwrap();
+            let dm = net.dims();
+            let nw = n_weights(ni, nh, no);
+            let n = 37;
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+            let x: Vec<f64> = (0..n * ni).map(|_| rng.random_range(-1.0..1.0)).collect();
+            let t: Vec<f64> = (0..n * no).map(|_| rng.random_range(-1.0..1.0)).collect();
+            let d = Data { x: &x, t: &t, n };
+            let (mut a, mut e, mut y) = (vec![0.0; n * nh], vec![0.0; n * no], vec![0.0; no]);
+            sse(dm, net.weights(), d, &mut a, &mut e, &mut y);
+            let m = nh * (ni + 1) + nh + 1;
+            let mut g = vec![0.0; m * m];
+            let mut jj = DMatrix::zeros(nw, nw);
+            let mut je = DVector::zeros(nw);
+            let gn = normal_equations(dm, net.weights(), d, &a, &e, &mut g, &mut jj, &mut je);
+            let mut jj_ref = DMatrix::<f64>::zeros(nw, nw);
+            let mut je_ref = DVector::<f64>::zeros(nw);
+            let mut jac = vec![0.0; no * nw];
+            let mut scratch = vec![0.0; nh];
+            for k in 0..n {
+                output_jacobian(
+                    dm,
+                    net.weights(),
+                    &x[k * ni..(k + 1) * ni],
+                    &mut scratch,
+                    &mut jac,
+                );
+                for o in 0..no {
+                    let row = &jac[o * nw..(o + 1) * nw];
+                    for p in 0..nw {
+                        je_ref[p] += row[p] * e[k * no + o];
+                        for q in 0..nw {
+                            jj_ref[(p, q)] += row[p] * row[q];
+                        }
+                    }
+                }
+            }
+            assert!((&jj - &jj_ref).abs().max() < 1e-12 * jj_ref.abs().max());
+            assert!((&je - &je_ref).abs().max() < 1e-12 * je_ref.abs().max());
+            assert!((gn - je_ref.norm()).abs() < 1e-12 * gn);
+        }
+    }
+
+    #[test]
+    fn parameter_checks() {
+        assert!(LmParams::default().check().is_ok());
+        let cases: Vec<(LmParams, &str)> = vec![
+            (
+                LmParams {
+                    epochs: 0,
+                    ..Default::default()
+                },
+                "epochs",
+            ),
+            (
+                LmParams {
+                    goal: -1.0,
+                    ..Default::default()
+                },
+                "goal",
+            ),
+            (
+                LmParams {
+                    min_grad: f64::NAN,
+                    ..Default::default()
+                },
+                "min_grad",
+            ),
+            (
+                LmParams {
+                    mu: 0.0,
+                    ..Default::default()
+                },
+                "mu",
+            ),
+            (
+                LmParams {
+                    mu_dec: 1.0,
+                    ..Default::default()
+                },
+                "mu_dec",
+            ),
+            (
+                LmParams {
+                    mu_inc: 1.0,
+                    ..Default::default()
+                },
+                "mu_inc",
+            ),
+            (
+                LmParams {
+                    mu_max: 1e-4,
+                    ..Default::default()
+                },
+                "mu_max",
+            ),
+            (
+                LmParams {
+                    max_fail: 0,
+                    ..Default::default()
+                },
+                "max_fail",
+            ),
+        ];
+        for (p, name) in cases {
+            match p.check() {
+                Err(DoeError::InvalidParameter { name: n, .. }) => assert_eq!(n, name),
+                other => panic!("{name}: {other:?}"),
+            }
+        }
+    }
+}
