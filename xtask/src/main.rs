@@ -1,6 +1,148 @@
-//! `cargo xtask`: project automation.
+//! `cargo xtask`: project automation. See `cargo xtask` (no arguments) for help.
 
-fn main() {
-    eprintln!("usage: cargo xtask reproduce [--out DIR] [--quick] [--check]");
-    std::process::exit(2);
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+const HELP: &str = "\
+usage: cargo xtask reproduce [--out DIR] [--quick] [--check] [--update-docs]
+
+Reproduces every table and figure of Zhang et al. (2015) that the project covers
+(shared spec CLAIMS.md) and writes REPRODUCTION.md beside them.
+
+options:
+  --out DIR       output directory (default: target/reproduce)
+  --quick         fewer samples and shorter simulations; the report says so
+  --check         regenerate the full run into a temporary directory and fail,
+                  naming the files, if docs/REPRODUCTION.md or docs/figures/ differ
+  --update-docs   after a full run, copy its output into docs/ (REPRODUCTION.md
+                  and docs/figures/)
+";
+
+struct Args {
+    out: PathBuf,
+    quick: bool,
+    check: bool,
+    update_docs: bool,
+}
+
+fn parse(args: &[String]) -> Result<Args, String> {
+    let mut it = args.iter();
+    match it.next().map(String::as_str) {
+        Some("reproduce") => {}
+        Some(other) => {
+            return Err(format!(
+                "unknown command `{other}`: the only command is `reproduce`"
+            ));
+        }
+        None => return Err(String::new()),
+    }
+    let mut a = Args {
+        out: xtask::project_root().join("target").join("reproduce"),
+        quick: false,
+        check: false,
+        update_docs: false,
+    };
+    while let Some(arg) = it.next() {
+        match arg.as_str() {
+            "--out" => match it.next() {
+                Some(d) if !d.starts_with("--") => a.out = PathBuf::from(d),
+                _ => return Err("--out needs a directory: --out DIR".into()),
+            },
+            "--quick" => a.quick = true,
+            "--check" => a.check = true,
+            "--update-docs" => a.update_docs = true,
+            "-h" | "--help" => return Err(String::new()),
+            other => {
+                return Err(format!(
+                    "unknown option `{other}`: allowed are --out DIR, --quick, --check, \
+                     --update-docs"
+                ));
+            }
+        }
+    }
+    if a.check && (a.quick || a.update_docs) {
+        return Err("--check runs the full run on its own: use it without --quick or \
+                    --update-docs"
+            .into());
+    }
+    if a.quick && a.update_docs {
+        return Err("--update-docs needs the full run: drop --quick".into());
+    }
+    Ok(a)
+}
+
+fn main() -> ExitCode {
+    let argv: Vec<String> = std::env::args().skip(1).collect();
+    let args = match parse(&argv) {
+        Ok(a) => a,
+        Err(msg) if msg.is_empty() => {
+            print!("{HELP}");
+            return if argv.is_empty() || argv.iter().any(|a| a == "-h" || a == "--help") {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::from(2)
+            };
+        }
+        Err(msg) => {
+            eprintln!("error: {msg}\n\n{HELP}");
+            return ExitCode::from(2);
+        }
+    };
+    let t0 = Instant::now();
+    let root = xtask::project_root();
+    let result = if args.check {
+        xtask::check(&root).map(|stale| {
+            if stale.is_empty() {
+                eprintln!("docs/REPRODUCTION.md and docs/figures/ are up to date");
+                true
+            } else {
+                eprintln!("error: stale generated files (run `cargo xtask reproduce --update-docs`):");
+                for s in &stale {
+                    eprintln!("  {s}");
+                }
+                false
+            }
+        })
+    } else {
+        xtask::reproduce(&xtask::Options {
+            out: args.out.clone(),
+            quick: args.quick,
+        })
+        .and_then(|report| {
+            let mut n: Vec<(&str, usize)> = Vec::new();
+            for r in &report.rows {
+                let k = r.verdict.short();
+                match n.iter_mut().find(|c| c.0 == k) {
+                    Some(c) => c.1 += 1,
+                    None => n.push((k, 1)),
+                }
+            }
+            eprintln!(
+                "wrote {} files into {}; verdicts: {}",
+                report.files.len(),
+                report.out.display(),
+                n.iter()
+                    .map(|(k, c)| format!("{c} {k}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
+            if args.update_docs {
+                xtask::update_docs(&report, &root)?;
+                eprintln!("copied into docs/REPRODUCTION.md and docs/figures/");
+            }
+            Ok(true)
+        })
+    };
+    let secs = t0.elapsed().as_secs_f64();
+    match result {
+        Ok(ok) => {
+            eprintln!("time: {secs:.1} s");
+            if ok { ExitCode::SUCCESS } else { ExitCode::FAILURE }
+        }
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
 }
