@@ -95,6 +95,56 @@ impl TruckAnalyzer {
     }
 }
 
+/// The coordinates of the coupling model, in state order, as `(body, dof name)`.
+pub const COORDINATES: [(BodyId, &str); 9] = [
+    (BodyId::Chassis, "bounce"),
+    (BodyId::Chassis, "roll"),
+    (BodyId::Chassis, "pitch"),
+    (BodyId::Cab, "bounce"),
+    (BodyId::Cab, "roll"),
+    (BodyId::Cab, "pitch"),
+    (BodyId::Carriage, "bounce"),
+    (BodyId::Carriage, "roll"),
+    (BodyId::Carriage, "pitch"),
+];
+
+/// The share of each coordinate in the kinetic energy of a mode, `M_jj |φ_j|² / Σ M_kk |φ_k|²`
+/// (the mass matrix is diagonal, eqs 35, 42, 47), in [`COORDINATES`] order. It tells which
+/// body and motion dominates a mode, independent of the units of the shape's entries.
+pub fn kinetic_energy_shares(p: &Params, mode: &Mode) -> [f64; 9] {
+    let mass = [
+        p["m_cha"],
+        p["ix_cha"],
+        p["iy_cha"],
+        p["m_cab"],
+        p["ix_cab"],
+        p["iy_cab"],
+        p["m_car"],
+        p["ix_car"],
+        p["iy_car"],
+    ];
+    let mut e = [0.0; 9];
+    for (j, v) in e.iter_mut().enumerate() {
+        *v = mass[j] * mode.shape.get(j).map_or(0.0, |c| c.norm_sqr());
+    }
+    let total: f64 = e.iter().sum();
+    if total > 0.0 {
+        e.iter_mut().for_each(|v| *v /= total);
+    }
+    e
+}
+
+/// The coordinate with the largest kinetic-energy share in `mode`, and that share.
+pub fn dominant_motion(p: &Params, mode: &Mode) -> ((BodyId, &'static str), f64) {
+    let e = kinetic_energy_shares(p, mode);
+    let (j, share) = e
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.total_cmp(b.1))
+        .map_or((0, 0.0), |(j, s)| (j, *s));
+    (COORDINATES[j], share)
+}
+
 /// The body a coupling index refers to: 0 = cab, 1 = carriage.
 pub fn sprung_body(i: usize) -> Option<BodyId> {
     match i {
@@ -165,6 +215,22 @@ mod tests {
                 .windows(2)
                 .all(|w| w[0].frequency_hz <= w[1].frequency_hz)
         );
+    }
+
+    #[test]
+    fn energy_shares_sum_to_one_and_find_the_carriage_bounce() {
+        let p = Params::baseline();
+        let modes = analyze(&p).unwrap().modes;
+        for m in &modes {
+            let e = kinetic_energy_shares(&p, m);
+            assert!((e.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+        }
+        // The carriage (10 t on 8 × 4.83 MN/m) bounces near sqrt(8k/m)/2π ≈ 9.9 Hz in
+        // isolation; coupled to the chassis, some mode must be dominated by it.
+        assert!(modes.iter().any(|m| {
+            let ((b, d), share) = dominant_motion(&p, m);
+            b == BodyId::Carriage && d == "bounce" && share > 0.3
+        }));
     }
 
     #[test]

@@ -1,0 +1,196 @@
+//! Shared output plumbing: formats, error reporting, atomic files, config loading, tables.
+
+use std::io::Write;
+use std::path::Path;
+
+use anyhow::Context;
+use covib_vehicle::Params;
+
+/// Output formats. Each subcommand accepts the subset that CLI.md gives it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Format {
+    /// Aligned columns for people.
+    Table,
+    /// One JSON document.
+    Json,
+    /// Comma-separated values with a header line.
+    Csv,
+}
+
+/// Prints every line of `e` (and its causes) as `error: ...` on stderr and exits with code 2.
+pub fn fail(e: &anyhow::Error) -> ! {
+    let mut text = e.to_string();
+    for cause in e.chain().skip(1) {
+        text.push_str(&format!(": {cause}"));
+    }
+    fail_lines(&text)
+}
+
+/// Prints each non-empty line of `text` as `error: ...` on stderr and exits with code 2.
+pub fn fail_lines(text: &str) -> ! {
+    let stderr = std::io::stderr();
+    let mut err = stderr.lock();
+    for line in text.lines().map(str::trim_end).filter(|l| !l.is_empty()) {
+        let line = line.strip_prefix("error: ").unwrap_or(line);
+        let _ = writeln!(err, "error: {line}");
+    }
+    std::process::exit(2)
+}
+
+/// The parameters in effect: the baseline, overridden by `--config FILE` if given.
+pub fn load_params(config: Option<&Path>) -> anyhow::Result<Params> {
+    match config {
+        None => Ok(Params::baseline()),
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("cannot read config file {}", path.display()))?;
+            Params::from_json_str(&text)
+                .map_err(|e| anyhow::anyhow!("in config file {}:\n{e}", path.display()))
+        }
+    }
+}
+
+/// Rejects a `--format` the subcommand does not offer.
+pub fn allow(format: Format, allowed: &[Format], command: &str) -> anyhow::Result<()> {
+    if allowed.contains(&format) {
+        Ok(())
+    } else {
+        let names: Vec<&str> = allowed.iter().map(|f| name(*f)).collect();
+        anyhow::bail!(
+            "`covib {command}` does not offer --format {}; allowed: {}",
+            name(format),
+            names.join(", ")
+        )
+    }
+}
+
+fn name(f: Format) -> &'static str {
+    match f {
+        Format::Table => "table",
+        Format::Json => "json",
+        Format::Csv => "csv",
+    }
+}
+
+/// Writes `text` to stdout in one go (the whole document is built first, so that an error
+/// never leaves half a document on stdout).
+pub fn emit(text: &str) -> anyhow::Result<()> {
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        // A closed pipe (`covib ... | head`) is not an error worth a message.
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => std::process::exit(0),
+        Err(e) => Err(e).context("cannot write to stdout"),
+    }
+}
+
+/// Pretty JSON with a trailing newline.
+pub fn json(value: &serde_json::Value) -> String {
+    let mut s = serde_json::to_string_pretty(value).expect("a JSON value always serializes");
+    s.push('\n');
+    s
+}
+
+/// Writes `contents` to `path` atomically: a temporary file in the same folder, then rename.
+#[allow(dead_code)] // used by the subcommands that write files
+pub fn write_atomic(path: &Path, contents: &[u8]) -> anyhow::Result<()> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let mut tmp = tempfile::NamedTempFile::new_in(dir)
+        .with_context(|| format!("cannot create a temporary file in {}", dir.display()))?;
+    tmp.write_all(contents)
+        .and_then(|()| tmp.as_file().sync_all())
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    tmp.persist(path)
+        .map_err(|e| e.error)
+        .with_context(|| format!("cannot move the finished file to {}", path.display()))?;
+    Ok(())
+}
+
+/// A table for people: a heading, then columns aligned (text left, numbers right).
+pub struct Table {
+    header: Vec<String>,
+    rows: Vec<Vec<String>>,
+    numeric: Vec<bool>,
+}
+
+impl Table {
+    /// A table with these column titles; `numeric[i]` right-aligns column `i`.
+    pub fn new(header: &[&str], numeric: &[bool]) -> Self {
+        Table {
+            header: header.iter().map(|s| s.to_string()).collect(),
+            rows: Vec::new(),
+            numeric: numeric.to_vec(),
+        }
+    }
+
+    /// Appends a row.
+    pub fn row(&mut self, cells: Vec<String>) {
+        self.rows.push(cells);
+    }
+
+    /// Renders the table.
+    pub fn render(&self) -> String {
+        let n = self.header.len();
+        let mut width = vec![0usize; n];
+        for r in std::iter::once(&self.header).chain(&self.rows) {
+            for (w, c) in width.iter_mut().zip(r) {
+                *w = (*w).max(c.chars().count());
+            }
+        }
+        let line = |cells: &[String]| -> String {
+            let mut s = String::new();
+            for (i, c) in cells.iter().enumerate() {
+                if i > 0 {
+                    s.push_str("  ");
+                }
+                let pad = width[i].saturating_sub(c.chars().count());
+                let last = i + 1 == cells.len();
+                if self.numeric.get(i).copied().unwrap_or(false) {
+                    s.push_str(&" ".repeat(pad));
+                    s.push_str(c);
+                } else {
+                    s.push_str(c);
+                    if !last {
+                        s.push_str(&" ".repeat(pad));
+                    }
+                }
+            }
+            let mut s = s.trim_end().to_string();
+            s.push('\n');
+            s
+        };
+        let mut out = line(&self.header);
+        let rule: Vec<String> = width.iter().map(|w| "-".repeat(*w)).collect();
+        out.push_str(&line(&rule));
+        for r in &self.rows {
+            out.push_str(&line(r));
+        }
+        out
+    }
+}
+
+/// A number for a table: up to `sig` significant digits, no exponent for ordinary sizes.
+pub fn num(x: f64, sig: usize) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let mag = x.abs().log10().floor() as i32;
+    if !(-4..=9).contains(&mag) {
+        return format!("{:.*e}", sig.saturating_sub(1), x);
+    }
+    let decimals = (sig as i32 - 1 - mag).max(0) as usize;
+    format!("{x:.decimals$}")
+}
+
+/// Quotes a CSV field if it needs quoting.
+pub fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}

@@ -1,0 +1,219 @@
+//! End-to-end tests of `covib params`, `covib analyze` and `covib sweep` against
+//! `shared/spec/CLI.md`.
+
+use covib_tests::{assert_error, run, stdout, temp_file};
+use proptest::prelude::*;
+use serde_json::Value;
+
+fn json(args: &[&str]) -> Value {
+    let o = run(args);
+    assert!(o.status.success(), "{args:?}: {}", covib_tests::stderr(&o));
+    serde_json::from_str(&stdout(&o)).expect("stdout is one JSON document")
+}
+
+#[test]
+fn baseline_analyze_json_has_every_key() {
+    let v = json(&["analyze", "--format", "json"]);
+    for sub in ["cab", "carriage"] {
+        assert!(v["coupling"][sub].as_f64().unwrap() > 0.0);
+        assert!(v["attenuation"][sub].as_f64().unwrap() > 0.0);
+    }
+    let modes = v["modes"].as_array().unwrap();
+    // MODEL.md §2: at baseline 7 oscillatory pairs and 4 real eigenvalues.
+    assert_eq!(modes.len(), 11);
+    let mut last = 0.0;
+    for m in modes {
+        let f = m["frequency_hz"].as_f64().unwrap();
+        assert!(f >= last, "modes sorted by frequency");
+        last = f;
+        assert!(m["damping_ratio"].as_f64().unwrap() > 0.0);
+        assert!(m["oscillatory"].is_boolean());
+    }
+    let params = v["parameters"].as_object().unwrap();
+    assert_eq!(params.len(), covib_vehicle::REGISTRY.len());
+    assert_eq!(params["l1"].as_f64(), Some(3.2));
+    // The claim C1 (paper §4.5): γ_car much larger than γ_cab.
+    assert!(
+        v["coupling"]["carriage"].as_f64().unwrap() > 10.0 * v["coupling"]["cab"].as_f64().unwrap()
+    );
+}
+
+#[test]
+fn analyze_table_is_for_people() {
+    let o = run(&["analyze"]);
+    assert!(o.status.success());
+    let t = stdout(&o);
+    assert!(t.contains("chassis-cab") && t.contains("chassis-carriage"));
+    assert!(t.contains("frequency Hz"));
+    assert_eq!(
+        t.lines().filter(|l| l.contains("oscillatory")).count() >= 7,
+        true
+    );
+}
+
+#[test]
+fn partial_config_changes_exactly_the_named_values() {
+    let f = temp_file(r#"{"l11": 1.0, "k_cab3": 31000}"#);
+    let path = f.path().to_str().unwrap();
+    let v = json(&["analyze", "--config", path, "--format", "json"]);
+    let base = json(&["analyze", "--format", "json"]);
+    let (p, b) = (
+        v["parameters"].as_object().unwrap(),
+        base["parameters"].as_object().unwrap(),
+    );
+    for (name, value) in p {
+        match name.as_str() {
+            "l11" => assert_eq!(value.as_f64(), Some(1.0)),
+            "k_cab3" => assert_eq!(value.as_f64(), Some(31000.0)),
+            _ => assert_eq!(value, &b[name], "{name} must stay at baseline"),
+        }
+    }
+    assert_ne!(v["coupling"]["cab"], base["coupling"]["cab"]);
+}
+
+#[test]
+fn bad_configs_are_errors_naming_the_parameter() {
+    let cases = [
+        (
+            r#"{"k_cab_1": 5}"#,
+            "k_cab_1",
+            Some("did you mean `k_cab1`"),
+        ),
+        (r#"{"m_cab": "heavy"}"#, "m_cab", Some("must be a number")),
+        (r#"{"m_cab": 0}"#, "m_cab", Some("> 0")),
+        (r#"{"iy_car": -3}"#, "iy_car", Some("> 0")),
+        (r#"{"k_sus2": -1}"#, "k_sus2", Some(">= 0")),
+        (r#"{"c_car4": -1}"#, "c_car4", Some(">= 0")),
+        (r#"{"l3": 1e999}"#, "", Some("not valid JSON")),
+        (r#"{"l3": null}"#, "l3", Some("must be a number")),
+        ("[1, 2]", "", Some("JSON object")),
+        ("{", "", Some("not valid JSON")),
+    ];
+    for (text, name, hint) in cases {
+        let f = temp_file(text);
+        for cmd in [&["analyze"][..], &["sweep", "--param", "l1"][..]] {
+            let mut args = cmd.to_vec();
+            args.extend(["--config", f.path().to_str().unwrap()]);
+            let err = assert_error(&run(&args));
+            assert!(err.contains(name), "{text}: {err}");
+            if let Some(h) = hint {
+                assert!(err.contains(h), "{text}: {err}");
+            }
+        }
+    }
+}
+
+#[test]
+fn every_problem_of_a_config_is_listed() {
+    let f = temp_file(r#"{"bogus": 1, "m_car": -2}"#);
+    let err = assert_error(&run(&["analyze", "--config", f.path().to_str().unwrap()]));
+    assert!(err.contains("bogus") && err.contains("m_car"), "{err}");
+}
+
+#[test]
+fn unstable_system_is_an_error_naming_the_eigenvalue() {
+    // Without any damping the system is conservative: no attenuation coefficient exists.
+    let zero: Vec<String> = covib_vehicle::REGISTRY
+        .iter()
+        .filter(|s| s.name.starts_with("c_") && !s.name.starts_with("c_tyre"))
+        .map(|s| format!("\"{}\": 0", s.name))
+        .collect();
+    let f = temp_file(&format!("{{{}}}", zero.join(",")));
+    let err = assert_error(&run(&["analyze", "--config", f.path().to_str().unwrap()]));
+    assert!(err.contains("eigenvalue"), "{err}");
+}
+
+#[test]
+fn other_bad_inputs_are_errors() {
+    let cases: [&[&str]; 9] = [
+        &["analyze", "--config", "/nonexistent/covib.json"],
+        &["analyze", "--format", "csv"],
+        &["analyze", "--format", "xml"],
+        &["sweep"],
+        &["sweep", "--param", "l111"],
+        &["sweep", "--param", "l1", "--span", "1.5"],
+        &["sweep", "--param", "l1", "--steps", "1"],
+        &["sweep", "--param", "l1", "--steps", "-3"],
+        &["frobnicate"],
+    ];
+    for args in cases {
+        assert_error(&run(args));
+    }
+    let err = assert_error(&run(&["sweep", "--param", "l111"]));
+    assert!(err.contains("did you mean `l11`"), "{err}");
+}
+
+#[test]
+fn params_lists_every_parameter_in_every_format() {
+    let v = json(&["params", "--format", "json"]);
+    let rows = v["parameters"].as_array().unwrap();
+    assert_eq!(rows.len(), covib_vehicle::REGISTRY.len());
+    assert_eq!(rows.iter().filter(|r| r["role"] == "design").count(), 52);
+    assert_eq!(rows.iter().filter(|r| r["study"] == true).count(), 55);
+    let l1 = rows.iter().find(|r| r["name"] == "l1").unwrap();
+    assert_eq!(l1["unit"], "m");
+    assert!((l1["lower"].as_f64().unwrap() - 2.88).abs() < 1e-12); // Table 1
+    let csv = stdout(&run(&["params", "--format", "csv"]));
+    assert!(csv.starts_with("name,meaning,unit,baseline,lower,upper,role,study\n"));
+    assert_eq!(csv.lines().count(), covib_vehicle::REGISTRY.len() + 1);
+    let table = stdout(&run(&["params"]));
+    assert!(table.contains("k_sus4") && table.contains("N/m"));
+}
+
+#[test]
+fn sweep_formats_agree() {
+    let v = json(&[
+        "sweep",
+        "--param",
+        "k_cab1,k_cab2",
+        "--steps",
+        "3",
+        "--format",
+        "json",
+    ]);
+    let steps = v["steps"].as_array().unwrap();
+    assert_eq!(steps.len(), 3);
+    assert_eq!(steps[1]["gamma_cab_change_pct"].as_f64(), Some(0.0));
+    // Paper Fig 10 (C11): stiffer front cab mounts raise γ_cab.
+    assert!(steps[2]["gamma_cab"].as_f64() > steps[0]["gamma_cab"].as_f64());
+    let csv = stdout(&run(&[
+        "sweep",
+        "--param",
+        "k_cab1,k_cab2",
+        "--steps",
+        "3",
+        "--format",
+        "csv",
+    ]));
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(
+        lines[0],
+        "factor,gamma_cab,gamma_car,lambda_cab,lambda_car,gamma_cab_change_pct,gamma_car_change_pct"
+    );
+    assert_eq!(lines.len(), 4);
+    let first: f64 = lines[1].split(',').nth(1).unwrap().parse().unwrap();
+    assert_eq!(first, steps[0]["gamma_cab"].as_f64().unwrap());
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 12, ..ProptestConfig::default() })]
+
+    /// Any configuration inside the study bounds analyzes without error (here through the
+    /// binary, for a random subset of six study variables at random in-bound values).
+    #[test]
+    fn any_config_inside_the_study_bounds_analyzes(
+        picks in proptest::collection::vec((0usize..55, 0.0f64..=1.0), 6)
+    ) {
+        let study: Vec<_> = covib_vehicle::registry::study_variables().collect();
+        let entries: Vec<String> = picks
+            .iter()
+            .map(|&(i, u)| {
+                let s = study[i];
+                format!("\"{}\": {}", s.name, s.lower() + u * (s.upper() - s.lower()))
+            })
+            .collect();
+        let f = temp_file(&format!("{{{}}}", entries.join(",")));
+        let o = run(&["analyze", "--config", f.path().to_str().unwrap(), "--format", "json"]);
+        prop_assert!(o.status.success(), "{}", covib_tests::stderr(&o));
+    }
+}
