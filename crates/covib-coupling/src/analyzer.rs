@@ -10,6 +10,9 @@
 //! own small-matrix Schur kernel (no orthogonal factor) and Bartels-Stewart; see
 //! [`crate::LyapunovWorkspace`].
 
+// Index loops mirror the textbook (LAPACK) formulation of these kernels.
+#![allow(clippy::needless_range_loop)]
+
 use covib_mount::Assembly;
 
 use crate::error::{CouplingError, Result};

@@ -6,6 +6,9 @@
 //! their eigenvalues, so `‖H‖₂ = ‖X‖₂` needs no `U` at all. All matrices here are dense
 //! column-major slices of an `n x n` matrix.
 
+// Index loops mirror the textbook (LAPACK) formulation of these kernels.
+#![allow(clippy::needless_range_loop)]
+
 use num_complex::Complex64;
 
 /// Size of the diagonal block of `t` that starts at `i` (1 or 2), or `None` if `t` is not

@@ -1,5 +1,8 @@
 //! Dense complex LU with partial pivoting, for `(sI - D)⁻¹` and inverse iteration.
 
+// Index loops mirror the textbook (LAPACK) formulation of these kernels.
+#![allow(clippy::needless_range_loop)]
+
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 

@@ -1,5 +1,8 @@
 //! Checking an [`Assembly`] and resolving the basis and sprung bodies into state positions.
 
+// Index loops mirror the textbook (LAPACK) formulation of these kernels.
+#![allow(clippy::needless_range_loop)]
+
 use covib_mount::Assembly;
 use nalgebra::DMatrix;
 

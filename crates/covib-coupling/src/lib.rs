@@ -1,4 +1,98 @@
-//! covib-coupling (docs to come)
+//! State-space coupling algebra of a multi-supported system: state and interaction
+//! matrices, coupling and attenuation coefficients, the Lyapunov inspection matrix,
+//! transfer functions and modes (Zhang, Guo, Lin & Wang 2015, §2.2-2.3 and §2.4(4)-(5);
+//! MODEL.md §2).
+//!
+//! # Model
+//!
+//! The input is a [`covib_mount::Assembly`], `M q̈ + C q̇ + K q = F`, whose diagonal block
+//! `(s, s)` of `K` is `K_ss` (every mount touching body `s`) and whose off-diagonal block
+//! `(s, b)` is `−K_sb` (likewise `C`). One body is the *basis* `B`, the others are *sprung*
+//! bodies `S_i`; coupling `i` is the pair `(B, S_i)`.
+//!
+//! - States per body `Q_b = (q̇_b, q_b)`, velocities first (eq 16); the state vector lists
+//!   the basis first, then the sprung bodies in the order given (eq 22).
+//! - State matrix (eqs 18-19): `D_b = [ −M_b⁻¹C_bb , −M_b⁻¹K_bb ; I , 0 ]`.
+//! - Interaction matrix (eqs 20-21): `A_rs = [ M_r⁻¹C_rs , M_r⁻¹K_rs ; 0 , 0 ]`, with the
+//!   paper-sign coupling blocks `C_rs = −C(r, s)`, `K_rs = −K(r, s)` of the global matrices.
+//! - `A_i` holds `A_{Si,B}` in block `(S_i, B)` and `A_{B,Si}` in block `(B, S_i)` (eq 25);
+//!   `D_uncoupled = blockdiag(D_b)` (eq 24); `D_coupled = D_uncoupled + Σ_i A_i` (eq 23),
+//!   which is exactly `[ −M⁻¹C , −M⁻¹K ; I , 0 ]` after reordering the states.
+//! - Coupling coefficient (eq 26): `γ_i = ‖A_i‖_F / ‖D_coupled‖_F`.
+//! - Inspection matrix (eqs 27, 29): `H(D) = ∫₀^∞ exp(Dᵀt) exp(Dt) dt`, the solution of
+//!   `DᵀH + HD + I = 0`, by Bartels-Stewart on the real Schur form. It exists only for a
+//!   Hurwitz `D`; the test is `max Re(s) < −√ε·max|s|`, so that an undamped system (whose
+//!   eigenvalues are imaginary up to round-off) is always [`CouplingError::NotHurwitz`].
+//!   Every solve's residual is checked: `‖DᵀH + HD + I‖_F ≤ 64·n·ε·‖D‖_F·‖H‖_F`.
+//! - Attenuation coefficient (eqs 28, 30):
+//!   `λ_i = ‖H(D_coupled)‖₂ / ‖H(D_coupled − A_i)‖₂`, `‖H‖₂` the largest eigenvalue of the
+//!   SPD `H`. In `D_coupled − A_i` the mounts of coupling `i` stay in both bodies' own
+//!   blocks, as springs to a fixed base: only the interaction is removed.
+//!   **Choice** (MODEL.md §2): eq 28 is kept as written, although the paper's prose calls a
+//!   high λ good and says λ lies in 0..1. `‖H‖₂` is the worst-case `∫‖x‖² dt` over unit
+//!   initial states, so λ > 1 means the coupling raises the response. The 0..1 range of the
+//!   paper's Fig 15 is the min-max scaled λ over the study. λ is not inverted.
+//! - Transfer functions (eqs 63-64): `G(s) = (sI − D_coupled)⁻¹ B`,
+//!   `B = blockdiag([M_b⁻¹ ; 0])` (eqs 55-57, 61). For forces on the basis only, eq 65 is
+//!   the Schur complement
+//!   `G_B→B = (sI − D_B − Σ_i A_{B,Si} (sI − D_Si)⁻¹ A_{Si,B})⁻¹ B_B`, and the paper's
+//!   eqs 66-67, which as printed invert the singular `A_{Si,B}`, are implemented in their
+//!   correct form `G_B→Si = (sI − D_Si)⁻¹ A_{Si,B} G_B→B` ([`StateSpace::basis_transfer`]).
+//! - Modes: eigenvalues `s` of `D_coupled`. `|Im s| > √ε·|s|` is an oscillatory pair (one
+//!   entry, natural frequency `|s|/2π` Hz, damping ratio `−Re s/|s|`, mode shape); any
+//!   other eigenvalue is real (one entry each, corner frequency `|s|/2π`, damping ratio 1,
+//!   time constant `1/|s|`, not oscillatory). Sorted by frequency ([`StateSpace::modes`]).
+//!
+//! **Choice** (this crate): every body of the assembly must be listed (basis or sprung), and
+//! two sprung bodies must not interact. An interaction that no coupling `(B, S_i)` covers
+//! would be in no `A_i`, so `D_uncoupled + Σ A_i` would not be the whole system; it is the
+//! typed error [`CouplingError::UncoveredInteraction`] rather than a silently wrong number.
+//!
+//! # Two paths
+//!
+//! [`StateSpace`] builds the matrices by the equations above and computes λ by the reference
+//! path ([`inspection_matrix`]: nalgebra's real Schur form with an iteration cap, then
+//! Bartels-Stewart; full-size solves of `D_coupled − A_i`). [`Analyzer`] is the fast path for
+//! design studies: removing coupling `i` leaves `D_coupled − A_i` block diagonal after
+//! reordering (the states of `S_i`, and the rest), whose `H` is block diagonal, so
+//! `‖H(D_coupled − A_i)‖₂` is the larger of the two blocks' norms; each norm comes from the
+//! crate's own small-matrix Schur kernel (Hessenberg reduction and Francis double-shift QR,
+//! no orthogonal factor, which `‖H‖₂` does not need), with a reusable workspace. Tests hold
+//! the two paths to `1e-10` relative.
+//!
+//! Units are whatever the assembly uses (SI in this project); γ and λ depend on them.
+//!
+//! # Example
+//!
+//! A chassis on a ground spring-damper carrying one sprung mass:
+//!
+//! ```
+//! use covib_coupling::{Analyzer, StateSpace};
+//! use covib_mount::{Assembly, BodyBlock};
+//! use nalgebra::DMatrix;
+//!
+//! let (m1, m2, k1, c1, k2, c2) = (300.0, 50.0, 2.0e4, 900.0, 8.0e3, 150.0);
+//! let asm = Assembly {
+//!     bodies: vec![
+//!         BodyBlock { name: "chassis".into(), offset: 0, ndof: 1 },
+//!         BodyBlock { name: "mass".into(), offset: 1, ndof: 1 },
+//!     ],
+//!     m: DMatrix::from_row_slice(2, 2, &[m1, 0.0, 0.0, m2]),
+//!     c: DMatrix::from_row_slice(2, 2, &[c1 + c2, -c2, -c2, c2]),
+//!     k: DMatrix::from_row_slice(2, 2, &[k1 + k2, -k2, -k2, k2]),
+//! };
+//! let ss = StateSpace::new(&asm, "chassis", &["mass"])?;
+//! // A_1 holds M_S⁻¹ K_SB = k2/m2 in row ż2, column z1 (states ż1, z1, ż2, z2)
+//! assert_eq!(ss.a(0).unwrap()[(2, 1)], k2 / m2);
+//! let gamma = ss.coupling_coefficients();
+//! let lambda = ss.attenuation_coefficients()?;
+//! let fast = Analyzer::new().analyze(&asm, "chassis", &["mass"])?;
+//! assert!((fast.lambda[0] - lambda[0]).abs() < 1e-10 * lambda[0]);
+//! assert!((fast.gamma[0] - gamma[0]).abs() < 1e-14);
+//! let modes = ss.modes()?;
+//! assert_eq!(modes.len(), 2);
+//! # Ok::<(), covib_coupling::CouplingError>(())
+//! ```
 #![warn(missing_docs)]
 
 mod analyzer;
@@ -8,7 +102,7 @@ mod error;
 mod layout;
 mod lyapunov;
 mod modes;
-pub mod schur;
+mod schur;
 mod state_space;
 mod symmetric;
 mod transfer;

@@ -270,3 +270,130 @@ impl LyapunovWorkspace {
 pub(crate) fn default_iteration_cap(n: usize) -> usize {
     30 * n.max(10)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rotation_like() -> DMatrix<f64> {
+        // a Hurwitz, non-normal 4x4 matrix with two complex pairs
+        DMatrix::from_row_slice(
+            4,
+            4,
+            &[
+                -0.3, 5.0, 1.0, 0.2, -5.0, -0.3, 0.0, 1.0, 0.0, 0.0, -0.1, 2.0, 0.0, 0.0, -2.0,
+                -0.1,
+            ],
+        )
+    }
+
+    /// A dense Hurwitz matrix: `S - (GᵀG + I)` with `S` skew, whose symmetric part is
+    /// negative definite.
+    fn dense_hurwitz(n: usize) -> DMatrix<f64> {
+        let mut state = 12345u64;
+        let g = DMatrix::from_fn(n, n, |_, _| {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        });
+        let s = &g - g.transpose();
+        s * 3.0 - (g.transpose() * &g + DMatrix::identity(n, n))
+    }
+
+    #[test]
+    fn schur_iteration_cap_is_an_error() {
+        let d = dense_hurwitz(8);
+        assert_eq!(
+            inspection_matrix_capped(&d, 1),
+            Err(CouplingError::NoConvergence {
+                what: "real Schur form",
+                n: 8,
+                max_iterations: 1
+            })
+        );
+        let idx: Vec<usize> = (0..8).collect();
+        let e = LyapunovWorkspace::new()
+            .norm_of_submatrix(d.as_slice(), 8, &idx, 0)
+            .unwrap_err();
+        assert!(
+            matches!(
+                e,
+                CouplingError::NoConvergence {
+                    n: 8,
+                    max_iterations: 0,
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        // with the default caps both paths converge and agree
+        let a = inspection_norm(&d).unwrap();
+        let b = LyapunovWorkspace::new().inspection_norm(&d).unwrap();
+        assert!((a - b).abs() < 1e-12 * a);
+    }
+
+    #[test]
+    fn residual_check_rejects_a_wrong_solution() {
+        let d = rotation_like();
+        let h = inspection_matrix(&d).unwrap();
+        let n = 4;
+        let bound = residual_bound(n, d.norm(), h.norm());
+        let residual_of = |h: &DMatrix<f64>| {
+            let mut r = d.transpose() * h + h * &d;
+            for i in 0..n {
+                r[(i, i)] += 1.0;
+            }
+            r.norm()
+        };
+        assert!(check_residual(residual_of(&h), bound).is_ok());
+        let mut wrong = h.clone();
+        wrong[(0, 0)] *= 1.0 + 1e-6;
+        let e = check_residual(residual_of(&wrong), bound).unwrap_err();
+        assert!(
+            matches!(e, CouplingError::LyapunovResidual { residual, bound: b } if residual > b)
+        );
+        assert!(check_residual(f64::NAN, bound).is_err());
+        // the quasi-triangular residual of the fast path detects a wrong X as well
+        let mut t = d.as_slice().to_vec();
+        let (mut v, mut w) = (vec![0.0; n], vec![0.0; n]);
+        schur::hessenberg(&mut t, n, &mut v, &mut w);
+        assert!(schur::hqr(&mut t, n, default_iteration_cap(n)));
+        let mut x = vec![0.0; n * n];
+        assert!(bartels_stewart::solve(&t, n, &mut x));
+        let ok = bartels_stewart::residual(&t, n, &x);
+        x[0] *= 1.0 + 1e-6;
+        let bad = bartels_stewart::residual(&t, n, &x);
+        let bound = residual_bound(
+            n,
+            bartels_stewart::frobenius(&t),
+            bartels_stewart::frobenius(&x),
+        );
+        assert!(ok <= bound && bad > bound, "{ok:e} {bad:e} {bound:e}");
+    }
+
+    #[test]
+    fn fast_schur_eigenvalues_match_nalgebra() {
+        let d = rotation_like();
+        let n = 4;
+        let mut t = d.as_slice().to_vec();
+        let (mut v, mut w) = (vec![0.0; n], vec![0.0; n]);
+        schur::hessenberg(&mut t, n, &mut v, &mut w);
+        assert!(schur::hqr(&mut t, n, default_iteration_cap(n)));
+        assert!(bartels_stewart::is_quasi_triangular(&t, n));
+        let mut ours = Vec::new();
+        bartels_stewart::for_each_eigenvalue(&t, n, |s| ours.push(s));
+        let theirs = Schur::try_new(d, f64::EPSILON, 1000)
+            .unwrap()
+            .complex_eigenvalues();
+        for s in theirs.iter() {
+            assert!(
+                ours.iter().any(|o| (o - s).norm() < 1e-12),
+                "{s} not in {ours:?}"
+            );
+        }
+        // trace is preserved by the similarity
+        let tr: f64 = (0..n).map(|i| t[i * n + i]).sum();
+        assert!((tr + 0.8).abs() < 1e-13);
+    }
+}

@@ -6,6 +6,9 @@
 //! `Tᵀ X + X T + I = 0`, which does not involve the orthogonal factor. The iteration is
 //! capped; exceeding the cap is reported, never looped on.
 
+// Index loops mirror the textbook (LAPACK) formulation of these kernels.
+#![allow(clippy::needless_range_loop)]
+
 /// `x` with the sign of `y` (Fortran `SIGN`).
 #[inline]
 fn sign(x: f64, y: f64) -> f64 {
@@ -225,13 +228,13 @@ pub(crate) fn hqr(h: &mut [f64], n: usize, max_iter: usize) -> bool {
             }
             kdefl += 1;
             let (mut h11, mut h12, mut h21, mut h22);
-            if kdefl % (2 * KEXSH) == 0 {
+            if kdefl.is_multiple_of(2 * KEXSH) {
                 let s = h[idx(i, i - 1)].abs() + h[idx(i - 1, i - 2)].abs();
                 h11 = DAT1 * s + h[idx(i, i)];
                 h12 = DAT2 * s;
                 h21 = s;
                 h22 = h11;
-            } else if kdefl % KEXSH == 0 {
+            } else if kdefl.is_multiple_of(KEXSH) {
                 let s = h[idx(l + 1, l)].abs() + h[idx(l + 2, l + 1)].abs();
                 h11 = DAT1 * s + h[idx(l, l)];
                 h12 = DAT2 * s;

@@ -1,6 +1,9 @@
 //! Largest eigenvalue of a dense symmetric matrix: Householder tridiagonalization, then
 //! Sturm-sequence bisection. Used for `‖H‖₂ = λ_max(H)` of the SPD inspection matrix.
 
+// Index loops mirror the textbook (LAPACK) formulation of these kernels.
+#![allow(clippy::needless_range_loop)]
+
 /// Largest eigenvalue of the symmetric `n x n` column-major `a` (destroyed). `v`, `p`, `d`,
 /// `e` need `n` entries each. No allocation. Accurate to a few ulps of `‖a‖₂`.
 pub fn max_eigenvalue(

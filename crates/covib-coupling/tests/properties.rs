@@ -1,0 +1,82 @@
+//! Invariants (MODEL.md §2 testing note): γ and λ do not change when a body's coordinates
+//! flip sign or the sprung bodies are listed in another order; H is symmetric positive
+//! definite.
+
+mod common;
+
+use common::{random_hurwitz, random_layout};
+use covib_coupling::{Analyzer, StateSpace, inspection_matrix};
+use covib_mount::Assembly;
+use nalgebra::{DMatrix, DVector};
+use proptest::prelude::*;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+/// `q' = S q` with `S = diag(±1)`: `M' = S M S`, `C' = S C S`, `K' = S K S`.
+fn flip(asm: &Assembly, mask: u64) -> Assembly {
+    let n = asm.m.nrows();
+    let s = DMatrix::from_diagonal(&DVector::from_fn(n, |i, _| {
+        if mask >> (i % 64) & 1 == 1 { -1.0 } else { 1.0 }
+    }));
+    Assembly {
+        bodies: asm.bodies.clone(),
+        m: &s * &asm.m * &s,
+        c: &s * &asm.c * &s,
+        k: &s * &asm.k * &s,
+    }
+}
+
+fn close(a: &[f64], b: &[f64], tol: f64) -> bool {
+    a.iter()
+        .zip(b)
+        .all(|(x, y)| (x - y).abs() <= tol * y.abs().max(1e-300))
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+
+    #[test]
+    fn coordinate_sign_flips_leave_gamma_and_lambda(seed in any::<u64>(), mask in any::<u64>(), nb in 1usize..4, n1 in 1usize..4, n2 in 1usize..4) {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let asm = random_layout(&mut rng, nb, &[n1, n2]);
+        let flipped = flip(&asm, mask);
+        let mut an = Analyzer::new();
+        let a = an.analyze(&asm, "basis", &["s0", "s1"]).unwrap();
+        let b = an.analyze(&flipped, "basis", &["s0", "s1"]).unwrap();
+        prop_assert!(close(&a.gamma, &b.gamma, 1e-12));
+        prop_assert!(close(&a.lambda, &b.lambda, 1e-9));
+        let ss = StateSpace::new(&flipped, "basis", &["s0", "s1"]).unwrap();
+        prop_assert!(close(&ss.coupling_coefficients(), &a.gamma, 1e-12));
+        prop_assert!(close(&ss.attenuation_coefficients().unwrap(), &a.lambda, 1e-9));
+    }
+
+    #[test]
+    fn sprung_order_does_not_matter(seed in any::<u64>(), perm in 0usize..6) {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let asm = random_layout(&mut rng, 3, &[1, 2, 3]);
+        let orders = [[0, 1, 2], [0, 2, 1], [1, 0, 2], [1, 2, 0], [2, 0, 1], [2, 1, 0]];
+        let names = ["s0", "s1", "s2"];
+        let order = orders[perm];
+        let listed: Vec<&str> = order.iter().map(|&i| names[i]).collect();
+        let mut an = Analyzer::new();
+        let base = an.analyze(&asm, "basis", &names).unwrap();
+        let other = an.analyze(&asm, "basis", &listed).unwrap();
+        for (k, &i) in order.iter().enumerate() {
+            prop_assert!((other.gamma[k] - base.gamma[i]).abs() <= 1e-12 * base.gamma[i]);
+            prop_assert!((other.lambda[k] - base.lambda[i]).abs() <= 1e-9 * base.lambda[i]);
+        }
+    }
+
+    #[test]
+    fn inspection_matrix_is_spd(seed in any::<u64>(), n in 1usize..20, shift in 0.01f64..3.0) {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let d = random_hurwitz(&mut rng, n, shift);
+        let h = inspection_matrix(&d).unwrap();
+        prop_assert!((&h - h.transpose()).norm() <= 1e-14 * h.norm());
+        let min = h.clone().symmetric_eigenvalues().min();
+        prop_assert!(min > 0.0, "smallest eigenvalue {min}");
+        // xᵀHx = ∫‖e^{Dt}x‖² dt ≥ ‖x‖²/(2‖D‖₂) for every x (since d/dt‖y‖² ≥ -2‖D‖₂‖y‖²),
+        // so λ_min(H) ≥ 1/(2‖D‖₂) ≥ 1/(2‖D‖_F).
+        prop_assert!(min >= 1.0 / (2.0 * d.norm()) * (1.0 - 1e-10));
+    }
+}
