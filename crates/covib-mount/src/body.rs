@@ -83,15 +83,26 @@ impl Body {
                 }
             }
         }
-        let rot: Vec<usize> = dofs
-            .iter()
-            .filter(|d| d.is_rotation())
-            .map(|d| d.index() - 3)
-            .collect();
+        // Positive definiteness of the restriction to the kept rotations: a Cholesky
+        // factorization (no allocation); the eigenvalues only for the error message.
+        let (idx, n) = dofs.indices();
+        let mut rot = [0usize; 3];
+        let mut nrot = 0;
+        for &d in idx[..n].iter().filter(|&&d| d >= 3) {
+            rot[nrot] = d - 3;
+            nrot += 1;
+        }
+        let rot = &rot[..nrot];
         if !rot.is_empty() {
-            let sub = DMatrix::from_fn(rot.len(), rot.len(), |i, j| inertia[(rot[i], rot[j])]);
-            let min_eigenvalue = SymmetricEigen::new(sub).eigenvalues.min();
-            if min_eigenvalue.is_nan() || min_eigenvalue <= 0.0 {
+            let mut sub = Matrix3::identity();
+            for (i, &ri) in rot.iter().enumerate() {
+                for (j, &rj) in rot.iter().enumerate() {
+                    sub[(i, j)] = inertia[(ri, rj)];
+                }
+            }
+            if sub.cholesky().is_none() {
+                let restricted = DMatrix::from_fn(rot.len(), rot.len(), |i, j| sub[(i, j)]);
+                let min_eigenvalue = SymmetricEigen::new(restricted).eigenvalues.min();
                 let rotations: Vec<&str> = dofs
                     .iter()
                     .filter(|d| d.is_rotation())

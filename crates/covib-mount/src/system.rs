@@ -1,6 +1,6 @@
 //! A multi-supported system: bodies, mounts, and the assembly of `M`, `C`, `K`.
 
-use nalgebra::{DMatrix, DVector, Matrix3, Matrix3x6, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
 use crate::{Assembly, Body, BodyBlock, End, Error, Mount, Result, displacement_transform_full};
 
@@ -16,13 +16,44 @@ pub struct System {
     links: Vec<[Option<usize>; 2]>,
 }
 
-/// One mount end ready for assembly: body index, its coordinate offset and kept canonical
-/// indices, and the full 3x6 transform `E` of the attachment point.
+/// One mount end ready for assembly: the coordinate offset of its body, the number `n` of
+/// kept DOFs, and the displacement transform `E` of the attachment point restricted to the
+/// kept DOF columns (first `n` columns used).
 struct Side {
     offset: usize,
-    idx: [usize; 6],
     n: usize,
-    e: Matrix3x6<f64>,
+    e: [[f64; 6]; 3],
+}
+
+impl Side {
+    fn new(offset: usize, dofs: crate::DofSet, point: &Vector3<f64>) -> Side {
+        let full = displacement_transform_full(point);
+        let (idx, n) = dofs.indices();
+        let mut e = [[0.0; 6]; 3];
+        for (row, er) in e.iter_mut().enumerate() {
+            for (j, &d) in idx[..n].iter().enumerate() {
+                er[j] = full[(row, d)];
+            }
+        }
+        Side { offset, n, e }
+    }
+
+    /// `G E` (3 x n).
+    fn ge(&self, g: &Matrix3<f64>) -> [[f64; 6]; 3] {
+        let mut out = [[0.0; 6]; 3];
+        for (k, ok) in out.iter_mut().enumerate() {
+            for (j, o) in ok[..self.n].iter_mut().enumerate() {
+                *o = g[(k, 0)] * self.e[0][j] + g[(k, 1)] * self.e[1][j] + g[(k, 2)] * self.e[2][j];
+            }
+        }
+        out
+    }
+
+    /// Entry `(i, j)` of `Eᵀ W` for a 3 x m matrix `W`.
+    #[inline]
+    fn et_w(&self, w: &[[f64; 6]; 3], i: usize, j: usize) -> f64 {
+        self.e[0][i] * w[0][j] + self.e[1][i] * w[1][j] + self.e[2][i] * w[2][j]
+    }
 }
 
 impl System {
@@ -163,13 +194,7 @@ impl System {
                 let (i, End::Body { point, .. }) = (slot?, end) else {
                     return None;
                 };
-                let (idx, n) = self.bodies[i].dofs().indices();
-                Some(Side {
-                    offset: blocks[i].offset,
-                    idx,
-                    n,
-                    e: displacement_transform_full(point),
-                })
+                Some(Side::new(blocks[i].offset, self.bodies[i].dofs(), point))
             };
             let s = side(link[0], mount.first());
             let b = side(link[1], mount.second());
@@ -190,28 +215,29 @@ fn add_mount(out: &mut DMatrix<f64>, g: &Matrix3<f64>, s: Option<&Side>, b: Opti
     if g.iter().all(|&v| v == 0.0) {
         return;
     }
-    let ge_s = s.map(|s| g * s.e);
-    let ge_b = b.map(|b| g * b.e);
-    // Diagonal blocks E_rᵀ G E_r, symmetrized entry by entry so `out` stays exactly symmetric.
-    for (side, ge) in [(s, ge_s), (b, ge_b)] {
+    let ge_s = s.map(|s| s.ge(g));
+    let ge_b = b.map(|b| b.ge(g));
+    // Diagonal blocks E_rᵀ G E_r: the upper triangle is computed and mirrored, so `out`
+    // stays exactly symmetric.
+    for (side, ge) in [(s, &ge_s), (b, &ge_b)] {
         if let (Some(side), Some(ge)) = (side, ge) {
-            let blk = side.e.transpose() * ge;
             for i in 0..side.n {
-                for j in 0..side.n {
-                    let (di, dj) = (side.idx[i], side.idx[j]);
-                    out[(side.offset + i, side.offset + j)] +=
-                        0.5 * (blk[(di, dj)] + blk[(dj, di)]);
+                for j in i..side.n {
+                    let v = side.et_w(ge, i, j);
+                    out[(side.offset + i, side.offset + j)] += v;
+                    if i != j {
+                        out[(side.offset + j, side.offset + i)] += v;
+                    }
                 }
             }
         }
     }
     // Off-diagonal blocks: (s, b) gets −E_sᵀ G E_b and (b, s) its transpose (eq 15 moved to
     // the left-hand side).
-    if let (Some(s), Some(b), Some(ge_b)) = (s, b, ge_b) {
-        let blk = s.e.transpose() * ge_b;
+    if let (Some(s), Some(b), Some(ge_b)) = (s, b, &ge_b) {
         for i in 0..s.n {
             for j in 0..b.n {
-                let v = blk[(s.idx[i], b.idx[j])];
+                let v = s.et_w(ge_b, i, j);
                 out[(s.offset + i, b.offset + j)] -= v;
                 out[(b.offset + j, s.offset + i)] -= v;
             }
