@@ -62,6 +62,18 @@ where
     q_new: OVector<f64, D>,
 }
 
+/// `y += A x` for a column-major square `A` (columns as contiguous chunks: the inner
+/// loop is an axpy that keeps `y` in registers for small sizes).
+#[inline(always)]
+fn matvec_add(a: &[f64], x: &[f64], y: &mut [f64]) {
+    let n = y.len();
+    for (col, &xj) in a.chunks_exact(n).zip(x) {
+        for (yi, aij) in y.iter_mut().zip(col) {
+            *yi += aij * xj;
+        }
+    }
+}
+
 fn invert<D: Dim>(a: &OMatrix<f64, D, D>, what: &'static str) -> Result<OMatrix<f64, D, D>>
 where
     DefaultAllocator: Allocator<D, D>,
@@ -184,10 +196,11 @@ where
         self.rhs.copy_from(f_next);
         match &self.m_diag {
             Some(d) => self.rhs.zip_zip_apply(d, &self.u1, |r, d, u| *r += d * u),
-            None => self.rhs.gemv(1.0, &self.m, &self.u1, 1.0),
+            None => matvec_add(self.m.as_slice(), self.u1.as_slice(), self.rhs.as_mut_slice()),
         }
-        self.rhs.gemv(1.0, &self.c, &self.u2, 1.0);
-        self.q_new.gemv(1.0, &self.keff_inv, &self.rhs, 0.0);
+        matvec_add(self.c.as_slice(), self.u2.as_slice(), self.rhs.as_mut_slice());
+        self.q_new.fill(0.0);
+        matvec_add(self.keff_inv.as_slice(), self.rhs.as_slice(), self.q_new.as_mut_slice());
         let (h, g) = (self.h, self.gamma);
         for i in 0..self.q.nrows() {
             let qn = self.q_new[i];

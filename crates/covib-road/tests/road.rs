@@ -1,0 +1,142 @@
+//! Road profiles: the FFT evaluation equals the harmonic sum, the spectrum is ISO 8608's,
+//! the tracks are uncorrelated, and every bad input is a typed error.
+
+use covib_road::{Road, RoadClass, RoadError, RoadSpec, RoadSpectrum, Track, welch};
+
+#[test]
+fn fft_sampling_equals_the_direct_double_loop() {
+    // Small case, O(N·K) reference: heights and slopes at an arbitrary start x0.
+    let road = RoadSpec::new(RoadClass::C, 60.0).with_seed(5).build().unwrap();
+    assert_eq!(road.component_count(), ((2.83f64 - 0.011) * 60.0).ceil() as usize);
+    for (dx, x0, n) in [(0.05, 0.0, 1201), (0.0137, 1.2345, 900), (0.08, 17.0, 40)] {
+        let mut s = road.sampler(dx, n).unwrap();
+        let mut h = vec![0.0; n];
+        let mut d = vec![0.0; n];
+        for track in Track::BOTH {
+            s.heights(track, x0, &mut h);
+            s.slopes(track, x0, &mut d);
+            let hmax = h.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+            let dmax = d.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+            for m in 0..n {
+                let x = x0 + m as f64 * dx;
+                let (he, de) = (road.height_direct(track, x), road.slope_direct(track, x));
+                assert!((h[m] - he).abs() <= 1e-12 * hmax, "height at x = {x}: {} vs {he}", h[m]);
+                assert!((d[m] - de).abs() <= 1e-12 * dmax, "slope at x = {x}: {} vs {de}", d[m]);
+            }
+        }
+    }
+}
+
+#[test]
+fn profile_covers_the_length_and_is_reproducible() {
+    let spec = RoadSpec::new(RoadClass::B, 1000.0).with_seed(1);
+    let p = spec.build().unwrap().profile(0.05).unwrap();
+    assert_eq!(p.len(), 20001);
+    assert!((p.x(p.len() - 1) - 1000.0).abs() < 1e-9);
+    let q = spec.build().unwrap().profile(0.05).unwrap();
+    assert_eq!(p, q);
+    let r = spec.with_seed(2).build().unwrap().profile(0.05).unwrap();
+    assert_ne!(p.left, r.left);
+}
+
+#[test]
+fn component_variance_is_the_midpoint_rule_of_the_spectrum() {
+    // Σ a_k²/2 = Σ G_d(n_k) Δn, the midpoint rule of ∫ G_d dn (closed form), which for
+    // K = 2819 components of an n^-2 spectrum is within 0.1 %.
+    let road = RoadSpec::new(RoadClass::D, 1000.0).build().unwrap();
+    let var: f64 = road.amplitudes().iter().map(|a| a * a / 2.0).sum();
+    let exact = road.spectrum().variance();
+    assert!((var / exact - 1.0).abs() < 1e-3, "{var} vs {exact}");
+}
+
+/// Mean of the Welch PSD of both tracks over octave bands, against the mean of `G_d`.
+fn check_spectrum(spec: RoadSpec, tol: f64) {
+    let dx = 0.05;
+    let road = spec.build().unwrap();
+    let p = road.profile(dx).unwrap();
+    let nseg = 4096;
+    let a = welch(&p.left, 1.0 / dx, nseg).unwrap();
+    let b = welch(&p.right, 1.0 / dx, nseg).unwrap();
+    let mut lo = 0.1;
+    while lo < 2.0 {
+        let hi = (lo * 2.0f64).min(2.4);
+        let (mut est, mut gd, mut count) = (0.0, 0.0, 0);
+        for (i, &n) in a.frequency.iter().enumerate() {
+            if n >= lo && n < hi {
+                est += 0.5 * (a.density[i] + b.density[i]);
+                gd += spec.spectrum.g_d(n);
+                count += 1;
+            }
+        }
+        assert!(count >= 15);
+        let ratio = est / gd;
+        assert!((ratio - 1.0).abs() < tol, "{spec:?}: band [{lo}, {hi}): ratio {ratio}");
+        lo = hi;
+    }
+}
+
+#[test]
+fn averaged_periodogram_matches_iso8608() {
+    // 20 km, 4096-sample Hann segments (204.8 m, 50 % overlap, ~195 per track, both
+    // tracks): each octave band averages >= 20 bins x ~390 periodograms, a relative
+    // standard error of a few percent; the tolerance is 10 %.
+    for (class, seed) in [(RoadClass::A, 11), (RoadClass::D, 12), (RoadClass::H, 13)] {
+        check_spectrum(RoadSpec::new(class, 20_000.0).with_seed(seed), 0.10);
+    }
+    // The waviness exponent is honoured too.
+    check_spectrum(RoadSpec::new(RoadClass::C, 20_000.0).with_seed(14).with_waviness(1.5), 0.10);
+}
+
+#[test]
+fn tracks_are_uncorrelated_by_default() {
+    // Over the full profile the components are (nearly) orthogonal, so the sample
+    // correlation is ρ ≈ Σ a_k² cos(φL_k − φR_k) / Σ a_k² with independent uniform phase
+    // differences: mean 0, standard deviation σ = sqrt(Σ a_k⁴ / 2) / Σ a_k². The bound is
+    // 4σ (two-sided normal tail 6e-5).
+    let road = RoadSpec::new(RoadClass::C, 20_000.0).with_seed(3).build().unwrap();
+    let p = road.profile(0.05).unwrap();
+    let dot = |x: &[f64], y: &[f64]| x.iter().zip(y).map(|(a, b)| a * b).sum::<f64>();
+    let rho = dot(&p.left, &p.right) / (dot(&p.left, &p.left) * dot(&p.right, &p.right)).sqrt();
+    let a2: f64 = road.amplitudes().iter().map(|a| a * a).sum();
+    let a4: f64 = road.amplitudes().iter().map(|a| a.powi(4)).sum();
+    let sigma = (a4 / 2.0).sqrt() / a2;
+    assert!(sigma < 0.05, "{sigma}");
+    assert!(rho.abs() < 4.0 * sigma, "ρ = {rho}, σ = {sigma}");
+}
+
+#[test]
+fn bad_inputs_are_typed_errors() {
+    let ok = RoadSpec::new(RoadClass::A, 100.0);
+    for l in [0.0, -5.0, f64::NAN, f64::INFINITY] {
+        let e = RoadSpec { length: l, ..ok }.build().unwrap_err();
+        assert!(matches!(e, RoadError::InvalidLength { .. }), "{e}");
+        assert!(e.to_string().contains("> 0"));
+    }
+    let e = ok.with_band(2.0, 1.0).build().unwrap_err();
+    assert!(matches!(e, RoadError::InvalidBand { .. }), "{e}");
+    let e = ok.with_band(0.0, 1.0).build().unwrap_err();
+    assert!(matches!(e, RoadError::InvalidBand { .. }), "{e}");
+    let e = ok.with_waviness(-1.0).build().unwrap_err();
+    assert!(matches!(e, RoadError::InvalidWaviness { .. }), "{e}");
+    let e = ok.with_components(0).build().unwrap_err();
+    assert!(matches!(e, RoadError::InvalidComponents { .. }), "{e}");
+    let e = RoadSpec::new(RoadClass::A, 1e12).build().unwrap_err();
+    assert!(matches!(e, RoadError::InvalidComponents { .. }), "{e}");
+    let road = ok.build().unwrap();
+    for dx in [0.0, -0.1, f64::NAN] {
+        let e = road.profile(dx).unwrap_err();
+        assert!(matches!(e, RoadError::InvalidSpacing { .. }), "{e}");
+    }
+    // dx ≤ 1/(4 n_hi) = 0.0883 m for the default band.
+    let e = road.profile(0.1).unwrap_err();
+    match &e {
+        RoadError::SpacingTooCoarse { dx, n_hi, limit } => {
+            assert_eq!((*dx, *n_hi), (0.1, RoadSpectrum::DEFAULT_N_HI));
+            assert!((limit - 1.0 / (4.0 * 2.83)).abs() < 1e-15);
+        }
+        other => panic!("{other}"),
+    }
+    assert!(e.to_string().contains("1/(4·n_hi)"), "{e}");
+    let e = RoadSpec::new(RoadClass::A, 1e7).with_components(10).build().unwrap().profile(1e-4).unwrap_err();
+    assert!(matches!(e, RoadError::TooManySamples { .. }), "{e}");
+}
