@@ -84,11 +84,13 @@
 //!
 //! # fn main() -> covib_mount::Result<()> {
 //! let mut sys = System::new();
-//! // Bounce, roll and pitch only, as the vehicle bodies.
-//! sys.add_body(Body::with_principal_inertia("plate", 100.0, [8.0, 20.0, 0.0], &[Dof::Z, Dof::Alpha, Dof::Beta])?)?;
+//! // Bounce, roll and pitch only, as the vehicle bodies; I_z is unused and may be zero.
+//! let dofs = [Dof::Z, Dof::Alpha, Dof::Beta];
+//! sys.add_body(Body::with_principal_inertia("plate", 100.0, [8.0, 20.0, 0.0], &dofs)?)?;
 //! let (a, b, k, c) = (1.5, 0.5, 1.0e4, 1.0e2);
 //! for (i, (x, y)) in [(a, b), (a, -b), (-a, b), (-a, -b)].into_iter().enumerate() {
-//!     sys.add_mount(Mount::vertical(format!("spring{i}"), End::body("plate", [x, y, 0.0]), End::ground(), k, c)?)?;
+//!     let spring = End::body("plate", [x, y, 0.0]);
+//!     sys.add_mount(Mount::vertical(format!("spring{i}"), spring, End::ground(), k, c)?)?;
 //! }
 //! let asm = sys.assemble()?;
 //! println!("K = {}", asm.k);

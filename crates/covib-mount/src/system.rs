@@ -138,8 +138,10 @@ impl System {
     /// `X` moves by `t + θ × X`.
     ///
     /// Body `b`, with CoG at global `p_b` (see [`Body::at`]), gets `(t + θ × p_b, θ)`
-    /// restricted to its kept DOFs. Moving every body so deforms no mount between bodies
-    /// when each body keeps the components that are non-zero.
+    /// restricted to its kept DOFs. If every body keeps all six DOFs, this motion deforms no
+    /// mount between bodies, so `K q = 0` when no mount goes to the ground. With fewer DOFs
+    /// it is the projection onto the kept ones: exact for the vehicle's `(z, α, β)` bodies
+    /// with CoGs and mount points in one horizontal plane, `t = (0, 0, t_z)`, `θ_z = 0`.
     pub fn rigid_motion(&self, t: &Vector3<f64>, theta: &Vector3<f64>) -> DVector<f64> {
         let mut q = DVector::zeros(self.ndof());
         let mut row = 0;
@@ -241,6 +243,31 @@ fn add_mount(out: &mut DMatrix<f64>, g: &Matrix3<f64>, s: Option<&Side>, b: Opti
                 out[(s.offset + i, b.offset + j)] -= v;
                 out[(b.offset + j, s.offset + i)] -= v;
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Dof;
+
+    /// u = t + θ × p: for p = (1, 2, 0), t = (0, 0, 0.5), θ = (0, 0, 0.1),
+    /// θ × p = (0·0 − 0.1·2, 0.1·1 − 0·0, 0·2 − 0·1) = (−0.2, 0.1, 0).
+    #[test]
+    fn rigid_motion_by_hand() {
+        let mut sys = System::new();
+        let b = Body::with_principal_inertia("a", 1.0, [1.0; 3], &Dof::ALL).unwrap();
+        sys.add_body(b.at([1.0, 2.0, 0.0]).unwrap()).unwrap();
+        let b = Body::with_principal_inertia("b", 1.0, [1.0; 3], &[Dof::Y, Dof::Gamma]).unwrap();
+        sys.add_body(b).unwrap();
+        assert_eq!(sys.ndof(), 8);
+        assert_eq!(sys.body("b").unwrap().ndof(), 2);
+        assert!(sys.body("c").is_none());
+        let q = sys.rigid_motion(&Vector3::new(0.0, 0.0, 0.5), &Vector3::new(0.0, 0.0, 0.1));
+        let expect = [-0.2, 0.1, 0.5, 0.0, 0.0, 0.1, 0.0, 0.1];
+        for (a, b) in q.iter().zip(expect) {
+            assert!((a - b).abs() < 1e-15, "{q}");
         }
     }
 }

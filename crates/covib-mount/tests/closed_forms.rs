@@ -272,3 +272,40 @@ fn diagonal_block_holds_every_mount_touching_the_body() {
     // Cab and carriage are not joined: their coupling block is zero.
     assert_eq!(asm.stiffness_block(1, 2).unwrap()[(0, 0)], 0.0);
 }
+
+/// Sign convention check against physics: with `K q = F` (statics of `M q̈ + C q̇ + K q = F`),
+/// a force F on the top mass of the chain ground –k1– m1 –k2– m2 deflects m1 by F/k1 and m2
+/// by F/k1 + F/k2 (springs in series).
+#[test]
+fn static_deflection_of_series_springs() {
+    let (k1, k2, f) = (400.0, 100.0, 20.0);
+    let mut sys = System::new();
+    sys.add_body(Body::with_principal_inertia("m1", 1.0, [1.0; 3], &[Dof::Z]).unwrap())
+        .unwrap();
+    sys.add_body(Body::with_principal_inertia("m2", 1.0, [1.0; 3], &[Dof::Z]).unwrap())
+        .unwrap();
+    sys.add_mount(
+        Mount::vertical("k1", End::ground(), End::body("m1", [0.0; 3]), k1, 0.0).unwrap(),
+    )
+    .unwrap();
+    sys.add_mount(
+        Mount::vertical(
+            "k2",
+            End::body("m1", [0.0; 3]),
+            End::body("m2", [0.0; 3]),
+            k2,
+            0.0,
+        )
+        .unwrap(),
+    )
+    .unwrap();
+    let asm = sys.assemble().unwrap();
+    let q = asm
+        .k
+        .clone()
+        .lu()
+        .solve(&nalgebra::DVector::from_vec(vec![0.0, f]))
+        .unwrap();
+    assert_relative_eq!(q[0], 0.05, max_relative = 1e-14);
+    assert_relative_eq!(q[1], 0.25, max_relative = 1e-14);
+}
