@@ -10,6 +10,7 @@ mod mapminmax;
 mod mlp;
 mod quadratic;
 mod split;
+pub mod study;
 mod trainlm;
 
 pub use bpnn::{BpnnConfig, Split, TrainedNet, train_bpnn};
