@@ -77,11 +77,54 @@ pub fn for_each_eigenvalue(t: &[f64], n: usize, mut f: impl FnMut(Complex64)) {
     }
 }
 
+/// Gaussian elimination with partial pivoting on a fixed-size system; a pivot below `smin`
+/// is replaced by `smin` (as LAPACK's `dlasy2` does).
+#[inline(always)]
+fn gauss<const M: usize>(mut a: [[f64; M]; M], mut r: [f64; M]) -> [f64; M] {
+    let mut amax = 0.0_f64;
+    for row in &a {
+        for v in row {
+            amax = amax.max(v.abs());
+        }
+    }
+    let smin = (f64::EPSILON * amax).max(f64::MIN_POSITIVE);
+    for k in 0..M {
+        let mut p = k;
+        for i in k + 1..M {
+            if a[i][k].abs() > a[p][k].abs() {
+                p = i;
+            }
+        }
+        a.swap(p, k);
+        r.swap(p, k);
+        if a[k][k].abs() < smin {
+            a[k][k] = smin;
+        }
+        let inv = 1.0 / a[k][k];
+        for i in k + 1..M {
+            let f = a[i][k] * inv;
+            for j in k + 1..M {
+                a[i][j] -= f * a[k][j];
+            }
+            r[i] -= f * r[k];
+        }
+    }
+    let mut y = [0.0_f64; M];
+    for k in (0..M).rev() {
+        let mut s = r[k];
+        for j in k + 1..M {
+            s -= a[k][j] * y[j];
+        }
+        y[k] = s / a[k][k];
+    }
+    y
+}
+
 /// Solves the `p x q` Sylvester equation `Aᵀ Y + Y B = R` (`p, q ∈ {1, 2}`) where `A` is the
-/// `p x p` block of `t` at `(k0, k0)` and `B` the `q x q` block at `(l0, l0)`, by Gaussian
-/// elimination with complete pivoting on its `pq x pq` Kronecker form. `r` holds `R`
-/// column-major (`p` rows) and receives `Y`. A pivot below `smin` is replaced by `smin`
-/// (as LAPACK's `dlasy2` does); with a Hurwitz `T` the system is nonsingular.
+/// `p x p` block of `t` at `(k0, k0)` and `B` the `q x q` block at `(l0, l0)`, through its
+/// `pq x pq` Kronecker form `(I_q ⊗ Aᵀ + Bᵀ ⊗ I_p) vec(Y) = vec(R)`. `r` holds `R`
+/// column-major (`p` rows) and receives `Y`. With a Hurwitz `T` the system is nonsingular
+/// (its eigenvalues are the sums `λ_k + λ_l`, all with negative real part).
 #[inline]
 fn small_sylvester(
     t: &[f64],
@@ -92,81 +135,47 @@ fn small_sylvester(
     q: usize,
     r: &mut [f64; 4],
 ) {
-    let m = p * q;
-    if m == 1 {
-        let a = t[k0 * n + k0] + t[l0 * n + l0];
-        let smin = (f64::EPSILON * a.abs()).max(f64::MIN_POSITIVE);
-        r[0] /= if a.abs() < smin { smin } else { a };
-        return;
-    }
-    let mut a = [[0.0_f64; 4]; 4];
-    let mut amax = 0.0_f64;
-    for b in 0..q {
-        for aa in 0..p {
-            let row = aa + b * p;
-            for d in 0..q {
-                for c in 0..p {
-                    let col = c + d * p;
-                    let mut v = 0.0;
-                    if d == b {
-                        v += t[(k0 + aa) * n + k0 + c];
+    let a = |i: usize, j: usize| t[(k0 + j) * n + k0 + i];
+    let b = |i: usize, j: usize| t[(l0 + j) * n + l0 + i];
+    match (p, q) {
+        (1, 1) => {
+            let s = a(0, 0) + b(0, 0);
+            let smin = (f64::EPSILON * s.abs()).max(f64::MIN_POSITIVE);
+            r[0] /= if s.abs() < smin { smin } else { s };
+        }
+        (2, 1) => {
+            // Aᵀ y + y b = r, y a 2-vector
+            let bb = b(0, 0);
+            let m = [[a(0, 0) + bb, a(1, 0)], [a(0, 1), a(1, 1) + bb]];
+            let y = gauss(m, [r[0], r[1]]);
+            r[0] = y[0];
+            r[1] = y[1];
+        }
+        (1, 2) => {
+            // a yᵀ + yᵀ B = rᵀ, y a row: (a I + Bᵀ) yᵀ = rᵀ
+            let aa = a(0, 0);
+            let m = [[aa + b(0, 0), b(1, 0)], [b(0, 1), aa + b(1, 1)]];
+            let y = gauss(m, [r[0], r[1]]);
+            r[0] = y[0];
+            r[1] = y[1];
+        }
+        _ => {
+            // unknowns y = (Y00, Y10, Y01, Y11); row (i, j) of Aᵀ Y + Y B:
+            // Σ_c A[c, i] Y[c, j] + Σ_d Y[i, d] B[d, j]
+            let mut m = [[0.0_f64; 4]; 4];
+            for j in 0..2 {
+                for i in 0..2 {
+                    let row = i + 2 * j;
+                    for c in 0..2 {
+                        m[row][c + 2 * j] += a(c, i);
                     }
-                    if c == aa {
-                        v += t[(l0 + b) * n + l0 + d];
+                    for d in 0..2 {
+                        m[row][i + 2 * d] += b(d, j);
                     }
-                    a[row][col] = v;
-                    amax = amax.max(v.abs());
                 }
             }
+            *r = gauss(m, *r);
         }
-    }
-    let smin = (f64::EPSILON * amax).max(f64::MIN_POSITIVE);
-    let mut perm_col = [0usize, 1, 2, 3];
-    for k in 0..m {
-        // complete pivoting
-        let (mut pi, mut pj, mut best) = (k, k, -1.0);
-        for i in k..m {
-            for j in k..m {
-                if a[i][j].abs() > best {
-                    best = a[i][j].abs();
-                    pi = i;
-                    pj = j;
-                }
-            }
-        }
-        if pi != k {
-            a.swap(pi, k);
-            r.swap(pi, k);
-        }
-        if pj != k {
-            for row in a.iter_mut() {
-                row.swap(pj, k);
-            }
-            perm_col.swap(pj, k);
-        }
-        if a[k][k].abs() < smin {
-            a[k][k] = smin;
-        }
-        for i in k + 1..m {
-            let f = a[i][k] / a[k][k];
-            if f != 0.0 {
-                for j in k + 1..m {
-                    a[i][j] -= f * a[k][j];
-                }
-                r[i] -= f * r[k];
-            }
-        }
-    }
-    let mut y = [0.0_f64; 4];
-    for k in (0..m).rev() {
-        let mut s = r[k];
-        for j in k + 1..m {
-            s -= a[k][j] * y[j];
-        }
-        y[k] = s / a[k][k];
-    }
-    for k in 0..m {
-        r[perm_col[k]] = y[k];
     }
 }
 
@@ -246,19 +255,19 @@ pub fn frobenius(a: &[f64]) -> f64 {
 }
 
 /// `‖Tᵀ X + X T + I‖_F` for quasi-triangular `t` (entries below the first subdiagonal are
-/// zero) and symmetric `x`.
-pub fn residual(t: &[f64], n: usize, x: &[f64]) -> f64 {
+/// zero) and symmetric `x`. With `P = Tᵀ X`, `X T = (Tᵀ X)ᵀ = Pᵀ` because `X = Xᵀ`, so the
+/// residual is `‖P + Pᵀ + I‖_F` and only `P` is formed (`n³` flops, no allocation).
+pub(crate) fn residual(t: &[f64], n: usize, x: &[f64]) -> f64 {
     let mut acc = 0.0;
     for j in 0..n {
-        let tj_len = (j + 2).min(n);
-        for i in 0..n {
-            let ti_len = (i + 2).min(n);
-            let mut s = if i == j { 1.0 } else { 0.0 };
-            // (Tᵀ X)[i, j] = Σ_m T[m, i] X[m, j]
-            s += dot(&t[i * n..i * n + ti_len], &x[j * n..j * n + ti_len]);
-            // (X T)[i, j] = Σ_m X[i, m] T[m, j] = Σ_m X[m, i] T[m, j]
-            s += dot(&x[i * n..i * n + tj_len], &t[j * n..j * n + tj_len]);
-            acc += s * s;
+        for i in 0..=j {
+            let len_i = (i + 2).min(n);
+            let len_j = (j + 2).min(n);
+            // P[i, j] = Σ_m T[m, i] X[m, j] and P[j, i] = Σ_m T[m, j] X[m, i]
+            let pij = dot(&t[i * n..i * n + len_i], &x[j * n..j * n + len_i]);
+            let pji = dot(&t[j * n..j * n + len_j], &x[i * n..i * n + len_j]);
+            let r = pij + pji + if i == j { 1.0 } else { 0.0 };
+            acc += if i == j { r * r } else { 2.0 * r * r };
         }
     }
     acc.sqrt()

@@ -397,3 +397,88 @@ mod tests {
         assert!((tr + 0.8).abs() < 1e-13);
     }
 }
+
+/// Timing of the fast-path kernels on a truck-like 18-state matrix, for tuning only:
+/// `cargo test --release -p covib-coupling --lib -- --ignored --nocapture kernel_timing`.
+#[cfg(test)]
+mod timing {
+    use super::*;
+
+    fn cpu_ns() -> u64 {
+        std::fs::read_to_string("/proc/thread-self/schedstat")
+            .ok()
+            .and_then(|s| s.split_whitespace().next()?.parse().ok())
+            .unwrap_or(0)
+    }
+
+    fn time(label: &str, reps: usize, mut f: impl FnMut()) {
+        for _ in 0..reps / 10 {
+            f();
+        }
+        let t0 = cpu_ns();
+        for _ in 0..reps {
+            f();
+        }
+        let dt = (cpu_ns() - t0) as f64 / reps as f64 / 1e3;
+        println!("{label}: {dt:.2} µs");
+    }
+
+    /// A second-order state matrix `[-M⁻¹C, -M⁻¹K; I, 0]` with scales like the truck's.
+    fn state_matrix(n: usize) -> DMatrix<f64> {
+        let mut state = 777u64;
+        let mut rnd = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let g = DMatrix::from_fn(n, n, |_, _| rnd() - 0.5);
+        let k = (&g * g.transpose() + DMatrix::identity(n, n)) * 2000.0;
+        let h = DMatrix::from_fn(n, n, |_, _| rnd() - 0.5);
+        let c = (&h * h.transpose() + DMatrix::identity(n, n)) * 5.0;
+        let mut d = DMatrix::zeros(2 * n, 2 * n);
+        d.view_mut((0, 0), (n, n)).copy_from(&(-c));
+        d.view_mut((0, n), (n, n)).copy_from(&(-k));
+        d.view_mut((n, 0), (n, n)).fill_with_identity();
+        d
+    }
+
+    #[test]
+    #[ignore]
+    fn kernel_timing() {
+        for n in [18usize, 12, 6] {
+            let d = state_matrix(n / 2);
+            let src = d.as_slice().to_vec();
+            let mut t = src.clone();
+            let (mut v, mut w, mut dd, mut e) =
+                (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+            time(&format!("{n}: hessenberg"), 20000, || {
+                t.copy_from_slice(&src);
+                schur::hessenberg(&mut t, n, &mut v, &mut w);
+            });
+            let hess = t.clone();
+            time(&format!("{n}: hqr"), 20000, || {
+                t.copy_from_slice(&hess);
+                schur::hqr(&mut t, n, 300);
+            });
+            let mut x = vec![0.0; n * n];
+            time(&format!("{n}: solve"), 20000, || {
+                bartels_stewart::solve(&t, n, &mut x);
+            });
+            time(&format!("{n}: residual"), 20000, || {
+                std::hint::black_box(bartels_stewart::residual(&t, n, &x));
+            });
+            let mut xx = x.clone();
+            time(&format!("{n}: max eigenvalue"), 20000, || {
+                xx.copy_from_slice(&x);
+                std::hint::black_box(symmetric::max_eigenvalue(
+                    &mut xx, n, &mut v, &mut w, &mut dd, &mut e,
+                ));
+            });
+            let mut ws = LyapunovWorkspace::new();
+            time(&format!("{n}: whole"), 20000, || {
+                std::hint::black_box(ws.inspection_norm(&d).unwrap());
+            });
+        }
+    }
+}

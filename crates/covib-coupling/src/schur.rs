@@ -15,6 +15,17 @@ fn sign(x: f64, y: f64) -> f64 {
     if y >= 0.0 { x.abs() } else { -x.abs() }
 }
 
+/// `sqrt(a² + b² + c²)`, without the cost of `hypot` unless over- or underflow threatens.
+#[inline]
+fn norm3(a: f64, b: f64, c: f64) -> f64 {
+    let m = a.abs().max(b.abs()).max(c.abs());
+    if m > 1e-150 && m < 1e150 {
+        (a * a + b * b + c * c).sqrt()
+    } else {
+        a.hypot(b).hypot(c)
+    }
+}
+
 /// Reduces the `n x n` column-major `a` in place to upper Hessenberg form by Householder
 /// similarity transforms (entries below the subdiagonal are set to zero). `v` needs `n`
 /// entries, `w` needs `n` entries.
@@ -280,10 +291,25 @@ pub(crate) fn hqr(h: &mut [f64], n: usize, max_iter: usize) -> bool {
                     rt2i = 0.0;
                 }
             }
-            // look for two consecutive small subdiagonal elements
-            let mut v = [0.0_f64; 3];
+            // look for two consecutive small subdiagonal elements. The test is homogeneous
+            // in v, so it uses the unscaled first column; LAPACK's scaled one is formed once.
             let mut m = i - 2;
-            loop {
+            while m > l {
+                let (hmm, h21) = (h[idx(m, m)], h[idx(m + 1, m)]);
+                let v0 = h21 * h[idx(m, m + 1)] + (hmm - rt1r) * (hmm - rt2r) - rt1i * rt2i;
+                let v1 = h21 * (hmm + h[idx(m + 1, m + 1)] - rt1r - rt2r);
+                let v2 = h21 * h[idx(m + 2, m + 1)];
+                let h00 = h[idx(m, m - 1)].abs() * (v1.abs() + v2.abs());
+                let h01 = ulp
+                    * v0.abs()
+                    * (h[idx(m - 1, m - 1)].abs() + hmm.abs() + h[idx(m + 1, m + 1)].abs());
+                if h00 <= h01 {
+                    break;
+                }
+                m -= 1;
+            }
+            let mut v = [0.0_f64; 3];
+            {
                 let h21s = h[idx(m + 1, m)];
                 let s = (h[idx(m, m)] - rt2r).abs() + rt2i.abs() + h21s.abs();
                 let h21s = h[idx(m + 1, m)] / s;
@@ -296,19 +322,6 @@ pub(crate) fn hqr(h: &mut [f64], n: usize, max_iter: usize) -> bool {
                 v[0] /= s;
                 v[1] /= s;
                 v[2] /= s;
-                if m == l {
-                    break;
-                }
-                let h00 = h[idx(m, m - 1)].abs() * (v[1].abs() + v[2].abs());
-                let h01 = ulp
-                    * v[0].abs()
-                    * (h[idx(m - 1, m - 1)].abs()
-                        + h[idx(m, m)].abs()
-                        + h[idx(m + 1, m + 1)].abs());
-                if h00 <= h01 {
-                    break;
-                }
-                m -= 1;
             }
             // double-shift QR step
             for k in m..i {
@@ -320,16 +333,12 @@ pub(crate) fn hqr(h: &mut [f64], n: usize, max_iter: usize) -> bool {
                 }
                 // dlarfg(nr, v[0], v[1..nr])
                 let alpha = v[0];
-                let xnorm = if nr == 3 {
-                    v[1].hypot(v[2])
-                } else {
-                    v[1].abs()
-                };
+                let x2 = if nr == 3 { v[2] } else { 0.0 };
                 let t1;
-                if xnorm == 0.0 {
+                if v[1] == 0.0 && x2 == 0.0 {
                     t1 = 0.0;
                 } else {
-                    let beta = -sign(alpha.hypot(xnorm), alpha);
+                    let beta = -sign(norm3(alpha, v[1], x2), alpha);
                     t1 = (beta - alpha) / beta;
                     let sc = 1.0 / (alpha - beta);
                     v[1] *= sc;
@@ -352,8 +361,8 @@ pub(crate) fn hqr(h: &mut [f64], n: usize, max_iter: usize) -> bool {
                 if nr == 3 {
                     let v3 = v[2];
                     let t3 = t1 * v3;
-                    for j in k..=i2 {
-                        let c = &mut h[idx(k, j)..idx(k, j) + 3];
+                    for col in h[idx(0, k)..idx(0, i2 + 1)].chunks_exact_mut(n) {
+                        let c = &mut col[k..k + 3];
                         let sum = c[0] + v2 * c[1] + v3 * c[2];
                         c[0] -= sum * t1;
                         c[1] -= sum * t2;
