@@ -5,7 +5,7 @@
 mod common;
 
 use common::{random_hurwitz, random_layout};
-use covib_coupling::{Analyzer, StateSpace, inspection_matrix};
+use covib_coupling::{Analyzer, LyapunovWorkspace, StateSpace, inspection_matrix, inspection_norm};
 use covib_mount::Assembly;
 use nalgebra::{DMatrix, DVector};
 use proptest::prelude::*;
@@ -78,5 +78,16 @@ proptest! {
         // xᵀHx = ∫‖e^{Dt}x‖² dt ≥ ‖x‖²/(2‖D‖₂) for every x (since d/dt‖y‖² ≥ -2‖D‖₂‖y‖²),
         // so λ_min(H) ≥ 1/(2‖D‖₂) ≥ 1/(2‖D‖_F).
         prop_assert!(min >= 1.0 / (2.0 * d.norm()) * (1.0 - 1e-10));
+    }
+
+    #[test]
+    fn fast_kernel_agrees_with_reference(seed in any::<u64>(), n in 1usize..31, shift in 0.01f64..3.0, scale in -3i32..4) {
+        // own Schur kernel + Bartels-Stewart on T against nalgebra's Schur + H = U X Uᵀ,
+        // on non-normal matrices scaled over several decades
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let d = random_hurwitz(&mut rng, n, shift) * 10f64.powi(scale);
+        let reference = inspection_norm(&d).unwrap();
+        let fast = LyapunovWorkspace::new().inspection_norm(&d).unwrap();
+        prop_assert!((fast - reference).abs() <= 1e-10 * reference, "{fast} vs {reference}");
     }
 }
