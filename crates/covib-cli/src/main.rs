@@ -7,6 +7,9 @@
 mod analyze;
 mod output;
 mod params;
+mod road;
+mod simulate;
+mod study;
 mod sweep;
 
 use clap::{Parser, Subcommand};
@@ -28,6 +31,12 @@ enum Command {
     Analyze(analyze::Args),
     /// One-at-a-time sweep of one or more parameters together.
     Sweep(sweep::Args),
+    /// The design study: Latin hypercube, quadratic regression and the BPNN.
+    Study(study::Args),
+    /// An ISO 8608 two-track road profile.
+    Road(road::Args),
+    /// The 15-DOF time response on an ISO 8608 road.
+    Simulate(simulate::Args),
 }
 
 fn main() {
@@ -46,6 +55,9 @@ fn main() {
         Command::Params(a) => params::run(&a),
         Command::Analyze(a) => analyze::run(&a),
         Command::Sweep(a) => sweep::run(&a),
+        Command::Study(a) => study::run(&a),
+        Command::Road(a) => road::run(&a),
+        Command::Simulate(a) => simulate::run(&a),
     };
     if let Err(e) = result {
         output::fail(&e);

@@ -168,7 +168,10 @@ pub fn fit_quadratic(
     }
     drop(uc);
 
-    let par = Par::rayon(0);
+    // Sequential on purpose: faer's parallel QR splits its reductions by thread count, so
+    // with `Par::rayon(0)` the coefficients (and the study's contributions.csv) change in
+    // the last bits between machines with different core counts.
+    let par = Par::Seq;
     let bs = factor::recommended_block_size::<f64>(m, p);
     let mut q_coeff = Mat::<f64>::zeros(bs, p);
     let mut rhs = Mat::<f64>::from_fn(m, 1, |i, _| ytr[i]);
@@ -180,7 +183,7 @@ pub fn fit_quadratic(
         factor::qr_in_place(a.as_mut(), q_coeff.as_mut(), par, stack, Default::default());
         let rmax = (0..p).map(|k| a[(k, k)].abs()).fold(0.0, f64::max);
         let tol = (m.max(p) as f64) * f64::EPSILON * rmax;
-        if let Some(k) = (0..p).find(|&k| !(a[(k, k)].abs() > tol)) {
+        if let Some(k) = (0..p).find(|&k| a[(k, k)].abs() <= tol || a[(k, k)].is_nan()) {
             return Err(DoeError::RankDeficient {
                 column: k,
                 pivot: a[(k, k)].abs(),
@@ -537,7 +540,7 @@ mod tests {
             })
         ));
         assert!(matches!(
-            fit_quadratic(&x, &vec![2.0; 10], &bounds, &opts),
+            fit_quadratic(&x, &[2.0; 10], &bounds, &opts),
             Err(DoeError::ConstantColumn {
                 what: "response",
                 ..

@@ -1,0 +1,118 @@
+//! `covib simulate`: the 15-DOF time response on an ISO 8608 road (MODEL.md §4).
+
+use std::path::PathBuf;
+
+use crate::output::{self, Format, Table};
+use covib_road::{OutputSummary, RideConfig, RideSummary, RoadClass, TruckModel};
+
+/// Arguments of `covib simulate`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// ISO 8608 road class, A (best) to H.
+    #[arg(long, value_name = "A..H")]
+    road: String,
+    /// Vehicle speed, km/h.
+    #[arg(long = "speed-kmh", value_name = "V")]
+    speed_kmh: f64,
+    /// Simulated duration, s (statistics skip the first 5 s).
+    #[arg(long, default_value_t = 60.0)]
+    duration: f64,
+    /// Newmark time step, s (at most 1/(10·v·n_hi)).
+    #[arg(long, default_value_t = 0.001)]
+    dt: f64,
+    /// Seed of the road's random phases (ChaCha20).
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// JSON object of parameter overrides (name -> number) over the baseline.
+    #[arg(long, value_name = "FILE")]
+    config: Option<PathBuf>,
+    /// Output format: table, json, or csv (the time history).
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    format: Format,
+}
+
+fn summary_json(o: &OutputSummary) -> serde_json::Value {
+    serde_json::json!({
+        "rms_m_s2": o.rms_m_s2,
+        "rms_frequency_domain_m_s2": o.rms_frequency_domain_m_s2,
+        "wk_rms_m_s2": o.wk_rms_m_s2,
+    })
+}
+
+/// Runs `covib simulate`.
+pub fn run(args: &Args) -> anyhow::Result<()> {
+    let class: RoadClass = args.road.parse()?;
+    let params = output::load_params(args.config.as_deref())?;
+    let model = TruckModel::from_params(&params);
+    let cfg = RideConfig {
+        duration: args.duration,
+        dt: args.dt,
+        seed: args.seed,
+        ..RideConfig::kmh(class, args.speed_kmh)
+    };
+    cfg.validate()?;
+    let response = covib_road::simulate(&model, &cfg)?;
+    let text = match args.format {
+        Format::Csv => {
+            let n = response.carriage_floor.len();
+            let mut s = String::with_capacity(n * 48);
+            s.push_str("t_s,carriage_floor_m_s2,cab_floor_m_s2\n");
+            for i in 0..n {
+                s.push_str(&format!(
+                    "{},{},{}\n",
+                    i as f64 * cfg.dt,
+                    response.carriage_floor[i],
+                    response.cab_floor[i]
+                ));
+            }
+            s
+        }
+        Format::Json => {
+            let sum = RideSummary::new(&model, &cfg, &response)?;
+            output::json(&serde_json::json!({
+                "road": class.to_string(),
+                "speed_kmh": args.speed_kmh,
+                "duration_s": args.duration,
+                "dt_s": args.dt,
+                "seed": args.seed,
+                "carriage_floor": summary_json(&sum.carriage_floor),
+                "cab_floor": summary_json(&sum.cab_floor),
+            }))
+        }
+        Format::Table => {
+            let sum = RideSummary::new(&model, &cfg, &response)?;
+            let mut t = Table::new(
+                &[
+                    "output",
+                    "RMS m/s²",
+                    "RMS (frequency domain) m/s²",
+                    "W_k RMS m/s²",
+                    "W_k RMS (frequency domain) m/s²",
+                ],
+                &[false, true, true, true, true],
+            );
+            for (name, o) in [
+                ("carriage floor", &sum.carriage_floor),
+                ("cab floor", &sum.cab_floor),
+            ] {
+                t.row(vec![
+                    name.into(),
+                    output::num(o.rms_m_s2, 4),
+                    output::num(o.rms_frequency_domain_m_s2, 4),
+                    output::num(o.wk_rms_m_s2, 4),
+                    output::num(o.wk_rms_frequency_domain_m_s2, 4),
+                ]);
+            }
+            format!(
+                "road class {class}, {} km/h, {} s at dt = {} s, seed {} (statistics after {} s)\n\n{}",
+                args.speed_kmh,
+                args.duration,
+                args.dt,
+                args.seed,
+                cfg.settling,
+                t.render()
+            )
+        }
+    };
+    output::emit(&text)
+}
