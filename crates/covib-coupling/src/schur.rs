@@ -339,8 +339,12 @@ pub(crate) fn hqr(h: &mut [f64], n: usize, max_iter: usize) -> bool {
                     t1 = 0.0;
                 } else {
                     let beta = -sign(norm3(alpha, v[1], x2), alpha);
-                    t1 = (beta - alpha) / beta;
-                    let sc = 1.0 / (alpha - beta);
+                    // one division: with r = 1/(β(α-β)), τ = (β-α)/β = -(α-β)² r and the
+                    // scale 1/(α-β) = β r (shortens the sweep's serial dependency chain)
+                    let amb = alpha - beta;
+                    let r = 1.0 / (beta * amb);
+                    t1 = -(amb * amb) * r;
+                    let sc = beta * r;
                     v[1] *= sc;
                     if nr == 3 {
                         v[2] *= sc;
@@ -374,7 +378,10 @@ pub(crate) fn hqr(h: &mut [f64], n: usize, max_iter: usize) -> bool {
                     let (ck1, rest) = rest.split_at_mut(n);
                     let ck1 = &mut ck1[i1..=jmax];
                     let ck2 = &mut rest[i1..=jmax];
-                    for ((a0, a1), a2) in ck.iter_mut().zip(ck1.iter_mut()).zip(ck2.iter_mut()) {
+                    // bottom rows first: they feed the next reflector
+                    for ((a0, a1), a2) in
+                        ck.iter_mut().zip(ck1.iter_mut()).zip(ck2.iter_mut()).rev()
+                    {
                         let sum = *a0 + v2 * *a1 + v3 * *a2;
                         *a0 -= sum * t1;
                         *a1 -= sum * t2;

@@ -97,10 +97,21 @@ pub fn max_eigenvalue(
     hi += tol;
     // Multisection with four points per pass: four independent Sturm sequences run
     // interleaved (the divisions pipeline), and each pass shrinks the bracket five-fold.
-    for _ in 0..100 {
+    // A few passes, then Newton from the upper end (see below), then multisection again
+    // should Newton not have converged.
+    let mut passes = 0;
+    let mut newton_done = false;
+    while passes < 100 {
         if hi - lo <= tol {
             break;
         }
+        if passes == 3 && !newton_done {
+            newton_done = true;
+            if let Some(x) = newton_from_above(&d[..n], &e[..n], hi, lo, pivmin, tol) {
+                return x;
+            }
+        }
+        passes += 1;
         let h = (hi - lo) / 5.0;
         let x = [lo + h, lo + 2.0 * h, lo + 3.0 * h, lo + 4.0 * h];
         let mut q = [d[0] - x[0], d[0] - x[1], d[0] - x[2], d[0] - x[3]];
@@ -138,4 +149,95 @@ pub fn max_eigenvalue(
         hi = new_hi;
     }
     0.5 * (lo + hi)
+}
+
+/// Newton's method on `f(x) = det(T - xI)` from `x0 > λ_max`: `f` has only real roots and
+/// is convex or concave beyond the largest one, so the iterates decrease monotonically to
+/// `λ_max` (quadratically near it). `f'/f = Σ q_i'/q_i` from the `LDLᵀ` pivots
+/// `q_i = d_i - x - e_{i-1}²/q_{i-1}` and their derivatives. Returns `None` if an iterate
+/// leaves the bracket `(lo, x0]` or 30 steps do not converge; the caller then bisects.
+fn newton_from_above(d: &[f64], e: &[f64], x0: f64, lo: f64, pivmin: f64, tol: f64) -> Option<f64> {
+    let n = d.len();
+    let mut x = x0;
+    for _ in 0..30 {
+        let mut q = d[0] - x;
+        if q.abs() < pivmin {
+            q = -pivmin;
+        }
+        let mut dq = -1.0;
+        let mut inv = 1.0 / q;
+        let mut g = dq * inv;
+        for i in 1..n {
+            let e2 = e[i - 1] * e[i - 1];
+            let r = e2 * inv;
+            q = d[i] - x - r;
+            if q.abs() < pivmin {
+                q = -pivmin;
+            }
+            dq = -1.0 + r * dq * inv;
+            inv = 1.0 / q;
+            g += dq * inv;
+        }
+        if !g.is_finite() || g == 0.0 {
+            return None;
+        }
+        let step = 1.0 / g;
+        let next = x - step;
+        if !(next > lo && next <= x) {
+            // converged to round-off (the step changed sign) or left the bracket
+            return if step.abs() <= tol { Some(x) } else { None };
+        }
+        if step.abs() <= 0.5 * tol {
+            return Some(next);
+        }
+        x = next;
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::DMatrix;
+
+    fn lcg(state: &mut u64) -> f64 {
+        *state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (*state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    }
+
+    fn check(a: &DMatrix<f64>) {
+        let n = a.nrows();
+        let want = a.clone().symmetric_eigenvalues().max();
+        let mut buf = a.as_slice().to_vec();
+        let (mut v, mut p, mut d, mut e) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let got = max_eigenvalue(&mut buf, n, &mut v, &mut p, &mut d, &mut e);
+        assert!(
+            (got - want).abs() <= 1e-13 * want.abs().max(1e-300),
+            "n = {n}: {got} vs {want}"
+        );
+    }
+
+    #[test]
+    fn largest_eigenvalue_matches_nalgebra() {
+        let mut s = 42u64;
+        for n in 1..=30 {
+            let g = DMatrix::from_fn(n, n, |_, _| lcg(&mut s));
+            // SPD with a wide spread, like an inspection matrix
+            let a = &g * g.transpose() * 1e4 + DMatrix::identity(n, n) * 1e-3;
+            check(&a);
+            // a repeated largest eigenvalue (Newton converges only linearly there)
+            let q = g.clone().qr().q();
+            let mut diag = nalgebra::DVector::from_fn(n, |i, _| 1.0 + i as f64);
+            diag[n - 1] = diag[n.saturating_sub(2).min(n - 1)].max(1.0);
+            if n >= 2 {
+                diag[n - 2] = diag[n - 1];
+            }
+            check(&(&q * DMatrix::from_diagonal(&diag) * q.transpose()));
+            // diagonal and identity matrices (no reflections needed)
+            check(&DMatrix::from_diagonal(&diag));
+            check(&DMatrix::identity(n, n));
+        }
+    }
 }
