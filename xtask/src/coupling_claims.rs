@@ -64,11 +64,7 @@ pub fn rows(s: &Sweeps) -> Result<Vec<Row>> {
         &[
             Part::direction("l13 alone: Δγ_cab", UP, cab(5, "l13")?),
             Part::direction("l14 alone: Δγ_cab", UP, cab(5, "l14")?),
-            Part::signed(
-                "l13 and l14 together: Δγ_cab",
-                5.2,
-                s.l13_l14.cab_span(),
-            ),
+            Part::signed("l13 and l14 together: Δγ_cab", 5.2, s.l13_l14.cab_span()),
         ],
         "\"+20 % in them\" read as both lateral distances changed together (a joint sweep, \
          not drawn in Fig 5).",

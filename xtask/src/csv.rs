@@ -27,10 +27,13 @@ fn quote(s: &str) -> String {
 impl Csv {
     /// A CSV with this header.
     pub fn new(header: &[&str]) -> Self {
-        let mut c = Csv::default();
-        c.text = header.iter().map(|h| quote(h)).collect::<Vec<_>>().join(",");
-        c.text.push('\n');
-        c
+        let mut text = header
+            .iter()
+            .map(|h| quote(h))
+            .collect::<Vec<_>>()
+            .join(",");
+        text.push('\n');
+        Csv { text }
     }
 
     /// Appends a row.

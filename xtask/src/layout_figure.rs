@@ -26,7 +26,13 @@ fn err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
 /// (global = relative to the chassis CoG; local = relative to the upper body's CoG).
 pub fn csv(layout: &Layout) -> String {
     let mut c = Csv::new(&[
-        "item", "body", "support", "x_m", "y_m", "local_x_m", "local_y_m",
+        "item",
+        "body",
+        "support",
+        "x_m",
+        "y_m",
+        "local_x_m",
+        "local_y_m",
     ]);
     for (b, xy) in BodyId::ALL.iter().zip(layout.cog) {
         let item = format!("{}_cog", b.name());
@@ -83,9 +89,7 @@ pub fn svg(params: &Params) -> Result<String> {
     let all = layout.elements.iter().map(|e| e.global);
     let chassis = bbox(all.chain(layout.cog), 0.3);
     let cab = bbox(
-        of(BodyId::Cab)
-            .map(|e| e.global)
-            .chain([layout.cog[1]]),
+        of(BodyId::Cab).map(|e| e.global).chain([layout.cog[1]]),
         0.2,
     );
     let car = bbox(
@@ -129,9 +133,19 @@ pub fn svg(params: &Params) -> Result<String> {
         // Labels: chassis at its lower left, carriage at its lower left inside, cab at
         // its lower right inside, clear of the mount labels.
         let fills = [
-            (chassis, RGBColor(150, 150, 150), "chassis", (chassis[0].0 + 0.05, chassis[0].1 + 0.16)),
-            (car, PALETTE[1], "carriage", (car[0].0 + 0.05, car[0].1 + 0.35)),
-            (cab, PALETTE[0], "cab", (cab[1].0 - 0.35, cab[0].1 + 0.35)),
+            (
+                chassis,
+                RGBColor(150, 150, 150),
+                "chassis",
+                (chassis[0].0 + 0.05, chassis[0].1 + 0.16),
+            ),
+            (
+                car,
+                PALETTE[1],
+                "carriage",
+                (car[0].0 + 0.05, car[0].1 + 0.35),
+            ),
+            (cab, PALETTE[0], "cab", (cab[0].0 + 0.45, cab[1].1 - 0.06)),
         ];
         for (r, col, name, at) in fills {
             c.draw_series([Rectangle::new(r, col.mix(0.15).filled())])
@@ -151,8 +165,9 @@ pub fn svg(params: &Params) -> Result<String> {
             };
             match m {
                 Marker::Square => c
-                    .draw_series([EmptyElement::at(p)
-                        + Rectangle::new([(-5, -5), (5, 5)], col.filled())])
+                    .draw_series([
+                        EmptyElement::at(p) + Rectangle::new([(-5, -5), (5, 5)], col.filled())
+                    ])
                     .map(|_| ())
                     .map_err(err)?,
                 Marker::Triangle => c
@@ -166,9 +181,10 @@ pub fn svg(params: &Params) -> Result<String> {
             }
             // Labels outside the body, above for the left side and below for the right.
             let dy = if e.global[1] > 0.0 { -22 } else { 8 };
-            c.draw_series([EmptyElement::at(p)
-                + Text::new(short(&e.name), (-8, dy), small.clone())])
-                .map_err(err)?;
+            c.draw_series([
+                EmptyElement::at(p) + Text::new(short(&e.name), (-8, dy), small.clone())
+            ])
+            .map_err(err)?;
         }
         let names = ["chassis CoG", "cab CoG", "carriage CoG"];
         for (k, xy) in layout.cog.iter().enumerate() {
@@ -176,8 +192,12 @@ pub fn svg(params: &Params) -> Result<String> {
             c.draw_series([EmptyElement::at(p)
                 + Circle::new((0, 0), 7, BLACK.stroke_width(2))
                 + Cross::new((0, 0), 7, BLACK.stroke_width(2))
-                + Text::new(names[k], (-30, if k == 2 { -24 } else { 10 }), small.clone())])
-                .map_err(err)?;
+                + Text::new(
+                    names[k],
+                    (-30, if k == 2 { -24 } else { 10 }),
+                    small.clone(),
+                )])
+            .map_err(err)?;
         }
         let entry = |label: &str, color: usize, marker: Marker| Series {
             label: label.into(),
@@ -186,6 +206,7 @@ pub fn svg(params: &Params) -> Result<String> {
             marker,
             line: false,
             dashed: false,
+            faint: false,
         };
         // The legend colours are indices into PALETTE; suspensions are drawn in black,
         // so their legend entry uses its own sample below.

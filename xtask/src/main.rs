@@ -62,9 +62,11 @@ fn parse(args: &[String]) -> Result<Args, String> {
         }
     }
     if a.check && (a.quick || a.update_docs) {
-        return Err("--check runs the full run on its own: use it without --quick or \
+        return Err(
+            "--check runs the full run on its own: use it without --quick or \
                     --update-docs"
-            .into());
+                .into(),
+        );
     }
     if a.quick && a.update_docs {
         return Err("--update-docs needs the full run: drop --quick".into());
@@ -97,7 +99,9 @@ fn main() -> ExitCode {
                 eprintln!("docs/REPRODUCTION.md and docs/figures/ are up to date");
                 true
             } else {
-                eprintln!("error: stale generated files (run `cargo xtask reproduce --update-docs`):");
+                eprintln!(
+                    "error: stale generated files (run `cargo xtask reproduce --update-docs`):"
+                );
                 for s in &stale {
                     eprintln!("  {s}");
                 }
@@ -138,7 +142,11 @@ fn main() -> ExitCode {
     match result {
         Ok(ok) => {
             eprintln!("time: {secs:.1} s");
-            if ok { ExitCode::SUCCESS } else { ExitCode::FAILURE }
+            if ok {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::FAILURE
+            }
         }
         Err(e) => {
             eprintln!("error: {e:#}");

@@ -14,6 +14,19 @@ pub fn num(x: f64) -> String {
     format!("{r}")
 }
 
+/// `x` rounded to `digits` significant digits, printed in the shortest round-trip form:
+/// for CSV columns whose last digits could depend on the thread count of a parallel
+/// solver.
+pub fn sig_num(x: f64, digits: usize) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return num(x);
+    }
+    let r: f64 = format!("{:.*e}", digits.saturating_sub(1), x)
+        .parse()
+        .unwrap_or(x);
+    num(r)
+}
+
 /// `x` with `digits` significant digits for prose and Markdown tables
 /// (`sig(30.812, 3) = "30.8"`, `sig(0.0001234, 2) = "0.00012"`).
 pub fn sig(x: f64, digits: usize) -> String {
@@ -29,7 +42,10 @@ pub fn sig(x: f64, digits: usize) -> String {
     }
     let decimals = (digits as i32 - 1 - mag).max(0) as usize;
     let s = format!("{x:.decimals$}");
-    if s.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') {
+    if s.trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
         return "0".into();
     }
     s

@@ -41,7 +41,12 @@ pub enum Marker {
 
 /// The marker of style index `i`.
 pub fn marker(i: usize) -> Marker {
-    [Marker::Circle, Marker::Triangle, Marker::Square, Marker::Cross][i % 4]
+    [
+        Marker::Circle,
+        Marker::Triangle,
+        Marker::Square,
+        Marker::Cross,
+    ][i % 4]
 }
 
 /// One line of a chart.
@@ -59,6 +64,8 @@ pub struct Series {
     pub line: bool,
     /// Dashed line.
     pub dashed: bool,
+    /// Thin and half transparent (for noisy estimates under a smooth curve).
+    pub faint: bool,
 }
 
 impl Series {
@@ -71,6 +78,7 @@ impl Series {
             marker: marker(color),
             line: true,
             dashed: false,
+            faint: false,
         }
     }
 }
@@ -131,7 +139,11 @@ pub fn padded_range(values: impl Iterator<Item = f64>, scale: Scale) -> (f64, f6
         hi = hi.max(v);
     }
     if !lo.is_finite() {
-        return if scale == Scale::Log { (0.1, 10.0) } else { (-1.0, 1.0) };
+        return if scale == Scale::Log {
+            (0.1, 10.0)
+        } else {
+            (-1.0, 1.0)
+        };
     }
     match scale {
         Scale::Linear => {
@@ -155,7 +167,7 @@ pub fn padded_range(values: impl Iterator<Item = f64>, scale: Scale) -> (f64, f6
 pub fn tick(v: &f64) -> String {
     let v = *v;
     // Tick positions are computed; round-off around zero must print as 0.
-    if v.abs() < 1e-12 {
+    if v.abs() < 1e-15 {
         return "0".into();
     }
     let a = v.abs();
@@ -187,12 +199,18 @@ pub fn line_figure(title: &str, panels: &[Panel], rows: usize, cols: usize) -> R
         let mut legend: Vec<Series> = Vec::new();
         for p in panels {
             for s in &p.series {
-                if !legend.iter().any(|l| l.label == s.label) {
+                if !s.label.is_empty() && !legend.iter().any(|l| l.label == s.label) {
                     legend.push(s.clone());
                 }
             }
         }
-        let per_row = 4usize;
+        // As many columns as the longest label allows (about 8.5 px per character).
+        let longest = legend
+            .iter()
+            .map(|s| s.label.chars().count())
+            .max()
+            .unwrap_or(1);
+        let per_row = ((SIZE.0 as usize - 100) / (longest * 17 / 2 + 44)).clamp(1, 4);
         let legend_rows = legend.len().div_ceil(per_row);
         let legend_h = 12 + 22 * legend_rows as u32;
         let (h, _) = (body.dim_in_pixel().1, 0);
@@ -266,7 +284,11 @@ where
         .map_err(err)?;
     for s in &p.series {
         let color = PALETTE[s.color % PALETTE.len()];
-        let style = color.stroke_width(2);
+        let style = if s.faint {
+            color.mix(0.55).stroke_width(1)
+        } else {
+            color.stroke_width(2)
+        };
         let pts = s.points.clone();
         if s.line {
             if s.dashed {
@@ -304,9 +326,9 @@ where
             .map(|_| ())
             .map_err(err),
         Marker::Square => c
-            .draw_series(p.map(|q| {
-                EmptyElement::at(q) + Rectangle::new([(-3, -3), (3, 3)], color.filled())
-            }))
+            .draw_series(
+                p.map(|q| EmptyElement::at(q) + Rectangle::new([(-3, -3), (3, 3)], color.filled())),
+            )
             .map(|_| ())
             .map_err(err),
         Marker::Cross => c
@@ -350,7 +372,10 @@ pub fn legend_sample(
             .draw(&TriangleMarker::new(q, 4, color.filled()))
             .map_err(err)?,
         Marker::Square => area
-            .draw(&Rectangle::new([(x - 3, y - 3), (x + 3, y + 3)], color.filled()))
+            .draw(&Rectangle::new(
+                [(x - 3, y - 3), (x + 3, y + 3)],
+                color.filled(),
+            ))
             .map_err(err)?,
         Marker::Cross => area
             .draw(&Cross::new(q, 4, color.stroke_width(2)))
@@ -401,7 +426,11 @@ pub fn colormap(t: f64) -> RGBColor {
         (94.0, 201.0, 98.0),
         (253.0, 231.0, 37.0),
     ];
-    let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.0 };
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     let s = t * 4.0;
     let k = (s.floor() as usize).min(3);
     let f = s - k as f64;

@@ -86,10 +86,14 @@ pub fn markdown(
     }
     m.push_str("\n\n");
     m.push_str(study);
-    section(&mut m, "Contributions (§4.4, Table 2)", &|r| r.id.starts_with("T2"));
-    section(&mut m, "Attenuation and the neural network (§4.8, Fig 15)", &|r| {
-        r.id.starts_with('N')
+    section(&mut m, "Contributions (§4.4, Table 2)", &|r| {
+        r.id.starts_with("T2")
     });
+    section(
+        &mut m,
+        "Attenuation and the neural network (§4.8, Fig 15)",
+        &|r| r.id.starts_with('N'),
+    );
     m.push_str(ride);
     section(&mut m, "Time response (§4.1, Fig 4)", &|r| r.id == "T1");
 

@@ -79,8 +79,8 @@ pub fn run(base: &Params) -> Result<Sweeps> {
     let results: Vec<Result<CurveResult>> = jobs
         .par_iter()
         .map(|&(_, label, params)| {
-            let s = sweep(base, params, SPAN, STEPS)
-                .with_context(|| format!("sweep of {params:?}"))?;
+            let s =
+                sweep(base, params, SPAN, STEPS).with_context(|| format!("sweep of {params:?}"))?;
             Ok(CurveResult {
                 label: label.to_string(),
                 sweep: s,

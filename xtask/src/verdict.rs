@@ -57,12 +57,15 @@ pub struct Part {
     pub sign_ok: bool,
     /// The stated magnitude is within the factor, or none is stated.
     pub magnitude_ok: bool,
+    /// A value without a sign (an error, a contribution): only its size is compared.
+    pub unsigned: bool,
 }
 
 impl Part {
     fn mark(&self) -> &'static str {
         match (self.sign_ok, self.magnitude_ok) {
             (true, true) => "ok",
+            _ if self.unsigned => "outside the factor",
             (true, false) => "magnitude off",
             _ => "direction wrong",
         }
@@ -75,6 +78,7 @@ impl Part {
             text: format!("{what} {} (paper {})", pct(ours, 3), pct(paper, 3)),
             sign_ok,
             magnitude_ok: sign_ok && within(paper.abs(), ours.abs()),
+            unsigned: false,
         }
     }
 
@@ -88,15 +92,33 @@ impl Part {
             ),
             sign_ok: true,
             magnitude_ok: within(paper, ours.abs()),
+            unsigned: false,
+        }
+    }
+
+    /// A positive value (an error, a contribution) with no sign to compare: outside the
+    /// factor it *differs*.
+    pub fn value(what: &str, paper: f64, ours: f64) -> Part {
+        let ok = within(paper, ours);
+        Part {
+            text: format!("{what} {} (paper {})", sig(ours, 3), paper),
+            sign_ok: ok,
+            magnitude_ok: ok,
+            unsigned: true,
         }
     }
 
     /// A bound `|Δ| < limit` %; up to `FACTOR · limit` counts as matching.
     pub fn bound(what: &str, limit: f64, ours: f64) -> Part {
         Part {
-            text: format!("{what} = {} % (paper < {} %)", sig(ours.abs(), 2), sig(limit, 2)),
+            text: format!(
+                "{what} = {} % (paper < {} %)",
+                sig(ours.abs(), 2),
+                sig(limit, 2)
+            ),
             sign_ok: true,
             magnitude_ok: ours.abs() <= FACTOR * limit,
+            unsigned: false,
         }
     }
 
@@ -107,6 +129,7 @@ impl Part {
             text: format!("{what} {} (paper: {word})", pct(ours, 3)),
             sign_ok: ours != 0.0 && ours.signum() == expected.signum(),
             magnitude_ok: true,
+            unsigned: false,
         }
     }
 
@@ -116,6 +139,7 @@ impl Part {
             text,
             sign_ok: ok,
             magnitude_ok: true,
+            unsigned: false,
         }
     }
 }
@@ -192,7 +216,7 @@ mod tests {
         let ok = Part::signed("a", 1.0, 1.0);
         let mag = Part::signed("b", 1.0, 5.0);
         let wrong = Part::signed("c", 1.0, -1.0);
-        assert_eq!(combine(&[ok.clone()]), Verdict::Matches);
+        assert_eq!(combine(std::slice::from_ref(&ok)), Verdict::Matches);
         assert_eq!(combine(&[ok.clone(), mag.clone()]), Verdict::SignOnly);
         assert_eq!(combine(&[ok, mag, wrong]), Verdict::Differs);
     }
