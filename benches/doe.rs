@@ -1,2 +1,91 @@
-//! Criterion bench `doe`: filled in by its issue. Run with `cargo bench -p covib-benches --bench doe`.
-fn main() {}
+//! Criterion bench `doe`: Latin hypercube sampling, the d = 55 quadratic response
+//! surface fit and BPNN training, all with fixed seeds.
+//! Run with `cargo bench -p covib-benches --bench doe`.
+use covib_doe::{
+    BpnnConfig, Interval, QuadraticOptions, fit_quadratic, latin_hypercube, maximin_improve,
+    train_bpnn,
+};
+use criterion::{Criterion, criterion_group, criterion_main};
+use std::hint::black_box;
+use std::time::Duration;
+
+fn lhs(c: &mut Criterion) {
+    c.bench_function("lhs_n10000_d55_seed1", |b| {
+        b.iter(|| latin_hypercube(black_box(10_000), 55, 1).unwrap())
+    });
+    let base = latin_hypercube(1000, 55, 1).unwrap();
+    let mut g = c.benchmark_group("lhs_maximin");
+    g.sample_size(10);
+    g.bench_function("maximin_n1000_d55_swaps1000", |b| {
+        b.iter(|| {
+            let mut d = base.clone();
+            maximin_improve(&mut d, 1000, 2)
+        })
+    });
+    g.finish();
+}
+
+/// 10 000 samples of a smooth non-quadratic response in 55 variables (±10 % bounds).
+fn quadratic_data() -> (Vec<f64>, Vec<f64>, Vec<Interval>) {
+    let d = 55;
+    let bounds: Vec<Interval> = (0..d)
+        .map(|i| Interval::relative(1.0 + i as f64, 0.1).unwrap())
+        .collect();
+    let x = latin_hypercube(10_000, d, 3).unwrap().map_to(&bounds).unwrap();
+    let y = x
+        .chunks_exact(d)
+        .map(|r| {
+            r.iter()
+                .enumerate()
+                .map(|(i, v)| (v / (1.0 + i as f64)).ln() * (1.0 + (i % 7) as f64))
+                .sum::<f64>()
+                .exp()
+        })
+        .collect();
+    (x, y, bounds)
+}
+
+fn quadratic(c: &mut Criterion) {
+    let (x, y, bounds) = quadratic_data();
+    let mut g = c.benchmark_group("quadratic");
+    g.sample_size(10);
+    g.measurement_time(Duration::from_secs(30));
+    for holdout in [0.0, 0.2] {
+        let opts = QuadraticOptions {
+            holdout_fraction: holdout,
+            seed: 4,
+        };
+        g.bench_function(format!("fit_n10000_d55_holdout{holdout}"), |b| {
+            b.iter(|| fit_quadratic(&x, &y, &bounds, &opts).unwrap())
+        });
+    }
+    g.finish();
+}
+
+/// 10 000 samples of the smooth map (sin x1 + x2², x1·x2) on [-2, 2] × [0, 1]; the
+/// default split trains on 9000 (7650 training + 1350 validation), 1000 test.
+fn bpnn(c: &mut Criterion) {
+    let b = [Interval::new(-2.0, 2.0).unwrap(), Interval::new(0.0, 1.0).unwrap()];
+    let x = latin_hypercube(10_000, 2, 5).unwrap().map_to(&b).unwrap();
+    let t: Vec<f64> = x
+        .chunks_exact(2)
+        .flat_map(|r| [r[0].sin() + r[1] * r[1], r[0] * r[1]])
+        .collect();
+    let cfg = BpnnConfig::default();
+    let net = train_bpnn(&x, &t, 2, 2, &cfg).unwrap();
+    eprintln!(
+        "bpnn 2-10-2: {:?}, test MSE [0,1] {:?}",
+        net.report(),
+        net.test_mse()
+    );
+    let mut g = c.benchmark_group("bpnn");
+    g.sample_size(10);
+    g.measurement_time(Duration::from_secs(20));
+    g.bench_function("train_2_10_2_n10000_default_split", |bch| {
+        bch.iter(|| train_bpnn(&x, &t, 2, 2, &cfg).unwrap())
+    });
+    g.finish();
+}
+
+criterion_group!(benches, lhs, quadratic, bpnn);
+criterion_main!(benches);

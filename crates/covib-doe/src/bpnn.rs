@@ -94,7 +94,7 @@ pub fn train_bpnn(
         )?;
         n_weights(n_in, config.n_hidden, n_out)
     };
-    if t.len() % n_out != 0 {
+    if !t.len().is_multiple_of(n_out) {
         return Err(DoeError::SizeMismatch {
             what: "length of t (a multiple of n_out)",
             expected: t.len() / n_out * n_out,
@@ -325,6 +325,37 @@ mod tests {
         )
         .unwrap();
         assert_ne!(bits(&net), bits(&other));
+    }
+
+    /// Bit-identical weights with 1 and 3 threads (fixed chunks, ordered sums). 2500
+    /// samples give several 1024-sample chunks.
+    #[test]
+    fn training_independent_of_thread_count() {
+        let (x, t) = smooth_data(2500, 6);
+        let cfg = BpnnConfig {
+            lm: LmParams {
+                epochs: 15,
+                ..Default::default()
+            },
+            ..Default::default()
+        };
+        let run = |threads| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| train_bpnn(&x, &t, 2, 2, &cfg).unwrap())
+        };
+        let (a, b) = (run(1), run(3));
+        let bits = |n: &TrainedNet| {
+            n.net()
+                .weights()
+                .iter()
+                .map(|w| w.to_bits())
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(bits(&a), bits(&b));
+        assert_eq!(a.report(), b.report());
     }
 
     #[test]

@@ -26,7 +26,7 @@ impl MinMax {
             }
         }
         for j in 0..cols {
-            if !(min[j] < max[j]) {
+            if min[j] >= max[j] || min[j].is_nan() || max[j].is_nan() {
                 return Err(DoeError::ConstantColumn {
                     what,
                     index: j,
@@ -72,7 +72,7 @@ impl MinMax {
         }
         crate::error::check_finite(what, &self.min)?;
         crate::error::check_finite(what, &self.max)?;
-        match (0..cols).find(|&j| !(self.min[j] < self.max[j])) {
+        match (0..cols).find(|&j| self.min[j] >= self.max[j]) {
             Some(j) => Err(DoeError::ConstantColumn {
                 what,
                 index: j,

@@ -173,6 +173,13 @@ pub(crate) struct Dims {
     pub n_out: usize,
 }
 
+/// MATLAB `tansig`: `2 / (1 + e^{−2z}) − 1`, mathematically `tanh z` (and cheaper
+/// than `f64::tanh`); saturates to ±1 without overflow trouble (`e^{−2z} = ∞` gives −1).
+#[inline]
+pub fn tansig(z: f64) -> f64 {
+    2.0 / (1.0 + (-2.0 * z).exp()) - 1.0
+}
+
 /// Forward pass with flat weights `w`: hidden activations into `a`, outputs into `y`.
 #[inline]
 pub(crate) fn forward(dm: Dims, w: &[f64], x: &[f64], a: &mut [f64], y: &mut [f64]) {
@@ -180,14 +187,13 @@ pub(crate) fn forward(dm: Dims, w: &[f64], x: &[f64], a: &mut [f64], y: &mut [f6
     let (w1, rest) = w.split_at(nh * ni);
     let (b1, rest) = rest.split_at(nh);
     let (w2, b2) = rest.split_at(dm.n_out * nh);
-    for h in 0..nh {
-        let z = b1[h]
-            + w1[h * ni..(h + 1) * ni]
-                .iter()
-                .zip(x)
-                .map(|(p, q)| p * q)
-                .sum::<f64>();
-        a[h] = z.tanh();
+    // z = W1 x + b1, then a = tansig(z).
+    for ((ah, &bh), wrow) in a.iter_mut().zip(b1).zip(w1.chunks_exact(ni)) {
+        let mut z = bh;
+        for (&wv, &xv) in wrow.iter().zip(x) {
+            z += wv * xv;
+        }
+        *ah = tansig(z);
     }
     for k in 0..dm.n_out {
         y[k] = b2[k]
@@ -285,11 +291,19 @@ mod tests {
     }
 
     #[test]
+    fn tansig_is_tanh() {
+        for z in [-800.0, -20.0, -1.0, -1e-3, 0.0, 1e-3, 0.5, 3.0, 800.0] {
+            let t: f64 = f64::tanh(z);
+            assert!((tansig(z) - t).abs() <= 4.0 * f64::EPSILON, "{z}");
+        }
+    }
+
+    #[test]
     fn forward_by_hand() {
         // 1-1-1: y = w2 tanh(w1 x + b1) + b2 with (w1, b1, w2, b2) = (2, −1, 3, 0.5).
         let net = Mlp::new(1, 1, 1, vec![2.0, -1.0, 3.0, 0.5]).unwrap();
         let y = net.eval(&[0.75]).unwrap();
-        assert!((y[0] - (3.0 * 0.5f64.tanh() + 0.5)).abs() < 1e-15);
+        assert!((y[0] - (3.0 * 0.5f64.tanh() + 0.5)).abs() < 1e-14);
     }
 
     #[test]

@@ -3,6 +3,7 @@
 use crate::error::{DoeError, Result};
 use crate::mlp::{Dims, Mlp, forward, n_weights};
 use nalgebra::{DMatrix, DVector};
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// Parameters of [`crate::train_bpnn`]'s Levenberg-Marquardt loop, defaults as
@@ -56,10 +57,10 @@ impl LmParams {
         if self.epochs == 0 {
             return bad("epochs", 0.0, "an integer ≥ 1");
         }
-        if !(self.goal >= 0.0) {
+        if self.goal.is_nan() || self.goal < 0.0 {
             return bad("goal", self.goal, "≥ 0");
         }
-        if !(self.min_grad >= 0.0) {
+        if self.min_grad.is_nan() || self.min_grad < 0.0 {
             return bad("min_grad", self.min_grad, "≥ 0");
         }
         if !(self.mu > 0.0 && self.mu.is_finite()) {
@@ -124,21 +125,100 @@ pub(crate) struct Data<'a> {
     pub n: usize,
 }
 
+/// Samples per work item of the parallel loops. The chunks are fixed and their
+/// partial sums are added in chunk order, so results are bit-identical whatever the
+/// number of threads.
+const CHUNK: usize = 1024;
+
 /// Sum of squared errors over `data`; activations into `a` (`n × n_hidden`), errors
 /// `e = t − y` into `e` (`n × n_out`).
-fn sse(dm: Dims, w: &[f64], d: Data, a: &mut [f64], e: &mut [f64], y: &mut [f64]) -> f64 {
+fn sse(dm: Dims, w: &[f64], d: Data, a: &mut [f64], e: &mut [f64]) -> f64 {
     let (ni, nh, no) = (dm.n_in, dm.n_hidden, dm.n_out);
-    let mut s = 0.0;
-    for k in 0..d.n {
-        let a_k = &mut a[k * nh..(k + 1) * nh];
-        forward(dm, w, &d.x[k * ni..(k + 1) * ni], a_k, y);
-        for o in 0..no {
-            let err = d.t[k * no + o] - y[o];
-            e[k * no + o] = err;
-            s += err * err;
+    let partial: Vec<f64> = a[..d.n * nh]
+        .par_chunks_mut(CHUNK * nh)
+        .zip(e[..d.n * no].par_chunks_mut(CHUNK * no))
+        .enumerate()
+        .map(|(c, (ac, ec))| {
+            let mut y = vec![0.0; no];
+            let mut s = 0.0;
+            for (j, (a_k, e_k)) in ac
+                .chunks_exact_mut(nh)
+                .zip(ec.chunks_exact_mut(no))
+                .enumerate()
+            {
+                let k = c * CHUNK + j;
+                forward(dm, w, &d.x[k * ni..(k + 1) * ni], a_k, &mut y);
+                for o in 0..no {
+                    let err = d.t[k * no + o] - y[o];
+                    e_k[o] = err;
+                    s += err * err;
+                }
+            }
+            s
+        })
+        .collect();
+    partial.iter().sum()
+}
+
+/// One chunk's share of `G = ΦᵀΦ` (`m × m`) and of `Jᵀe` (first layer, second layer).
+fn gram_chunk(
+    dm: Dims,
+    w2: &[f64],
+    d: Data,
+    a: &[f64],
+    e: &[f64],
+    range: std::ops::Range<usize>,
+) -> (faer::Mat<f64>, Vec<f64>, Vec<f64>) {
+    let (ni, nh, no) = (dm.n_in, dm.n_hidden, dm.n_out);
+    let (ri, na, nb) = (ni + 1, nh * (ni + 1), nh + 1);
+    let m = na + nb;
+    let mut je_a = vec![0.0; na];
+    let mut je_b = vec![0.0; no * nb];
+    // Φ (len × m, row-major): row j is φ of sample range.start + j.
+    let mut phi = vec![0.0; range.len() * m];
+    let mut r = vec![0.0; nh];
+    for (row, k) in phi.chunks_exact_mut(m).zip(range.clone()) {
+        let x = &d.x[k * ni..(k + 1) * ni];
+        let a_k = &a[k * nh..(k + 1) * nh];
+        let e_k = &e[k * no..(k + 1) * no];
+        // r = W2ᵀ e (back-propagated error at the hidden layer, before tansig').
+        r.fill(0.0);
+        for (o, &eo) in e_k.iter().enumerate() {
+            for (rh, &wv) in r.iter_mut().zip(&w2[o * nh..(o + 1) * nh]) {
+                *rh += wv * eo;
+            }
+        }
+        let (pa, pb) = row.split_at_mut(na);
+        for (h, ((blk, &ah), &rh)) in pa.chunks_exact_mut(ri).zip(a_k).zip(&r).enumerate() {
+            let gh = 1.0 - ah * ah;
+            for (b, &xi) in blk[..ni].iter_mut().zip(x) {
+                *b = gh * xi;
+            }
+            blk[ni] = gh;
+            for (ja, &b) in je_a[h * ri..(h + 1) * ri].iter_mut().zip(&*blk) {
+                *ja += b * rh;
+            }
+        }
+        pb[..nh].copy_from_slice(a_k);
+        pb[nh] = 1.0;
+        for (o, &eo) in e_k.iter().enumerate() {
+            for (jb, &b) in je_b[o * nb..(o + 1) * nb].iter_mut().zip(&*pb) {
+                *jb += b * eo;
+            }
         }
     }
-    s
+    let phi = faer::MatRef::from_row_major_slice(&phi, range.len(), m);
+    let mut g = faer::Mat::<f64>::zeros(m, m);
+    // Sequential product inside the chunk (bit-reproducible).
+    faer::linalg::matmul::matmul(
+        g.as_mut(),
+        faer::Accum::Replace,
+        phi.transpose(),
+        phi,
+        1.0,
+        faer::Par::Seq,
+    );
+    (g, je_a, je_b)
 }
 
 /// Gauss-Newton normal matrix `JᵀJ` and `Jᵀe` for `J = ∂y/∂w` over all samples and
@@ -147,57 +227,32 @@ fn sse(dm: Dims, w: &[f64], d: Data, a: &mut [f64], e: &mut [f64], y: &mut [f64]
 /// Uses the structure of `J` instead of forming it: with `φ = (g_h x̃_i; ã)`,
 /// `g = 1 − a²`, `x̃ = (x, 1)`, `ã = (a, 1)` and `G = Σ_samples φ φᵀ`,
 /// `JᵀJ[(h,i),(h',i')] = (W2ᵀW2)_{hh'} G`, `JᵀJ[(h,i),(k,h'')] = W2[k,h] G`,
-/// `JᵀJ[(k,h),(k',h')] = δ_{kk'} G`; cost per sample `O((n_hidden·(n_in+2))²/2)`
-/// instead of `O(n_out·n_weights²/2)`. Returns `‖Jᵀe‖`.
+/// `JᵀJ[(k,h),(k',h')] = δ_{kk'} G`; `G` is a sum of `m × CHUNK` by `CHUNK × m`
+/// products (`m = n_hidden (n_in + 2) + 1`, 41 for 2-10-2) instead of `n_out · n`
+/// rank-one updates of size `n_weights²`. Returns `‖Jᵀe‖`.
 pub(crate) fn normal_equations(
     dm: Dims,
     w: &[f64],
     d: Data,
     a: &[f64],
     e: &[f64],
-    g: &mut [f64],
     jj: &mut DMatrix<f64>,
     je: &mut DVector<f64>,
 ) -> f64 {
     let (ni, nh, no) = (dm.n_in, dm.n_hidden, dm.n_out);
     let (ri, na, nb) = (ni + 1, nh * (ni + 1), nh + 1);
-    let m = na + nb;
     let off_w2 = nh * ri;
     let w2 = &w[off_w2..off_w2 + no * nh];
-    let mut phi = vec![0.0; m];
-    let mut je_a = vec![0.0; na];
-    let mut je_b = vec![0.0; no * nb];
-    g.fill(0.0);
-    for k in 0..d.n {
-        let x = &d.x[k * ni..(k + 1) * ni];
-        let a_k = &a[k * nh..(k + 1) * nh];
-        let e_k = &e[k * no..(k + 1) * no];
-        for h in 0..nh {
-            let gh = 1.0 - a_k[h] * a_k[h];
-            for i in 0..ni {
-                phi[h * ri + i] = gh * x[i];
-            }
-            phi[h * ri + ni] = gh;
-            phi[na + h] = a_k[h];
-        }
-        phi[na + nh] = 1.0;
-        for p in 0..m {
-            let v = phi[p];
-            for (gq, &f) in g[p * m + p..(p + 1) * m].iter_mut().zip(&phi[p..]) {
-                *gq += v * f;
-            }
-        }
-        for h in 0..nh {
-            let r: f64 = (0..no).map(|o| w2[o * nh + h] * e_k[o]).sum();
-            for i in 0..ri {
-                je_a[h * ri + i] += phi[h * ri + i] * r;
-            }
-        }
-        for o in 0..no {
-            for h in 0..nb {
-                je_b[o * nb + h] += phi[na + h] * e_k[o];
-            }
-        }
+    let parts: Vec<_> = (0..d.n.div_ceil(CHUNK))
+        .into_par_iter()
+        .map(|c| gram_chunk(dm, w2, d, a, e, c * CHUNK..((c + 1) * CHUNK).min(d.n)))
+        .collect();
+    let mut parts = parts.into_iter();
+    let (mut g, mut je_a, mut je_b) = parts.next().expect("at least one sample");
+    for (gc, ja, jb) in parts {
+        g += gc;
+        je_a.iter_mut().zip(&ja).for_each(|(s, v)| *s += v);
+        je_b.iter_mut().zip(&jb).for_each(|(s, v)| *s += v);
     }
     // Flat weight index of first-layer entry (h, i) (i = n_in: bias) and of
     // second-layer entry (o, h) (h = n_hidden: bias).
@@ -209,7 +264,7 @@ pub(crate) fn normal_equations(
             off_w2 + no * nh + o
         }
     };
-    let gs = |p: usize, q: usize| if p <= q { g[p * m + q] } else { g[q * m + p] };
+    let gs = |p: usize, q: usize| g[(p, q)];
     let mut w2tw2 = vec![0.0; nh * nh];
     for h in 0..nh {
         for h2 in 0..nh {
@@ -256,31 +311,27 @@ pub(crate) fn train_lm(net: &mut Mlp, train: Data, val: Option<Data>, p: &LmPara
     let dm = net.dims();
     let (nh, no) = (dm.n_hidden, dm.n_out);
     let nw = n_weights(dm.n_in, nh, no);
-    let m = nh * (dm.n_in + 1) + nh + 1;
     let norm_t = (train.n * no) as f64;
-    let mut y = vec![0.0; no];
     let (mut a_cur, mut a_try) = (vec![0.0; train.n * nh], vec![0.0; train.n * nh]);
     let (mut e_cur, mut e_try) = (vec![0.0; train.n * no], vec![0.0; train.n * no]);
     let (mut a_val, mut e_val) = match val {
         Some(v) => (vec![0.0; v.n * nh], vec![0.0; v.n * no]),
         None => (Vec::new(), Vec::new()),
     };
-    let mut val_mse = |w: &[f64], y: &mut [f64]| {
-        val.map(|v| sse(dm, w, v, &mut a_val, &mut e_val, y) / (v.n * no) as f64)
-    };
-    let mut g = vec![0.0; m * m];
+    let mut val_mse =
+        |w: &[f64]| val.map(|v| sse(dm, w, v, &mut a_val, &mut e_val) / (v.n * no) as f64);
     let mut jj = DMatrix::<f64>::zeros(nw, nw);
     let mut je = DVector::<f64>::zeros(nw);
     let mut w = net.weights().to_vec();
     let mut w_try = w.clone();
-    let mut perf = sse(dm, &w, train, &mut a_cur, &mut e_cur, &mut y) / norm_t;
-    let mut best_v = val_mse(&w, &mut y);
+    let mut perf = sse(dm, &w, train, &mut a_cur, &mut e_cur) / norm_t;
+    let mut best_v = val_mse(&w);
     let mut best_w = w.clone();
     let (mut best_epoch, mut val_fail) = (0, 0);
     let mut mu = p.mu;
     let mut epoch = 0;
     let (stop, gradient) = loop {
-        let grad = normal_equations(dm, &w, train, &a_cur, &e_cur, &mut g, &mut jj, &mut je);
+        let grad = normal_equations(dm, &w, train, &a_cur, &e_cur, &mut jj, &mut je);
         let stop = if perf <= p.goal {
             Some(StopReason::Goal)
         } else if epoch == p.epochs {
@@ -308,7 +359,7 @@ pub(crate) fn train_lm(net: &mut Mlp, train: Data, val: Option<Data>, p: &LmPara
                     for q in 0..nw {
                         w_try[q] = w[q] + delta[q];
                     }
-                    let perf2 = sse(dm, &w_try, train, &mut a_try, &mut e_try, &mut y) / norm_t;
+                    let perf2 = sse(dm, &w_try, train, &mut a_try, &mut e_try) / norm_t;
                     if perf2 < perf {
                         std::mem::swap(&mut w, &mut w_try);
                         std::mem::swap(&mut a_cur, &mut a_try);
@@ -322,7 +373,7 @@ pub(crate) fn train_lm(net: &mut Mlp, train: Data, val: Option<Data>, p: &LmPara
             mu *= p.mu_inc;
         }
         epoch += 1;
-        if let (Some(v), Some(b)) = (val_mse(&w, &mut y), best_v) {
+        if let (Some(v), Some(b)) = (val_mse(&w), best_v) {
             if v < b {
                 best_v = Some(v);
                 best_w.copy_from_slice(&w);
@@ -334,7 +385,7 @@ pub(crate) fn train_lm(net: &mut Mlp, train: Data, val: Option<Data>, p: &LmPara
         }
     };
     let (final_w, train_mse) = if val.is_some() {
-        let tm = sse(dm, &best_w, train, &mut a_try, &mut e_try, &mut y) / norm_t;
+        let tm = sse(dm, &best_w, train, &mut a_try, &mut e_try) / norm_t;
         (best_w, tm)
     } else {
         best_epoch = epoch;
@@ -370,13 +421,11 @@ mod tests {
             let x: Vec<f64> = (0..n * ni).map(|_| rng.random_range(-1.0..1.0)).collect();
             let t: Vec<f64> = (0..n * no).map(|_| rng.random_range(-1.0..1.0)).collect();
             let d = Data { x: &x, t: &t, n };
-            let (mut a, mut e, mut y) = (vec![0.0; n * nh], vec![0.0; n * no], vec![0.0; no]);
-            sse(dm, net.weights(), d, &mut a, &mut e, &mut y);
-            let m = nh * (ni + 1) + nh + 1;
-            let mut g = vec![0.0; m * m];
+            let (mut a, mut e) = (vec![0.0; n * nh], vec![0.0; n * no]);
+            sse(dm, net.weights(), d, &mut a, &mut e);
             let mut jj = DMatrix::zeros(nw, nw);
             let mut je = DVector::zeros(nw);
-            let gn = normal_equations(dm, net.weights(), d, &a, &e, &mut g, &mut jj, &mut je);
+            let gn = normal_equations(dm, net.weights(), d, &a, &e, &mut jj, &mut je);
             let mut jj_ref = DMatrix::<f64>::zeros(nw, nw);
             let mut je_ref = DVector::<f64>::zeros(nw);
             let mut jac = vec![0.0; no * nw];
