@@ -411,16 +411,17 @@ mod timing {
             .unwrap_or(0)
     }
 
+    /// Minimum over ten rounds of the mean CPU time per call (robust to a loaded machine).
     fn time(label: &str, reps: usize, mut f: impl FnMut()) {
-        for _ in 0..reps / 10 {
-            f();
+        let mut best = f64::INFINITY;
+        for _ in 0..10 {
+            let t0 = cpu_ns();
+            for _ in 0..reps / 10 {
+                f();
+            }
+            best = best.min((cpu_ns() - t0) as f64 / (reps / 10) as f64 / 1e3);
         }
-        let t0 = cpu_ns();
-        for _ in 0..reps {
-            f();
-        }
-        let dt = (cpu_ns() - t0) as f64 / reps as f64 / 1e3;
-        println!("{label}: {dt:.2} µs");
+        println!("{label}: {best:.2} µs");
     }
 
     /// A second-order state matrix `[-M⁻¹C, -M⁻¹K; I, 0]` with scales like the truck's.

@@ -374,3 +374,43 @@ fn fast_path_agrees_with_reference() {
         }
     }
 }
+
+#[test]
+fn accessors_follow_the_paper_blocks() {
+    // chassis (1 DOF) and sprung mass (1 DOF): D_b and A_rs written out (eqs 18-21)
+    let (m1, m2, k1, c1, k2, c2) = (300.0, 50.0, 2.0e4, 900.0, 8.0e3, 150.0);
+    let ss = StateSpace::new(&two_mass(m1, m2, k1, c1, k2, c2), "chassis", &["sprung"]).unwrap();
+    let d_b = DMatrix::from_row_slice(2, 2, &[-(c1 + c2) / m1, -(k1 + k2) / m1, 1.0, 0.0]);
+    let d_s = DMatrix::from_row_slice(2, 2, &[-c2 / m2, -k2 / m2, 1.0, 0.0]);
+    let a_sb = DMatrix::from_row_slice(2, 2, &[c2 / m2, k2 / m2, 0.0, 0.0]);
+    let a_bs = DMatrix::from_row_slice(2, 2, &[c2 / m1, k2 / m1, 0.0, 0.0]);
+    assert!(rel(&ss.state_matrix(0).unwrap(), &d_b) < 1e-15);
+    assert!(rel(&ss.state_matrix(1).unwrap(), &d_s) < 1e-15);
+    assert!(rel(&ss.interaction_matrix(1, 0).unwrap(), &a_sb) < 1e-15);
+    assert!(rel(&ss.interaction_matrix(0, 1).unwrap(), &a_bs) < 1e-15);
+    assert!(ss.state_matrix(2).is_none());
+    assert!(ss.interaction_matrix(0, 0).is_none() && ss.interaction_matrix(0, 5).is_none());
+    assert!(ss.a(1).is_none());
+    assert_eq!(ss.n_couplings(), 1);
+    assert_eq!(ss.n_states(), 4);
+    assert!((ss.mass_inverse(1).unwrap()[(0, 0)] - 1.0 / m2).abs() < 1e-18);
+    assert!(ss.mass_inverse(2).is_none());
+    // B = blockdiag([1/m1; 0], [1/m2; 0])
+    let b = DMatrix::from_row_slice(4, 2, &[1.0 / m1, 0.0, 0.0, 0.0, 0.0, 1.0 / m2, 0.0, 0.0]);
+    assert!(rel(ss.b(), &b) < 1e-15);
+    // D_uncoupled = blockdiag(D_B, D_S)
+    let mut du = DMatrix::zeros(4, 4);
+    du.view_mut((0, 0), (2, 2)).copy_from(&d_b);
+    du.view_mut((2, 2), (2, 2)).copy_from(&d_s);
+    assert!(rel(ss.d_uncoupled(), &du) < 1e-15);
+    let body = &ss.bodies()[1];
+    assert_eq!(
+        (
+            body.states(),
+            body.velocity_states(),
+            body.displacement_states(),
+            body.inputs()
+        ),
+        (2..4, 2..3, 3..4, 1..2)
+    );
+}
