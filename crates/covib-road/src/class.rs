@@ -72,7 +72,9 @@ impl FromStr for RoadClass {
                 return Ok(RoadClass::ALL[(c as u8 - b'A') as usize]);
             }
         }
-        Err(RoadError::UnknownClass { given: s.to_string() })
+        Err(RoadError::UnknownClass {
+            given: s.to_string(),
+        })
     }
 }
 
@@ -108,14 +110,25 @@ impl RoadSpectrum {
 
     /// Checks `0 < n_lo < n_hi` (finite), `w > 0` and `G_d(n0) > 0`.
     pub fn validate(&self) -> Result<()> {
-        if !(self.n_lo.is_finite() && self.n_hi.is_finite() && self.n_lo > 0.0 && self.n_lo < self.n_hi) {
-            return Err(RoadError::InvalidBand { n_lo: self.n_lo, n_hi: self.n_hi });
+        if !(self.n_lo.is_finite()
+            && self.n_hi.is_finite()
+            && self.n_lo > 0.0
+            && self.n_lo < self.n_hi)
+        {
+            return Err(RoadError::InvalidBand {
+                n_lo: self.n_lo,
+                n_hi: self.n_hi,
+            });
         }
         if !(self.waviness.is_finite() && self.waviness > 0.0) {
-            return Err(RoadError::InvalidWaviness { value: self.waviness });
+            return Err(RoadError::InvalidWaviness {
+                value: self.waviness,
+            });
         }
         if !(self.g_d_n0.is_finite() && self.g_d_n0 > 0.0) {
-            return Err(RoadError::UnknownClass { given: format!("G_d(n0) = {}", self.g_d_n0) });
+            return Err(RoadError::UnknownClass {
+                given: format!("G_d(n0) = {}", self.g_d_n0),
+            });
         }
         Ok(())
     }
@@ -148,7 +161,9 @@ mod tests {
     #[test]
     fn class_values_are_iso8608_geometric_means() {
         // ISO 8608:1995 Table 1 (MODEL.md §4): geometric means of G_d(n0), 1e-6 m³.
-        let expected = [16.0, 64.0, 256.0, 1024.0, 4096.0, 16384.0, 65536.0, 262144.0];
+        let expected = [
+            16.0, 64.0, 256.0, 1024.0, 4096.0, 16384.0, 65536.0, 262144.0,
+        ];
         for (c, e) in RoadClass::ALL.iter().zip(expected) {
             assert!((c.g_d_n0() - e * 1e-6).abs() < 1e-18, "{c}");
         }
@@ -158,7 +173,10 @@ mod tests {
     fn parse_and_display() {
         for c in RoadClass::ALL {
             assert_eq!(c.to_string().parse::<RoadClass>().unwrap(), c);
-            assert_eq!(c.to_string().to_lowercase().parse::<RoadClass>().unwrap(), c);
+            assert_eq!(
+                c.to_string().to_lowercase().parse::<RoadClass>().unwrap(),
+                c
+            );
         }
         for bad in ["", "I", "AB", "b2", "Z", " "] {
             let e = bad.parse::<RoadClass>().unwrap_err();
@@ -170,7 +188,10 @@ mod tests {
     #[test]
     fn variance_matches_quadrature() {
         for w in [1.0, 2.0, 2.5] {
-            let s = RoadSpectrum { waviness: w, ..RoadSpectrum::iso8608(RoadClass::C) };
+            let s = RoadSpectrum {
+                waviness: w,
+                ..RoadSpectrum::iso8608(RoadClass::C)
+            };
             // Composite Simpson in ln n, 20000 intervals: an independent quadrature.
             let (a, b) = (s.n_lo.ln(), s.n_hi.ln());
             let m = 20000;
@@ -188,13 +209,33 @@ mod tests {
     #[test]
     fn band_and_waviness_are_validated() {
         let base = RoadSpectrum::iso8608(RoadClass::A);
-        for (lo, hi) in [(0.0, 1.0), (-1.0, 1.0), (1.0, 1.0), (2.0, 1.0), (f64::NAN, 1.0), (0.1, f64::INFINITY)] {
-            let s = RoadSpectrum { n_lo: lo, n_hi: hi, ..base };
-            assert!(matches!(s.validate(), Err(RoadError::InvalidBand { .. })), "{lo} {hi}");
+        for (lo, hi) in [
+            (0.0, 1.0),
+            (-1.0, 1.0),
+            (1.0, 1.0),
+            (2.0, 1.0),
+            (f64::NAN, 1.0),
+            (0.1, f64::INFINITY),
+        ] {
+            let s = RoadSpectrum {
+                n_lo: lo,
+                n_hi: hi,
+                ..base
+            };
+            assert!(
+                matches!(s.validate(), Err(RoadError::InvalidBand { .. })),
+                "{lo} {hi}"
+            );
         }
         for w in [0.0, -2.0, f64::NAN] {
-            let s = RoadSpectrum { waviness: w, ..base };
-            assert!(matches!(s.validate(), Err(RoadError::InvalidWaviness { .. })));
+            let s = RoadSpectrum {
+                waviness: w,
+                ..base
+            };
+            assert!(matches!(
+                s.validate(),
+                Err(RoadError::InvalidWaviness { .. })
+            ));
         }
         assert!(base.validate().is_ok());
     }

@@ -67,7 +67,9 @@ pub enum RoadError {
         limit: f64,
     },
     /// The spatial-frequency band is not `0 < n_lo < n_hi`, both finite.
-    #[error("road band must satisfy 0 < n_lo < n_hi (finite, cycles/m), got n_lo = {n_lo}, n_hi = {n_hi}")]
+    #[error(
+        "road band must satisfy 0 < n_lo < n_hi (finite, cycles/m), got n_lo = {n_lo}, n_hi = {n_hi}"
+    )]
     InvalidBand {
         /// Lower edge given.
         n_lo: f64,
@@ -122,7 +124,9 @@ pub enum RoadError {
         value: f64,
     },
     /// Newmark parameters outside the implicit family.
-    #[error("Newmark parameters must satisfy beta > 0 and gamma >= 0 (finite), got beta = {beta}, gamma = {gamma}")]
+    #[error(
+        "Newmark parameters must satisfy beta > 0 and gamma >= 0 (finite), got beta = {beta}, gamma = {gamma}"
+    )]
     InvalidNewmark {
         /// β given.
         beta: f64,

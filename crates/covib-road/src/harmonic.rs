@@ -12,6 +12,7 @@
 //! are floating-point round-off. The chirp phases `θ j²/2` are reduced modulo 1 with an
 //! error-free product (`fma`), so that large `j` loses no accuracy.
 
+use crate::error::{Result, RoadError};
 use num_complex::Complex64;
 use rustfft::{Fft, FftPlanner};
 use std::f64::consts::TAU;
@@ -72,10 +73,27 @@ impl HarmonicPlan {
     /// A plan for `N = n_out` outputs and `K = n_coef` coefficients, with `θ` (cycles per
     /// output step per coefficient index) and `b` (cycles per output step).
     ///
-    /// # Panics
-    /// If `n_out` or `n_coef` is 0 or exceeds [`MAX_LEN`]; callers validate first.
-    pub fn new(n_out: usize, n_coef: usize, theta: f64, b: f64) -> Self {
-        assert!(n_out > 0 && n_coef > 0 && n_out <= MAX_LEN && n_coef <= MAX_LEN);
+    /// Errors: `n_out` or `n_coef` zero or above [`crate::MAX_SAMPLES`]; `θ` or `b` not
+    /// finite.
+    pub fn new(n_out: usize, n_coef: usize, theta: f64, b: f64) -> Result<Self> {
+        if n_out == 0 || n_out > MAX_LEN {
+            return Err(RoadError::TooManySamples {
+                what: "the harmonic sum's output",
+                value: n_out,
+                max: MAX_LEN,
+            });
+        }
+        if n_coef == 0 || n_coef > MAX_LEN {
+            return Err(RoadError::InvalidComponents {
+                value: n_coef,
+                max: MAX_LEN,
+            });
+        }
+        if !(theta.is_finite() && b.is_finite()) {
+            return Err(RoadError::InvalidSpacing {
+                value: if theta.is_finite() { b } else { theta },
+            });
+        }
         let len = fast_len(n_out + n_coef - 1);
         let half = 0.5 * theta;
         let chirp: Vec<Complex64> = (0..n_out.max(n_coef))
@@ -100,7 +118,16 @@ impl HarmonicPlan {
             kernel[len - j] = chirp[j];
         }
         fft.process(&mut kernel);
-        HarmonicPlan { n_out, n_coef, len, chirp, twiddle, kernel, fft, ifft }
+        Ok(HarmonicPlan {
+            n_out,
+            n_coef,
+            len,
+            chirp,
+            twiddle,
+            kernel,
+            fft,
+            ifft,
+        })
     }
 
     /// Number of outputs `N`.
@@ -116,11 +143,27 @@ impl HarmonicPlan {
     /// Evaluates `y_m` for the coefficients `c_k` into `out` (length `N`); `buf` is a
     /// work buffer resized as needed (reuse it across calls to avoid allocation).
     ///
-    /// # Panics
-    /// If `coef.len() != K` or `out.len() != N`.
-    pub fn eval(&self, coef: &[Complex64], out: &mut [f64], buf: &mut Vec<Complex64>) {
-        assert_eq!(coef.len(), self.n_coef);
-        assert_eq!(out.len(), self.n_out);
+    /// Errors: `coef.len() != K` or `out.len() != N`.
+    pub fn eval(
+        &self,
+        coef: &[Complex64],
+        out: &mut [f64],
+        buf: &mut Vec<Complex64>,
+    ) -> Result<()> {
+        if coef.len() != self.n_coef {
+            return Err(RoadError::DimensionMismatch {
+                what: "the coefficients",
+                expected: self.n_coef,
+                got: coef.len(),
+            });
+        }
+        if out.len() != self.n_out {
+            return Err(RoadError::DimensionMismatch {
+                what: "the output buffer",
+                expected: self.n_out,
+                got: out.len(),
+            });
+        }
         buf.clear();
         buf.resize(self.len, Complex64::new(0.0, 0.0));
         for ((b, c), w) in buf.iter_mut().zip(coef).zip(&self.chirp) {
@@ -134,6 +177,7 @@ impl HarmonicPlan {
         for ((o, b), t) in out.iter_mut().zip(buf.iter()).zip(&self.twiddle) {
             *o = (b * t).re;
         }
+        Ok(())
     }
 }
 
@@ -163,7 +207,7 @@ mod tests {
             assert!(l >= n);
             let mut r = l;
             for p in [2, 3, 5] {
-                while r % p == 0 {
+                while r.is_multiple_of(p) {
                     r /= p;
                 }
             }
@@ -172,13 +216,40 @@ mod tests {
             for m in n..l {
                 let mut r = m;
                 for p in [2, 3, 5] {
-                    while r % p == 0 {
+                    while r.is_multiple_of(p) {
                         r /= p;
                     }
                 }
                 assert_ne!(r, 1, "{m} < {l} is smooth");
             }
         }
+    }
+
+    #[test]
+    fn bad_sizes_are_errors() {
+        assert!(matches!(
+            HarmonicPlan::new(0, 3, 0.1, 0.0),
+            Err(RoadError::TooManySamples { .. })
+        ));
+        assert!(matches!(
+            HarmonicPlan::new(3, 0, 0.1, 0.0),
+            Err(RoadError::InvalidComponents { .. })
+        ));
+        assert!(matches!(
+            HarmonicPlan::new(3, 3, f64::NAN, 0.0),
+            Err(RoadError::InvalidSpacing { .. })
+        ));
+        let plan = HarmonicPlan::new(4, 2, 0.1, 0.0).unwrap();
+        let c = [Complex64::new(1.0, 0.0); 2];
+        let mut buf = Vec::new();
+        assert!(matches!(
+            plan.eval(&c, &mut [0.0; 3], &mut buf),
+            Err(RoadError::DimensionMismatch { .. })
+        ));
+        assert!(matches!(
+            plan.eval(&c[..1], &mut [0.0; 4], &mut buf),
+            Err(RoadError::DimensionMismatch { .. })
+        ));
     }
 
     #[test]
@@ -194,15 +265,22 @@ mod tests {
             let coef: Vec<Complex64> = (0..k)
                 .map(|_| Complex64::new(rng.random::<f64>() - 0.5, rng.random::<f64>() - 0.5))
                 .collect();
-            let plan = HarmonicPlan::new(n, k, theta, b);
+            let plan = HarmonicPlan::new(n, k, theta, b).unwrap();
             let mut fast = vec![0.0; n];
             let mut buf = Vec::new();
-            plan.eval(&coef, &mut fast, &mut buf);
+            plan.eval(&coef, &mut fast, &mut buf).unwrap();
             let mut slow = vec![0.0; n];
             eval_direct(&coef, theta, b, &mut slow);
             let scale = coef.iter().map(|c| c.norm()).sum::<f64>();
-            let err = fast.iter().zip(&slow).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-            assert!(err <= 1e-13 * scale, "n={n} k={k}: err {err:e}, scale {scale}");
+            let err = fast
+                .iter()
+                .zip(&slow)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            assert!(
+                err <= 1e-13 * scale,
+                "n={n} k={k}: err {err:e}, scale {scale}"
+            );
         }
     }
 }

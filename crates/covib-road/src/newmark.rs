@@ -31,7 +31,10 @@ impl Default for NewmarkParams {
     /// The average-acceleration (trapezoidal) rule `β = 1/4, γ = 1/2`: unconditionally
     /// stable, second order, no numerical damping.
     fn default() -> Self {
-        NewmarkParams { beta: 0.25, gamma: 0.5 }
+        NewmarkParams {
+            beta: 0.25,
+            gamma: 0.5,
+        }
     }
 }
 
@@ -117,10 +120,18 @@ where
         let n = m.nrows();
         for (what, x) in [("M", &m), ("C", &c), ("K", &k)] {
             if x.nrows() != x.ncols() {
-                return Err(RoadError::DimensionMismatch { what, expected: x.nrows(), got: x.ncols() });
+                return Err(RoadError::DimensionMismatch {
+                    what,
+                    expected: x.nrows(),
+                    got: x.ncols(),
+                });
             }
             if x.nrows() != n {
-                return Err(RoadError::DimensionMismatch { what, expected: n, got: x.nrows() });
+                return Err(RoadError::DimensionMismatch {
+                    what,
+                    expected: n,
+                    got: x.nrows(),
+                });
             }
         }
         invert(&m, "the mass matrix M")?;
@@ -169,7 +180,11 @@ where
         let n = self.m.nrows();
         for (what, x) in [("q", q), ("q̇", v), ("f", f)] {
             if x.nrows() != n {
-                return Err(RoadError::DimensionMismatch { what, expected: n, got: x.nrows() });
+                return Err(RoadError::DimensionMismatch {
+                    what,
+                    expected: n,
+                    got: x.nrows(),
+                });
             }
         }
         let minv = invert(&self.m, "the mass matrix M")?;
@@ -183,9 +198,15 @@ where
 
     /// Advances one step with the force `f_{n+1}` at the new time `t + h`.
     ///
-    /// # Panics
-    /// If `f_next` has the wrong size.
-    pub fn step(&mut self, f_next: &OVector<f64, D>) {
+    /// Errors: `f_next` of the wrong size (possible only for dynamic sizes).
+    pub fn step(&mut self, f_next: &OVector<f64, D>) -> Result<()> {
+        if f_next.nrows() != self.q.nrows() {
+            return Err(RoadError::DimensionMismatch {
+                what: "f",
+                expected: self.q.nrows(),
+                got: f_next.nrows(),
+            });
+        }
         let [a0, a1, a2, a3, a4, a5] = self.a;
         // u1 = a0 q + a2 v + a3 acc; u2 = a1 q + a4 v + a5 acc.
         for i in 0..self.q.nrows() {
@@ -196,11 +217,23 @@ where
         self.rhs.copy_from(f_next);
         match &self.m_diag {
             Some(d) => self.rhs.zip_zip_apply(d, &self.u1, |r, d, u| *r += d * u),
-            None => matvec_add(self.m.as_slice(), self.u1.as_slice(), self.rhs.as_mut_slice()),
+            None => matvec_add(
+                self.m.as_slice(),
+                self.u1.as_slice(),
+                self.rhs.as_mut_slice(),
+            ),
         }
-        matvec_add(self.c.as_slice(), self.u2.as_slice(), self.rhs.as_mut_slice());
+        matvec_add(
+            self.c.as_slice(),
+            self.u2.as_slice(),
+            self.rhs.as_mut_slice(),
+        );
         self.q_new.fill(0.0);
-        matvec_add(self.keff_inv.as_slice(), self.rhs.as_slice(), self.q_new.as_mut_slice());
+        matvec_add(
+            self.keff_inv.as_slice(),
+            self.rhs.as_slice(),
+            self.q_new.as_mut_slice(),
+        );
         let (h, g) = (self.h, self.gamma);
         for i in 0..self.q.nrows() {
             let qn = self.q_new[i];
@@ -210,6 +243,7 @@ where
             self.q[i] = qn;
         }
         self.t += h;
+        Ok(())
     }
 
     /// Time step `h`.
@@ -242,8 +276,18 @@ where
         0.5 * self.v.dot(&(&self.m * &self.v)) + 0.5 * self.q.dot(&(&self.k * &self.q))
     }
 
-    /// The matrices `(M, C, K)`.
-    pub fn matrices(&self) -> (&OMatrix<f64, D, D>, &OMatrix<f64, D, D>, &OMatrix<f64, D, D>) {
-        (&self.m, &self.c, &self.k)
+    /// The mass matrix `M`.
+    pub fn mass(&self) -> &OMatrix<f64, D, D> {
+        &self.m
+    }
+
+    /// The damping matrix `C`.
+    pub fn damping(&self) -> &OMatrix<f64, D, D> {
+        &self.c
+    }
+
+    /// The stiffness matrix `K`.
+    pub fn stiffness(&self) -> &OMatrix<f64, D, D> {
+        &self.k
     }
 }

@@ -107,7 +107,9 @@ mod tests {
     fn sine_power_lands_at_its_frequency() {
         let fs = 64.0;
         let f0 = 8.0; // on the bin grid for nseg = 256
-        let x: Vec<f64> = (0..8192).map(|i| 3.0 * (std::f64::consts::TAU * f0 * i as f64 / fs).sin()).collect();
+        let x: Vec<f64> = (0..8192)
+            .map(|i| 3.0 * (std::f64::consts::TAU * f0 * i as f64 / fs).sin())
+            .collect();
         let p = welch(&x, fs, 256).unwrap();
         let k = (f0 / (fs / 256.0)) as usize;
         // Power A²/2 = 4.5, spread by the Hann window over bins k-1..k+1.
@@ -119,10 +121,25 @@ mod tests {
     #[test]
     fn bad_arguments_are_errors() {
         let x = vec![0.0; 100];
-        assert!(matches!(welch(&x, 0.0, 16), Err(RoadError::InvalidSampleRate { .. })));
-        assert!(matches!(welch(&x, f64::NAN, 16), Err(RoadError::InvalidSampleRate { .. })));
-        assert!(matches!(welch(&x, 1.0, 200), Err(RoadError::SignalTooShort { .. })));
-        assert!(matches!(welch(&x, 1.0, 15), Err(RoadError::SignalTooShort { .. })));
-        assert!(matches!(welch(&x, 1.0, 4), Err(RoadError::SignalTooShort { .. })));
+        assert!(matches!(
+            welch(&x, 0.0, 16),
+            Err(RoadError::InvalidSampleRate { .. })
+        ));
+        assert!(matches!(
+            welch(&x, f64::NAN, 16),
+            Err(RoadError::InvalidSampleRate { .. })
+        ));
+        assert!(matches!(
+            welch(&x, 1.0, 200),
+            Err(RoadError::SignalTooShort { .. })
+        ));
+        assert!(matches!(
+            welch(&x, 1.0, 15),
+            Err(RoadError::SignalTooShort { .. })
+        ));
+        assert!(matches!(
+            welch(&x, 1.0, 4),
+            Err(RoadError::SignalTooShort { .. })
+        ));
     }
 }

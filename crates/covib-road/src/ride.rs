@@ -90,7 +90,9 @@ impl RideConfig {
             return Err(RoadError::InvalidSpeed { value: self.speed });
         }
         if !(self.duration.is_finite() && self.duration > 0.0) {
-            return Err(RoadError::InvalidDuration { value: self.duration });
+            return Err(RoadError::InvalidDuration {
+                value: self.duration,
+            });
         }
         if !(self.dt.is_finite() && self.dt > 0.0) {
             return Err(RoadError::InvalidTimeStep { value: self.dt });
@@ -98,10 +100,16 @@ impl RideConfig {
         let f_max = self.speed * self.spectrum.n_hi;
         let limit = 1.0 / (10.0 * f_max);
         if self.dt > limit {
-            return Err(RoadError::TimeStepTooCoarse { dt: self.dt, f_max, limit });
+            return Err(RoadError::TimeStepTooCoarse {
+                dt: self.dt,
+                f_max,
+                limit,
+            });
         }
         if !(self.settling.is_finite() && self.settling >= 0.0) {
-            return Err(RoadError::InvalidSettling { value: self.settling });
+            return Err(RoadError::InvalidSettling {
+                value: self.settling,
+            });
         }
         if self.duration <= self.settling {
             return Err(RoadError::DurationShorterThanSettling {
@@ -113,7 +121,11 @@ impl RideConfig {
         if n + 1.0 > MAX_SAMPLES as f64 {
             return Err(RoadError::TooManySamples {
                 what: "the time history",
-                value: if n >= usize::MAX as f64 { usize::MAX } else { n as usize + 1 },
+                value: if n >= usize::MAX as f64 {
+                    usize::MAX
+                } else {
+                    n as usize + 1
+                },
                 max: MAX_SAMPLES,
             });
         }
@@ -153,12 +165,23 @@ impl TyreInputs {
         let steps = cfg.steps();
         let span = model.x_front() - model.x_rear();
         let length = v * steps as f64 * cfg.dt + span;
-        let road = Road::new(&RoadSpec { spectrum: cfg.spectrum, length, components: None, seed: cfg.seed })?;
+        let road = Road::new(&RoadSpec {
+            spectrum: cfg.spectrum,
+            length,
+            components: None,
+            seed: cfg.seed,
+        })?;
         Self::from_road(model, &road, v, cfg.dt, steps)
     }
 
     /// As [`TyreInputs::generate`], on a given road.
-    pub fn from_road(model: &TruckModel, road: &Road, v: f64, dt: f64, steps: usize) -> Result<Self> {
+    pub fn from_road(
+        model: &TruckModel,
+        road: &Road,
+        v: f64,
+        dt: f64,
+        steps: usize,
+    ) -> Result<Self> {
         let mut sampler = road.sampler(v * dt, steps + 1)?;
         let x_rear = model.x_rear();
         let need_velocity = model.tyres.iter().any(|t| t.c != 0.0);
@@ -167,10 +190,10 @@ impl TyreInputs {
         for (j, t) in model.tyres.iter().enumerate() {
             let x0 = t.x - x_rear;
             height[j] = vec![0.0; steps + 1];
-            sampler.heights(t.track, x0, &mut height[j]);
+            sampler.heights(t.track, x0, &mut height[j])?;
             velocity[j] = vec![0.0; steps + 1];
             if need_velocity {
-                sampler.slopes(t.track, x0, &mut velocity[j]);
+                sampler.slopes(t.track, x0, &mut velocity[j])?;
                 velocity[j].iter_mut().for_each(|s| *s *= v);
             }
         }
@@ -254,7 +277,9 @@ pub fn integrate(
     };
     let mut f = Vec15::zeros();
     force(0, &mut f);
-    let q0 = model.k.lu().solve(&f).ok_or(RoadError::Singular { what: "the stiffness matrix K" })?;
+    let q0 = model.k.lu().solve(&f).ok_or(RoadError::Singular {
+        what: "the stiffness matrix K",
+    })?;
     nm.set_state(0.0, &q0, &Vec15::zeros(), &f)?;
     let mut carriage = Vec::with_capacity(n);
     let mut cab = Vec::with_capacity(n);
@@ -262,12 +287,17 @@ pub fn integrate(
     cab.push(nm.acceleration()[CAB_Z]);
     for i in 1..n {
         force(i, &mut f);
-        nm.step(&f);
+        nm.step(&f)?;
         let a = nm.acceleration();
         carriage.push(a[CARRIAGE_Z]);
         cab.push(a[CAB_Z]);
     }
-    Ok(RideResponse { dt, settling, carriage_floor: carriage, cab_floor: cab })
+    Ok(RideResponse {
+        dt,
+        settling,
+        carriage_floor: carriage,
+        cab_floor: cab,
+    })
 }
 
 /// Generates the road under each tyre and integrates (see [`TyreInputs::generate`] and
@@ -283,17 +313,21 @@ pub fn simulate(model: &TruckModel, cfg: &RideConfig) -> Result<RideResponse> {
 pub fn track_response(model: &TruckModel, v: f64, f: f64) -> Result<[[Complex64; 2]; 2]> {
     let w = TAU * f;
     let to_c = |m: &Mat15| m.map(|x| Complex64::new(x, 0.0));
-    let a: SMatrix<Complex64, NDOF, NDOF> = to_c(&(model.k - model.m * (w * w))) + to_c(&model.c) * Complex64::new(0.0, w);
+    let a: SMatrix<Complex64, NDOF, NDOF> =
+        to_c(&(model.k - model.m * (w * w))) + to_c(&model.c) * Complex64::new(0.0, w);
     let lu = a.lu();
     let mut out = [[Complex64::new(0.0, 0.0); 2]; 2];
     for (ti, track) in Track::BOTH.iter().enumerate() {
         let mut rhs = SMatrix::<Complex64, NDOF, 1>::zeros();
         for t in model.tyres.iter().filter(|t| t.track == *track) {
             let g = t.row();
-            let s = Complex64::new(t.k, w * t.c) * Complex64::from_polar(1.0, -w * model.delay(t, v));
+            let s =
+                Complex64::new(t.k, w * t.c) * Complex64::from_polar(1.0, -w * model.delay(t, v));
             rhs += g.map(|x| Complex64::new(x, 0.0)) * s;
         }
-        let x = lu.solve(&rhs).ok_or(RoadError::Singular { what: "the dynamic stiffness K − ω²M + iωC" })?;
+        let x = lu.solve(&rhs).ok_or(RoadError::Singular {
+            what: "the dynamic stiffness K − ω²M + iωC",
+        })?;
         for (oi, o) in Output::BOTH.iter().enumerate() {
             out[oi][ti] = x[o.dof()] * (-w * w);
         }
@@ -314,7 +348,10 @@ pub struct FrequencyDomainRms {
 /// `S_a(f) = Σ_tracks |H_track(f)|² G_d(f/v)/v` (independent tracks), integrated over
 /// `v·n_lo ≤ f ≤ v·n_hi` by composite Simpson in `ln f` with [`FD_INTERVALS`] intervals.
 /// Returns `[carriage floor, cab floor]`.
-pub fn frequency_domain_rms(model: &TruckModel, cfg: &RideConfig) -> Result<[FrequencyDomainRms; 2]> {
+pub fn frequency_domain_rms(
+    model: &TruckModel,
+    cfg: &RideConfig,
+) -> Result<[FrequencyDomainRms; 2]> {
     cfg.spectrum.validate()?;
     if !(cfg.speed.is_finite() && cfg.speed > 0.0) {
         return Err(RoadError::InvalidSpeed { value: cfg.speed });
@@ -324,8 +361,18 @@ pub fn frequency_domain_rms(model: &TruckModel, cfg: &RideConfig) -> Result<[Fre
     let h = (b - a) / FD_INTERVALS as f64;
     let mut acc = [[0.0; 2]; 2];
     for i in 0..=FD_INTERVALS {
-        let f = if i == FD_INTERVALS { v * cfg.spectrum.n_hi } else { (a + i as f64 * h).exp() };
-        let wgt = if i == 0 || i == FD_INTERVALS { 1.0 } else if i % 2 == 1 { 4.0 } else { 2.0 };
+        let f = if i == FD_INTERVALS {
+            v * cfg.spectrum.n_hi
+        } else {
+            (a + i as f64 * h).exp()
+        };
+        let wgt = if i == 0 || i == FD_INTERVALS {
+            1.0
+        } else if i % 2 == 1 {
+            4.0
+        } else {
+            2.0
+        };
         let n = (f / v).clamp(cfg.spectrum.n_lo, cfg.spectrum.n_hi);
         let g = cfg.spectrum.g_d(n) / v;
         let resp = track_response(model, v, f)?;
@@ -338,8 +385,14 @@ pub fn frequency_domain_rms(model: &TruckModel, cfg: &RideConfig) -> Result<[Fre
     }
     let fin = |x: f64| (x * h / 3.0).sqrt();
     Ok([
-        FrequencyDomainRms { rms: fin(acc[0][0]), wk_rms: fin(acc[0][1]) },
-        FrequencyDomainRms { rms: fin(acc[1][0]), wk_rms: fin(acc[1][1]) },
+        FrequencyDomainRms {
+            rms: fin(acc[0][0]),
+            wk_rms: fin(acc[0][1]),
+        },
+        FrequencyDomainRms {
+            rms: fin(acc[1][0]),
+            wk_rms: fin(acc[1][1]),
+        },
     ])
 }
 

@@ -123,17 +123,30 @@ impl Road {
             }
         };
         if k == 0 || k > MAX_COMPONENTS {
-            return Err(RoadError::InvalidComponents { value: k, max: MAX_COMPONENTS });
+            return Err(RoadError::InvalidComponents {
+                value: k,
+                max: MAX_COMPONENTS,
+            });
         }
         let dn = (s.n_hi - s.n_lo) / k as f64;
         let amplitudes = (0..k)
             .map(|i| (2.0 * s.g_d(s.n_lo + (i as f64 + 0.5) * dn) * dn).sqrt())
             .collect();
         let mut rng = ChaCha20Rng::seed_from_u64(spec.seed);
-        let mut draw = || (0..k).map(|_| rng.random::<f64>() * TAU).collect::<Vec<f64>>();
+        let mut draw = || {
+            (0..k)
+                .map(|_| rng.random::<f64>() * TAU)
+                .collect::<Vec<f64>>()
+        };
         let left = draw();
         let right = draw();
-        Ok(Road { spectrum: s, length: spec.length, dn, amplitudes, phases: [left, right] })
+        Ok(Road {
+            spectrum: s,
+            length: spec.length,
+            dn,
+            amplitudes,
+            phases: [left, right],
+        })
     }
 
     /// The spectrum the road was drawn from.
@@ -196,12 +209,22 @@ impl Road {
             return Err(RoadError::InvalidSpacing { value: dx });
         }
         if n == 0 || n > MAX_SAMPLES {
-            return Err(RoadError::TooManySamples { what: "the profile", value: n, max: MAX_SAMPLES });
+            return Err(RoadError::TooManySamples {
+                what: "the profile",
+                value: n,
+                max: MAX_SAMPLES,
+            });
         }
         let theta = self.dn * dx;
         let b = (self.spectrum.n_lo + 0.5 * self.dn) * dx;
-        let plan = HarmonicPlan::new(n, self.component_count(), theta, b);
-        Ok(Sampler { road: self, dx, plan, coef: Vec::new(), buf: Vec::new() })
+        let plan = HarmonicPlan::new(n, self.component_count(), theta, b)?;
+        Ok(Sampler {
+            road: self,
+            dx,
+            plan,
+            coef: Vec::new(),
+            buf: Vec::new(),
+        })
     }
 
     /// Samples both tracks at `x_m = m·dx`, `0 ≤ x_m ≤ L`, exactly (the harmonic sum
@@ -213,13 +236,21 @@ impl Road {
         }
         let limit = 1.0 / (4.0 * self.spectrum.n_hi);
         if dx > limit {
-            return Err(RoadError::SpacingTooCoarse { dx, n_hi: self.spectrum.n_hi, limit });
+            return Err(RoadError::SpacingTooCoarse {
+                dx,
+                n_hi: self.spectrum.n_hi,
+                limit,
+            });
         }
         let nf = (self.length / dx + 1e-9).floor() + 1.0;
         if nf > MAX_SAMPLES as f64 {
             return Err(RoadError::TooManySamples {
                 what: "the profile",
-                value: if nf > usize::MAX as f64 { usize::MAX } else { nf as usize },
+                value: if nf > usize::MAX as f64 {
+                    usize::MAX
+                } else {
+                    nf as usize
+                },
                 max: MAX_SAMPLES,
             });
         }
@@ -227,8 +258,8 @@ impl Road {
         let mut s = self.sampler(dx, n)?;
         let mut left = vec![0.0; n];
         let mut right = vec![0.0; n];
-        s.heights(Track::Left, 0.0, &mut left);
-        s.heights(Track::Right, 0.0, &mut right);
+        s.heights(Track::Left, 0.0, &mut left)?;
+        s.heights(Track::Right, 0.0, &mut right)?;
         Ok(Profile { dx, left, right })
     }
 }
@@ -269,26 +300,28 @@ impl Sampler<'_> {
             let c = n * x0;
             let c = c - c.round();
             let z = Complex64::from_polar(r.amplitudes[k], ph[k] + TAU * c);
-            if derivative { z * Complex64::new(0.0, TAU * n) } else { z }
+            if derivative {
+                z * Complex64::new(0.0, TAU * n)
+            } else {
+                z
+            }
         }));
     }
 
     /// `w(x0 + m·dx)` into `out` (length [`Sampler::len`]).
     ///
-    /// # Panics
-    /// If `out` has the wrong length.
-    pub fn heights(&mut self, track: Track, x0: f64, out: &mut [f64]) {
+    /// Errors: `out` not of length [`Sampler::len`].
+    pub fn heights(&mut self, track: Track, x0: f64, out: &mut [f64]) -> Result<()> {
         self.fill(track, x0, false);
-        self.plan.eval(&self.coef, out, &mut self.buf);
+        self.plan.eval(&self.coef, out, &mut self.buf)
     }
 
     /// `dw/dx (x0 + m·dx)` (the exact derivative of the sum) into `out`.
     ///
-    /// # Panics
-    /// If `out` has the wrong length.
-    pub fn slopes(&mut self, track: Track, x0: f64, out: &mut [f64]) {
+    /// Errors: `out` not of length [`Sampler::len`].
+    pub fn slopes(&mut self, track: Track, x0: f64, out: &mut [f64]) -> Result<()> {
         self.fill(track, x0, true);
-        self.plan.eval(&self.coef, out, &mut self.buf);
+        self.plan.eval(&self.coef, out, &mut self.buf)
     }
 }
 

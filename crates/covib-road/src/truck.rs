@@ -23,12 +23,21 @@ pub const AXLE_Z: [usize; 3] = [9, 11, 13];
 
 /// DOF names, in order.
 pub const DOF_NAMES: [&str; NDOF] = [
-    "chassis z", "chassis roll", "chassis pitch",
-    "cab z", "cab roll", "cab pitch",
-    "carriage z", "carriage roll", "carriage pitch",
-    "front axle z", "front axle roll",
-    "middle axle z", "middle axle roll",
-    "rear axle z", "rear axle roll",
+    "chassis z",
+    "chassis roll",
+    "chassis pitch",
+    "cab z",
+    "cab roll",
+    "cab pitch",
+    "carriage z",
+    "carriage roll",
+    "carriage pitch",
+    "front axle z",
+    "front axle roll",
+    "middle axle z",
+    "middle axle roll",
+    "rear axle z",
+    "rear axle roll",
 ];
 
 /// One tyre: a vertical spring (and damper) from the road to an axle.
@@ -96,12 +105,21 @@ impl TruckModel {
     pub fn from_params(p: &Params) -> Self {
         let mut m = Mat15::zeros();
         let masses = [
-            p["m_cha"], p["ix_cha"], p["iy_cha"],
-            p["m_cab"], p["ix_cab"], p["iy_cab"],
-            p["m_car"], p["ix_car"], p["iy_car"],
-            p["m_ax1"], p["ix_ax1"],
-            p["m_ax2"], p["ix_ax2"],
-            p["m_ax3"], p["ix_ax3"],
+            p["m_cha"],
+            p["ix_cha"],
+            p["iy_cha"],
+            p["m_cab"],
+            p["ix_cab"],
+            p["iy_cab"],
+            p["m_car"],
+            p["ix_car"],
+            p["iy_car"],
+            p["m_ax1"],
+            p["ix_ax1"],
+            p["m_ax2"],
+            p["ix_ax2"],
+            p["m_ax3"],
+            p["ix_ax3"],
         ];
         for (i, v) in masses.into_iter().enumerate() {
             m[(i, i)] = v;
@@ -194,7 +212,10 @@ impl TruckModel {
 
     /// Longitudinal position of the front axle, m.
     pub fn x_front(&self) -> f64 {
-        self.tyres.iter().map(|t| t.x).fold(f64::NEG_INFINITY, f64::max)
+        self.tyres
+            .iter()
+            .map(|t| t.x)
+            .fold(f64::NEG_INFINITY, f64::max)
     }
 
     /// Longitudinal position of the rearmost axle, m.

@@ -79,17 +79,26 @@ impl Weighting {
         }
         let n = signal.len();
         if n < 2 {
-            return Err(RoadError::SignalTooShort { what: "weighted RMS", got: n, needed: 2 });
+            return Err(RoadError::SignalTooShort {
+                what: "weighted RMS",
+                got: n,
+                needed: 2,
+            });
         }
         let mut planner = RealFftPlanner::<f64>::new();
         let fft = planner.plan_fft_forward(n);
         let mut input = signal.to_vec();
         let mut spec = fft.make_output_vec();
-        fft.process(&mut input, &mut spec).expect("buffer sizes come from the plan");
+        fft.process(&mut input, &mut spec)
+            .expect("buffer sizes come from the plan");
         let nbin = spec.len();
         let mut sum = 0.0;
         for (k, z) in spec.iter().enumerate() {
-            let c = if k == 0 || (n % 2 == 0 && k == nbin - 1) { 1.0 } else { 2.0 };
+            let c = if k == 0 || (n.is_multiple_of(2) && k == nbin - 1) {
+                1.0
+            } else {
+                2.0
+            };
             let w = self.magnitude(k as f64 * fs / n as f64);
             sum += c * z.norm_sqr() * w * w;
         }
@@ -126,7 +135,10 @@ mod tests {
         ];
         for (f, t) in table {
             let w = W_K.magnitude(f) * 1000.0;
-            assert!((w - t).abs() <= (0.01 * t).max(0.5), "f = {f}: {w} vs table {t}");
+            assert!(
+                (w - t).abs() <= (0.01 * t).max(0.5),
+                "f = {f}: {w} vs table {t}"
+            );
         }
     }
 
@@ -136,7 +148,9 @@ mod tests {
         let fs = 1000.0;
         let n = 10_000;
         for f in [1.0, 4.0, 12.5] {
-            let x: Vec<f64> = (0..n).map(|i| 2.0 * (TAU * f * i as f64 / fs).sin()).collect();
+            let x: Vec<f64> = (0..n)
+                .map(|i| 2.0 * (TAU * f * i as f64 / fs).sin())
+                .collect();
             let r = W_K.weighted_rms(&x, fs).unwrap();
             let e = 2.0 * W_K.magnitude(f) / 2f64.sqrt();
             assert!((r / e - 1.0).abs() < 1e-10, "{f}: {r} vs {e}");
@@ -145,7 +159,13 @@ mod tests {
 
     #[test]
     fn bad_arguments_are_errors() {
-        assert!(matches!(W_K.weighted_rms(&[1.0, 2.0], -1.0), Err(RoadError::InvalidSampleRate { .. })));
-        assert!(matches!(W_K.weighted_rms(&[1.0], 1.0), Err(RoadError::SignalTooShort { .. })));
+        assert!(matches!(
+            W_K.weighted_rms(&[1.0, 2.0], -1.0),
+            Err(RoadError::InvalidSampleRate { .. })
+        ));
+        assert!(matches!(
+            W_K.weighted_rms(&[1.0], 1.0),
+            Err(RoadError::SignalTooShort { .. })
+        ));
     }
 }

@@ -18,14 +18,21 @@ fn damped_free_vibration_matches_closed_form() {
     let h = 0.005 / w; // ωh = 0.005: global error ~ (ωh)² ωt / 12 ≈ 1e-4 of the amplitude at ωt = 50
     let (q0, v0) = (0.01, -0.3);
     let mut nm = sdof(m, c, k, h, NewmarkParams::default());
-    nm.set_state(0.0, &Vector1::new(q0), &Vector1::new(v0), &Vector1::new(0.0)).unwrap();
+    nm.set_state(
+        0.0,
+        &Vector1::new(q0),
+        &Vector1::new(v0),
+        &Vector1::new(0.0),
+    )
+    .unwrap();
     let wd = w * (1.0 - zeta * zeta).sqrt();
     let amp = (q0 * q0 + ((v0 + zeta * w * q0) / wd).powi(2)).sqrt();
     let steps = (50.0 / (w * h)) as usize;
     for _ in 0..steps {
-        nm.step(&Vector1::new(0.0));
+        nm.step(&Vector1::new(0.0)).unwrap();
         let t = nm.time();
-        let exact = (-zeta * w * t).exp() * (q0 * (wd * t).cos() + (v0 + zeta * w * q0) / wd * (wd * t).sin());
+        let exact = (-zeta * w * t).exp()
+            * (q0 * (wd * t).cos() + (v0 + zeta * w * q0) / wd * (wd * t).sin());
         assert!((nm.displacement()[0] - exact).abs() < 2e-4 * amp, "t = {t}");
     }
 }
@@ -44,7 +51,7 @@ fn harmonic_steady_state_amplitude() {
         let mut peak: f64 = 0.0;
         for i in 0..n_settle + n_meas {
             let t = (i + 1) as f64 * h;
-            nm.step(&Vector1::new(f0 * (omega * t).sin()));
+            nm.step(&Vector1::new(f0 * (omega * t).sin())).unwrap();
             if i >= n_settle {
                 peak = peak.max(nm.displacement()[0].abs());
             }
@@ -65,12 +72,21 @@ fn average_acceleration_period_is_exactly_elongated() {
         let w = 2.0;
         let h = wh / w;
         let mut nm = sdof(m, 0.0, k, h, NewmarkParams::default());
-        nm.set_state(0.0, &Vector1::new(1.0), &Vector1::new(0.0), &Vector1::new(0.0)).unwrap();
+        nm.set_state(
+            0.0,
+            &Vector1::new(1.0),
+            &Vector1::new(0.0),
+            &Vector1::new(0.0),
+        )
+        .unwrap();
         let wbar_h = 2.0 * (wh / 2.0).atan();
         for n in 1..=2000 {
-            nm.step(&Vector1::new(0.0));
+            nm.step(&Vector1::new(0.0)).unwrap();
             let e = (n as f64 * wbar_h).cos();
-            assert!((nm.displacement()[0] - e).abs() < 1e-11, "ωh = {wh}, n = {n}");
+            assert!(
+                (nm.displacement()[0] - e).abs() < 1e-11,
+                "ωh = {wh}, n = {n}"
+            );
         }
     }
     // The small-step expansion ΔT/T ≈ (ωh)²/12: the exact form differs by O((ωh)⁴).
@@ -84,7 +100,9 @@ fn energy_balance_with_damping() {
     // For the trapezoidal rule, exactly: E_N − E_0 = Σ Δqᵀ f̄ − Σ h v̄ᵀ C v̄
     // (input work = stored + dissipated), with f̄, v̄ the step averages.
     let m = SMatrix::<f64, 3, 3>::new(2.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 3.0);
-    let k = SMatrix::<f64, 3, 3>::new(300.0, -100.0, 0.0, -100.0, 250.0, -150.0, 0.0, -150.0, 150.0);
+    let k = SMatrix::<f64, 3, 3>::new(
+        300.0, -100.0, 0.0, -100.0, 250.0, -150.0, 0.0, -150.0, 150.0,
+    );
     let c = k * 0.01 + m * 0.5;
     let h = 1e-3;
     let mut nm = Newmark::new(m, c, k, h, NewmarkParams::default()).unwrap();
@@ -97,7 +115,7 @@ fn energy_balance_with_damping() {
         let (q0, v0) = (*nm.displacement(), *nm.velocity());
         let f0 = force(n as f64 * h);
         let f1 = force((n + 1) as f64 * h);
-        nm.step(&f1);
+        nm.step(&f1).unwrap();
         let dq = nm.displacement() - q0;
         let vbar = (nm.velocity() + v0) * 0.5;
         work += dq.dot(&((f0 + f1) * 0.5));
@@ -105,7 +123,10 @@ fn energy_balance_with_damping() {
     }
     let stored = nm.energy() - e0;
     assert!(work > 0.0 && dissipated > 0.0 && stored > 0.0);
-    assert!((work - dissipated - stored).abs() < 1e-12 * work, "{work} {dissipated} {stored}");
+    assert!(
+        (work - dissipated - stored).abs() < 1e-12 * work,
+        "{work} {dissipated} {stored}"
+    );
 }
 
 #[test]
@@ -113,14 +134,17 @@ fn fixed_and_dynamic_sizes_agree() {
     let m = SMatrix::<f64, 2, 2>::new(1.0, 0.2, 0.2, 2.0);
     let c = SMatrix::<f64, 2, 2>::new(0.3, -0.1, -0.1, 0.2);
     let k = SMatrix::<f64, 2, 2>::new(50.0, -20.0, -20.0, 40.0);
-    let p = NewmarkParams { beta: 0.3, gamma: 0.6 };
+    let p = NewmarkParams {
+        beta: 0.3,
+        gamma: 0.6,
+    };
     let mut a = Newmark::new(m, c, k, 0.01, p).unwrap();
     let dm = |x: &SMatrix<f64, 2, 2>| DMatrix::from_fn(2, 2, |i, j| x[(i, j)]);
     let mut b = Newmark::new(dm(&m), dm(&c), dm(&k), 0.01, p).unwrap();
     for n in 0..500 {
         let f = (n as f64 * 0.03).sin();
-        a.step(&SVector::<f64, 2>::new(f, -f));
-        b.step(&DVector::from_vec(vec![f, -f]));
+        a.step(&SVector::<f64, 2>::new(f, -f)).unwrap();
+        b.step(&DVector::from_vec(vec![f, -f])).unwrap();
     }
     assert!((a.displacement()[0] - b.displacement()[0]).abs() < 1e-14);
     assert!((a.velocity()[1] - b.velocity()[1]).abs() < 1e-13);
@@ -137,7 +161,14 @@ fn invalid_inputs_are_errors() {
         let e = Newmark::new(one(), one(), one(), 0.1, NewmarkParams { beta, gamma }).unwrap_err();
         assert!(matches!(e, RoadError::InvalidNewmark { .. }), "{e}");
     }
-    let e = Newmark::new(Matrix1::new(0.0), one(), one(), 0.1, NewmarkParams::default()).unwrap_err();
+    let e = Newmark::new(
+        Matrix1::new(0.0),
+        one(),
+        one(),
+        0.1,
+        NewmarkParams::default(),
+    )
+    .unwrap_err();
     assert!(matches!(e, RoadError::Singular { .. }), "{e}");
     let e = Newmark::new(
         DMatrix::identity(2, 2),
@@ -148,8 +179,22 @@ fn invalid_inputs_are_errors() {
     )
     .unwrap_err();
     assert!(matches!(e, RoadError::DimensionMismatch { .. }), "{e}");
-    let mut nm = Newmark::new(DMatrix::identity(2, 2), DMatrix::identity(2, 2), DMatrix::identity(2, 2), 0.1, NewmarkParams::default()).unwrap();
-    let e = nm.set_state(0.0, &DVector::zeros(3), &DVector::zeros(2), &DVector::zeros(2)).unwrap_err();
+    let mut nm = Newmark::new(
+        DMatrix::identity(2, 2),
+        DMatrix::identity(2, 2),
+        DMatrix::identity(2, 2),
+        0.1,
+        NewmarkParams::default(),
+    )
+    .unwrap();
+    let e = nm
+        .set_state(
+            0.0,
+            &DVector::zeros(3),
+            &DVector::zeros(2),
+            &DVector::zeros(2),
+        )
+        .unwrap_err();
     assert!(matches!(e, RoadError::DimensionMismatch { .. }), "{e}");
 }
 
@@ -179,7 +224,7 @@ proptest! {
         nm.set_state(0.0, &q, &z, &z).unwrap();
         let e0 = nm.energy();
         for _ in 0..300 {
-            nm.step(&z);
+            nm.step(&z).unwrap();
         }
         prop_assert!((nm.energy() - e0).abs() <= 1e-11 * e0, "{} vs {}", nm.energy(), e0);
     }

@@ -2,9 +2,8 @@
 //! transfer function and the frequency-domain RMS, and the input checks.
 
 use covib_road::{
-    AXLE_Z, Output, RideConfig, RideSummary, RoadClass, RoadError,
-    RoadSpec, TruckModel, TyreInputs, Vec15, frequency_domain_rms, integrate, simulate,
-    track_response,
+    AXLE_Z, Output, RideConfig, RideSummary, RoadClass, RoadError, RoadSpec, TruckModel,
+    TyreInputs, Vec15, frequency_domain_rms, integrate, simulate, track_response,
 };
 use covib_vehicle::Params;
 
@@ -43,7 +42,10 @@ fn rigid_motions_deform_only_the_tyres() {
             u[AXLE_Z[a] + 1] = roll;
         }
         let r = (t.k - k_tyres) * u;
-        assert!(r.abs().max() < 1e-6 * t.k.abs().max(), "{z} {roll} {pitch}: {r}");
+        assert!(
+            r.abs().max() < 1e-6 * t.k.abs().max(),
+            "{z} {roll} {pitch}: {r}"
+        );
     }
 }
 
@@ -75,7 +77,11 @@ fn static_axle_loads_follow_the_lever_rule() {
     // Upward tyre force on the truck: −k g·q (road at 0).
     let load: Vec<f64> = t.tyres.iter().map(|ty| -ty.k * ty.row().dot(&q)).collect();
     assert!((load.iter().sum::<f64>() - w).abs() < 1e-9 * w);
-    assert!((load[0] + load[1] - f_front).abs() < 1e-9 * w, "{} vs {f_front}", load[0] + load[1]);
+    assert!(
+        (load[0] + load[1] - f_front).abs() < 1e-9 * w,
+        "{} vs {f_front}",
+        load[0] + load[1]
+    );
     assert!((load[2] + load[3] - (load[4] + load[5])).abs() < 1e-9 * w);
     assert!((load[0] - load[1]).abs() < 1e-9 * w, "left-right symmetric");
 }
@@ -88,7 +94,12 @@ fn single_harmonic_road_matches_the_transfer_function() {
     let t = TruckModel::baseline();
     let v = 15.0;
     for (lo, hi) in [(0.09, 0.11), (0.5, 0.52), (0.7, 0.72)] {
-        let road = RoadSpec::new(RoadClass::C, 2000.0).with_band(lo, hi).with_components(1).with_seed(9).build().unwrap();
+        let road = RoadSpec::new(RoadClass::C, 2000.0)
+            .with_band(lo, hi)
+            .with_components(1)
+            .with_seed(9)
+            .build()
+            .unwrap();
         let n0 = road.frequency(0);
         let f = v * n0;
         let dt = 1e-3;
@@ -100,13 +111,25 @@ fn single_harmonic_road_matches_the_transfer_function() {
         // The front tyre is at s = v t + span; the sum's phase there is φ + 2π n0 span.
         let span = t.x_front() - t.x_rear();
         for (oi, out) in Output::BOTH.iter().enumerate() {
-            let zl = num_complex::Complex64::from_polar(a, road.phases(covib_road::Track::Left)[0] + std::f64::consts::TAU * n0 * span);
-            let zr = num_complex::Complex64::from_polar(a, road.phases(covib_road::Track::Right)[0] + std::f64::consts::TAU * n0 * span);
+            let zl = num_complex::Complex64::from_polar(
+                a,
+                road.phases(covib_road::Track::Left)[0] + std::f64::consts::TAU * n0 * span,
+            );
+            let zr = num_complex::Complex64::from_polar(
+                a,
+                road.phases(covib_road::Track::Right)[0] + std::f64::consts::TAU * n0 * span,
+            );
             let amp = (h[oi][0] * zl + h[oi][1] * zr).norm();
             let peak = r.settled(*out).iter().fold(0.0f64, |m, x| m.max(x.abs()));
-            assert!((peak / amp - 1.0).abs() < 2e-3, "{out:?} at {f} Hz: {peak} vs {amp}");
+            assert!(
+                (peak / amp - 1.0).abs() < 2e-3,
+                "{out:?} at {f} Hz: {peak} vs {amp}"
+            );
             let rms = r.rms(*out);
-            assert!((rms / (amp / 2f64.sqrt()) - 1.0).abs() < 2e-3, "{out:?} rms at {f} Hz");
+            assert!(
+                (rms / (amp / 2f64.sqrt()) - 1.0).abs() < 2e-3,
+                "{out:?} rms at {f} Hz"
+            );
         }
     }
 }
@@ -119,12 +142,21 @@ fn time_and_frequency_domain_rms_agree() {
     // ~96 % of the multisine's period L/v, so the cross terms between components do not
     // cancel exactly (seed 1 gives about 2 % low for both outputs).
     let t = TruckModel::baseline();
-    let cfg = RideConfig { duration: 120.0, ..RideConfig::kmh(RoadClass::B, 60.0) };
+    let cfg = RideConfig {
+        duration: 120.0,
+        ..RideConfig::kmh(RoadClass::B, 60.0)
+    };
     let r = simulate(&t, &cfg).unwrap();
     let s = RideSummary::new(&t, &cfg, &r).unwrap();
     for o in [s.carriage_floor, s.cab_floor] {
-        assert!((o.rms_m_s2 / o.rms_frequency_domain_m_s2 - 1.0).abs() < 0.03, "{o:?}");
-        assert!((o.wk_rms_m_s2 / o.wk_rms_frequency_domain_m_s2 - 1.0).abs() < 0.03, "{o:?}");
+        assert!(
+            (o.rms_m_s2 / o.rms_frequency_domain_m_s2 - 1.0).abs() < 0.03,
+            "{o:?}"
+        );
+        assert!(
+            (o.wk_rms_m_s2 / o.wk_rms_frequency_domain_m_s2 - 1.0).abs() < 0.03,
+            "{o:?}"
+        );
         assert!(o.wk_rms_m_s2 < o.rms_m_s2);
     }
     // The Welch PSD integrates to the variance of the settled record (within the
@@ -139,11 +171,20 @@ fn rms_scales_with_the_road_class() {
     // Linear model: class C has 4x the PSD of class B, so twice the RMS, exactly, for the
     // same seed (same phases).
     let t = TruckModel::baseline();
-    let b = RideConfig { duration: 10.0, ..RideConfig::kmh(RoadClass::B, 50.0) };
-    let c = RideConfig { duration: 10.0, ..RideConfig::kmh(RoadClass::C, 50.0) };
+    let b = RideConfig {
+        duration: 10.0,
+        ..RideConfig::kmh(RoadClass::B, 50.0)
+    };
+    let c = RideConfig {
+        duration: 10.0,
+        ..RideConfig::kmh(RoadClass::C, 50.0)
+    };
     let (rb, rc) = (simulate(&t, &b).unwrap(), simulate(&t, &c).unwrap());
     assert!((rc.rms(Output::CabFloor) / rb.rms(Output::CabFloor) - 2.0).abs() < 1e-9);
-    let (fb, fc) = (frequency_domain_rms(&t, &b).unwrap(), frequency_domain_rms(&t, &c).unwrap());
+    let (fb, fc) = (
+        frequency_domain_rms(&t, &b).unwrap(),
+        frequency_domain_rms(&t, &c).unwrap(),
+    );
     assert!((fc[0].rms / fb[0].rms - 2.0).abs() < 1e-12);
 }
 
@@ -181,25 +222,73 @@ fn invalid_ride_inputs_are_typed_errors() {
         e
     };
     for v in [0.0, -3.0, f64::NAN] {
-        check(RideConfig { speed: v, ..ok }, |e| matches!(e, RoadError::InvalidSpeed { .. }));
-        assert!(matches!(frequency_domain_rms(&t, &RideConfig { speed: v, ..ok }), Err(RoadError::InvalidSpeed { .. })));
+        check(RideConfig { speed: v, ..ok }, |e| {
+            matches!(e, RoadError::InvalidSpeed { .. })
+        });
+        assert!(matches!(
+            frequency_domain_rms(&t, &RideConfig { speed: v, ..ok }),
+            Err(RoadError::InvalidSpeed { .. })
+        ));
     }
     for d in [0.0, -1.0, f64::INFINITY] {
-        check(RideConfig { duration: d, ..ok }, |e| matches!(e, RoadError::InvalidDuration { .. }));
+        check(RideConfig { duration: d, ..ok }, |e| {
+            matches!(e, RoadError::InvalidDuration { .. })
+        });
     }
     for dt in [0.0, -1e-3, f64::NAN] {
-        check(RideConfig { dt, ..ok }, |e| matches!(e, RoadError::InvalidTimeStep { .. }));
+        check(RideConfig { dt, ..ok }, |e| {
+            matches!(e, RoadError::InvalidTimeStep { .. })
+        });
     }
     // 60 km/h, n_hi = 2.83: v·n_hi = 47.2 Hz, so dt ≤ 1/(10·47.2) = 2.12 ms.
-    let e = check(RideConfig { dt: 0.005, ..ok }, |e| matches!(e, RoadError::TimeStepTooCoarse { .. }));
+    let e = check(RideConfig { dt: 0.005, ..ok }, |e| {
+        matches!(e, RoadError::TimeStepTooCoarse { .. })
+    });
     let msg = e.to_string();
-    assert!(msg.contains("0.005") && msg.contains("47.1") && msg.contains("1/(10·v·n_hi)"), "{msg}");
-    check(RideConfig { duration: 4.0, ..ok }, |e| matches!(e, RoadError::DurationShorterThanSettling { .. }));
-    check(RideConfig { settling: -1.0, ..ok }, |e| matches!(e, RoadError::InvalidSettling { .. }));
-    check(RideConfig { spectrum: ok.spectrum.with_band_for_test(3.0, 1.0), ..ok }, |e| matches!(e, RoadError::InvalidBand { .. }));
-    check(RideConfig { duration: 1e6, dt: 1e-5, ..ok }, |e| matches!(e, RoadError::TooManySamples { .. }));
-    check(RideConfig { duration: 5.005, ..ok }, |e| matches!(e, RoadError::SignalTooShort { .. }));
-    assert!(matches!("K".parse::<RoadClass>(), Err(RoadError::UnknownClass { .. })));
+    assert!(
+        msg.contains("0.005") && msg.contains("47.1") && msg.contains("1/(10·v·n_hi)"),
+        "{msg}"
+    );
+    check(
+        RideConfig {
+            duration: 4.0,
+            ..ok
+        },
+        |e| matches!(e, RoadError::DurationShorterThanSettling { .. }),
+    );
+    check(
+        RideConfig {
+            settling: -1.0,
+            ..ok
+        },
+        |e| matches!(e, RoadError::InvalidSettling { .. }),
+    );
+    check(
+        RideConfig {
+            spectrum: ok.spectrum.with_band_for_test(3.0, 1.0),
+            ..ok
+        },
+        |e| matches!(e, RoadError::InvalidBand { .. }),
+    );
+    check(
+        RideConfig {
+            duration: 1e6,
+            dt: 1e-5,
+            ..ok
+        },
+        |e| matches!(e, RoadError::TooManySamples { .. }),
+    );
+    check(
+        RideConfig {
+            duration: 5.005,
+            ..ok
+        },
+        |e| matches!(e, RoadError::SignalTooShort { .. }),
+    );
+    assert!(matches!(
+        "K".parse::<RoadClass>(),
+        Err(RoadError::UnknownClass { .. })
+    ));
 }
 
 trait BandForTest {

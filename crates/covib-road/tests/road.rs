@@ -1,27 +1,41 @@
 //! Road profiles: the FFT evaluation equals the harmonic sum, the spectrum is ISO 8608's,
 //! the tracks are uncorrelated, and every bad input is a typed error.
 
-use covib_road::{Road, RoadClass, RoadError, RoadSpec, RoadSpectrum, Track, welch};
+use covib_road::{RoadClass, RoadError, RoadSpec, RoadSpectrum, Track, welch};
 
 #[test]
 fn fft_sampling_equals_the_direct_double_loop() {
     // Small case, O(N·K) reference: heights and slopes at an arbitrary start x0.
-    let road = RoadSpec::new(RoadClass::C, 60.0).with_seed(5).build().unwrap();
-    assert_eq!(road.component_count(), ((2.83f64 - 0.011) * 60.0).ceil() as usize);
+    let road = RoadSpec::new(RoadClass::C, 60.0)
+        .with_seed(5)
+        .build()
+        .unwrap();
+    assert_eq!(
+        road.component_count(),
+        ((2.83f64 - 0.011) * 60.0).ceil() as usize
+    );
     for (dx, x0, n) in [(0.05, 0.0, 1201), (0.0137, 1.2345, 900), (0.08, 17.0, 40)] {
         let mut s = road.sampler(dx, n).unwrap();
         let mut h = vec![0.0; n];
         let mut d = vec![0.0; n];
         for track in Track::BOTH {
-            s.heights(track, x0, &mut h);
-            s.slopes(track, x0, &mut d);
+            s.heights(track, x0, &mut h).unwrap();
+            s.slopes(track, x0, &mut d).unwrap();
             let hmax = h.iter().fold(0.0f64, |a, b| a.max(b.abs()));
             let dmax = d.iter().fold(0.0f64, |a, b| a.max(b.abs()));
             for m in 0..n {
                 let x = x0 + m as f64 * dx;
                 let (he, de) = (road.height_direct(track, x), road.slope_direct(track, x));
-                assert!((h[m] - he).abs() <= 1e-12 * hmax, "height at x = {x}: {} vs {he}", h[m]);
-                assert!((d[m] - de).abs() <= 1e-12 * dmax, "slope at x = {x}: {} vs {de}", d[m]);
+                assert!(
+                    (h[m] - he).abs() <= 1e-12 * hmax,
+                    "height at x = {x}: {} vs {he}",
+                    h[m]
+                );
+                assert!(
+                    (d[m] - de).abs() <= 1e-12 * dmax,
+                    "slope at x = {x}: {} vs {de}",
+                    d[m]
+                );
             }
         }
     }
@@ -70,7 +84,10 @@ fn check_spectrum(spec: RoadSpec, tol: f64) {
         }
         assert!(count >= 15);
         let ratio = est / gd;
-        assert!((ratio - 1.0).abs() < tol, "{spec:?}: band [{lo}, {hi}): ratio {ratio}");
+        assert!(
+            (ratio - 1.0).abs() < tol,
+            "{spec:?}: band [{lo}, {hi}): ratio {ratio}"
+        );
         lo = hi;
     }
 }
@@ -84,7 +101,12 @@ fn averaged_periodogram_matches_iso8608() {
         check_spectrum(RoadSpec::new(class, 20_000.0).with_seed(seed), 0.10);
     }
     // The waviness exponent is honoured too.
-    check_spectrum(RoadSpec::new(RoadClass::C, 20_000.0).with_seed(14).with_waviness(1.5), 0.10);
+    check_spectrum(
+        RoadSpec::new(RoadClass::C, 20_000.0)
+            .with_seed(14)
+            .with_waviness(1.5),
+        0.10,
+    );
 }
 
 #[test]
@@ -93,7 +115,10 @@ fn tracks_are_uncorrelated_by_default() {
     // correlation is ρ ≈ Σ a_k² cos(φL_k − φR_k) / Σ a_k² with independent uniform phase
     // differences: mean 0, standard deviation σ = sqrt(Σ a_k⁴ / 2) / Σ a_k². The bound is
     // 4σ (two-sided normal tail 6e-5).
-    let road = RoadSpec::new(RoadClass::C, 20_000.0).with_seed(3).build().unwrap();
+    let road = RoadSpec::new(RoadClass::C, 20_000.0)
+        .with_seed(3)
+        .build()
+        .unwrap();
     let p = road.profile(0.05).unwrap();
     let dot = |x: &[f64], y: &[f64]| x.iter().zip(y).map(|(a, b)| a * b).sum::<f64>();
     let rho = dot(&p.left, &p.right) / (dot(&p.left, &p.left) * dot(&p.right, &p.right)).sqrt();
@@ -137,6 +162,11 @@ fn bad_inputs_are_typed_errors() {
         other => panic!("{other}"),
     }
     assert!(e.to_string().contains("1/(4·n_hi)"), "{e}");
-    let e = RoadSpec::new(RoadClass::A, 1e7).with_components(10).build().unwrap().profile(1e-4).unwrap_err();
+    let e = RoadSpec::new(RoadClass::A, 1e7)
+        .with_components(10)
+        .build()
+        .unwrap()
+        .profile(1e-4)
+        .unwrap_err();
     assert!(matches!(e, RoadError::TooManySamples { .. }), "{e}");
 }
