@@ -186,6 +186,7 @@ pub struct LyapunovWorkspace {
     w: Vec<f64>,
     d: Vec<f64>,
     e: Vec<f64>,
+    idx: Vec<usize>,
 }
 
 impl LyapunovWorkspace {
@@ -261,8 +262,12 @@ impl LyapunovWorkspace {
     /// As [`inspection_matrix`].
     pub fn inspection_norm(&mut self, d: &DMatrix<f64>) -> Result<f64> {
         let n = check_square(d)?;
-        let idx: Vec<usize> = (0..n).collect();
-        self.norm_of_submatrix(d.as_slice(), n, &idx, default_iteration_cap(n))
+        let mut idx = std::mem::take(&mut self.idx);
+        idx.clear();
+        idx.extend(0..n);
+        let result = self.norm_of_submatrix(d.as_slice(), n, &idx, default_iteration_cap(n));
+        self.idx = idx;
+        result
     }
 }
 
