@@ -11,7 +11,18 @@ fn ride(c: &mut Criterion) {
     let cfg = RideConfig::kmh(RoadClass::B, 60.0);
     let inputs = TyreInputs::generate(&model, &cfg).unwrap();
     c.bench_function("ride/integrate_60s_dt1ms", |b| {
-        b.iter(|| black_box(integrate(&model, black_box(&inputs), cfg.dt, cfg.settling, cfg.newmark).unwrap()))
+        b.iter(|| {
+            black_box(
+                integrate(
+                    &model,
+                    black_box(&inputs),
+                    cfg.dt,
+                    cfg.settling,
+                    cfg.newmark,
+                )
+                .unwrap(),
+            )
+        })
     });
     let mut g = c.benchmark_group("ride_reference");
     g.sample_size(10);

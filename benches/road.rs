@@ -7,7 +7,9 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 
 fn road(c: &mut Criterion) {
-    let spec = RoadSpec::new(RoadClass::B, 1000.0).with_components(10_000).with_seed(1);
+    let spec = RoadSpec::new(RoadClass::B, 1000.0)
+        .with_components(10_000)
+        .with_seed(1);
     c.bench_function("road/1km_dx0.05_K10000_two_tracks", |b| {
         b.iter(|| {
             let road = black_box(spec).build().unwrap();
