@@ -112,9 +112,16 @@ pub fn rows(s: &Sweeps) -> Result<Vec<Row>> {
             Part::signed("l21: Δγ_car", 5.63, car(6, "l21")?),
             Part::signed("l22: Δγ_car", 5.63, car(6, "l22")?),
         ],
-        "The paper never names the coefficient: γ_car is our reading (CLAIMS.md), with the \
-         rising sign of C6. The paper contradicts itself on l21, l22 (5.63 % and 5.59 %); \
-         both are within the same factor, we compare with 5.63 %.",
+        &format!(
+            "The paper never names the coefficient: γ_car is our reading (CLAIMS.md), with the \
+             rising sign of C6. The paper contradicts itself on l21, l22 (5.63 % and 5.59 %); \
+             both are within the same factor, we compare with 5.63 %. For information, not \
+             part of the verdict: on γ_cab our l23, l24, l21, l22 give {}, {}, {}, {}.",
+            crate::numfmt::pct(cab(6, "l23")?, 3),
+            crate::numfmt::pct(cab(6, "l24")?, 3),
+            crate::numfmt::pct(cab(6, "l21")?, 3),
+            crate::numfmt::pct(cab(6, "l22")?, 3)
+        ),
     ));
     let mut c8 = Vec::new();
     for l in ["l3", "l4"] {
@@ -131,8 +138,7 @@ pub fn rows(s: &Sweeps) -> Result<Vec<Row>> {
         "both γ fall as the suspension span l3, l4 increases; l1-l4 each change both by < 1 % \
          for a 20 % variation",
         &c8,
-        "Conflict in the paper: Table 2 ranks l4 first for the carriage (15.60 %), which a \
-         < 1 % effect cannot give.",
+        "",
     ));
     let (l5, l6) = (cab(8, "l5")?, cab(8, "l6")?);
     rows.push(Row::from_parts(
@@ -173,8 +179,7 @@ pub fn rows(s: &Sweeps) -> Result<Vec<Row>> {
             Part::magnitude("k_sus3,4: larger of |Δγ_cab|, |Δγ_car|", 0.15, rear_max),
         ],
         "Pairs swept together (both sides). The paper does not say which γ the 0.15 % is: we \
-         take the larger. Conflict in the paper: Table 2 ranks k_sus3(4) 6th for the carriage \
-         (8.06 %), which a < 1 % effect cannot give.",
+         take the larger.",
     ));
     let (kf, kr) = ("k_cab1,2 (front)", "k_cab3,4 (rear)");
     rows.push(Row::from_parts(
@@ -270,4 +275,55 @@ pub fn rows(s: &Sweeps) -> Result<Vec<Row>> {
          on γ_cab is not stated.",
     ));
     Ok(rows)
+}
+
+/// The paper's two conflicts (CLAIMS.md): C8 against Table 2's carriage rank 1 (l4) and
+/// C10 against its rank 6 (k_sus3(4)). Appends to the four rows' notes what the paper
+/// says and what our numbers say; `car_share(names)` is our contribution of those
+/// variables (summed) to `γ_car`, %.
+pub fn conflict_notes(
+    rows: &mut [Row],
+    s: &Sweeps,
+    car_share: &dyn Fn(&[&str]) -> f64,
+) -> Result<()> {
+    let l4 = s.curve(7, "l4")?.car_span();
+    let ks = s.curve(9, "k_sus3,4 (rear)")?.car_span();
+    let (sl4, sks) = (car_share(&["l4"]), car_share(&["k_sus3", "k_sus4"]));
+    let explain = |what: &str, delta: f64, share: f64, paper: &str| {
+        format!(
+            "Conflict in the paper: {paper}. Our model has both: {what} changes γ_car by only \
+             {} over its ±10 % yet takes {} % of the regression's total for γ_car. A \
+             contribution is a share of the (small) total variation of γ_car, not a \
+             percentage change, so the two statements need not contradict each other.",
+            crate::numfmt::pct(delta, 2),
+            crate::numfmt::sig(share, 3)
+        )
+    };
+    let c8 = explain(
+        "l4",
+        l4,
+        sl4,
+        "C8 (§4.5) says l1-l4 change both γ by < 1 %, while Table 2 ranks l4 first for the \
+         carriage (15.60 %)",
+    );
+    let c10 = explain(
+        "k_sus3,4",
+        ks,
+        sks,
+        "C10 (§4.6) says suspension stiffness changes both γ by < 1 %, while Table 2 ranks \
+         k_sus3(4) sixth for the carriage (8.06 %)",
+    );
+    for r in rows.iter_mut() {
+        let note = match r.id.as_str() {
+            "C8" | "T2-carriage-1" => &c8,
+            "C10" | "T2-carriage-6" => &c10,
+            _ => continue,
+        };
+        if !r.note.is_empty() {
+            r.note
+                .push_str(if r.note.ends_with('.') { " " } else { ". " });
+        }
+        r.note.push_str(note);
+    }
+    Ok(())
 }

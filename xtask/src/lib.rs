@@ -59,8 +59,6 @@ pub struct Settings {
     pub quick: bool,
     /// Latin hypercube samples of the design study.
     pub samples: usize,
-    /// Samples that train the network (the rest are its test set).
-    pub bpnn_train: usize,
     /// Seed of the study (sampling, hold-out split, network initialization).
     pub seed: u64,
     /// Seed of the road profile.
@@ -76,7 +74,6 @@ impl Settings {
             Settings {
                 quick,
                 samples: 2500,
-                bpnn_train: 2250,
                 seed: 2015,
                 road_seed: 2015,
                 ride_duration_s: 20.0,
@@ -85,7 +82,6 @@ impl Settings {
             Settings {
                 quick,
                 samples: 10_000,
-                bpnn_train: 9000,
                 seed: 2015,
                 road_seed: 2015,
                 ride_duration_s: 120.0,
@@ -137,6 +133,15 @@ fn generate(settings: &Settings) -> Result<Outputs> {
     rows.extend(study.table2_rows);
     rows.extend(study.n_rows);
     rows.push(ride.row);
+    let share = |names: &[&str]| {
+        study
+            .car_contributions
+            .iter()
+            .filter(|(n, _)| names.contains(n))
+            .map(|(_, c)| c)
+            .sum()
+    };
+    coupling_claims::conflict_notes(&mut rows, &sw, &share)?;
 
     let md = report::markdown(settings, &rows, &files, &study.summary, &ride.summary);
     files.push(("REPRODUCTION.md".into(), md));

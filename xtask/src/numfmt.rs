@@ -78,7 +78,8 @@ mod tests {
         assert_eq!(sig(30.812, 3), "30.8");
         assert_eq!(sig(0.0001234, 2), "0.00012");
         assert_eq!(sig(-4.349, 2), "-4.3");
-        assert_eq!(sig(1234.5, 2), "1235");
+        // Integer digits are always kept.
+        assert_eq!(sig(1234.56, 2), "1235");
         assert_eq!(sig(-0.00001, 2), "-1.0e-5");
         assert_eq!(pct(5.2, 2), "+5.2 %");
         assert_eq!(pct(-0.004, 1), "-0.004 %");

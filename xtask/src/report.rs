@@ -27,10 +27,10 @@ pub fn markdown(
     }
     m.push_str(&format!(
         "Run: design study with {} Latin hypercube samples over the 55 study variables, seed \
-         {}; network trained on {} of them; road seed {}, {} s simulated per speed after \
+         {} (the network: 90 % for training and validation, 10 % test); road seed {}, {} s simulated per speed after \
          settling; sweeps of ±10 % in 21 steps. Figures and data: `docs/figures/` (links below \
          are relative to `docs/`).\n\n",
-        s.samples, s.seed, s.bpnn_train, s.road_seed, s.ride_duration_s
+        s.samples, s.seed, s.road_seed, s.ride_duration_s
     ));
     m.push_str("## Verdicts\n\n");
     m.push_str(

@@ -5,14 +5,11 @@
 //! Built from `covib_doe` (LHS, quadratic regression, BPNN) and
 //! `covib_vehicle::TruckAnalyzer`, following MODEL.md §5.
 
-use anyhow::{Context, Result, anyhow};
-use covib_doe::{
-    BpnnConfig, Interval, QuadraticOptions, Split, TrainedNet, fit_quadratic, latin_hypercube,
-    train_bpnn,
-};
-use covib_vehicle::registry::{self, ParamSpec};
-use covib_vehicle::{Params, TruckAnalyzer, TruckCoefficients};
-use rayon::prelude::*;
+use anyhow::{Result, anyhow};
+use covib_doe::TrainedNet;
+use covib_doe::study::{self as doe_study, StudyConfig};
+use covib_vehicle::TruckCoefficients;
+use covib_vehicle::registry::ParamSpec;
 
 use crate::Settings;
 use crate::csv::{Cell, Csv};
@@ -29,42 +26,32 @@ pub struct StudyOut {
     pub n_rows: Vec<Row>,
     /// What was run, for the report.
     pub summary: String,
+    /// Our contribution of each study variable to `γ_car`, %.
+    pub car_contributions: Vec<(&'static str, f64)>,
 }
 
-/// The samples: study variables and their coefficients.
+/// The samples' coefficients, with the study variables.
 struct Samples {
     vars: Vec<&'static ParamSpec>,
-    bounds: Vec<Interval>,
-    x: Vec<f64>,
     y: Vec<TruckCoefficients>,
 }
 
-fn sample(s: &Settings) -> Result<Samples> {
-    let vars: Vec<&'static ParamSpec> = registry::study_variables().collect();
-    let d = vars.len();
-    let bounds = vars
-        .iter()
-        .map(|v| Interval::new(v.lower(), v.upper()))
-        .collect::<covib_doe::Result<Vec<_>>>()?;
-    let design = latin_hypercube(s.samples, d, s.seed)?;
-    let x = design.map_to(&bounds)?;
-    let idx: Vec<usize> = vars
-        .iter()
-        .map(|v| registry::lookup(v.name).map(|(i, _)| i))
-        .collect::<Option<_>>()
-        .context("a study variable is not in the registry")?;
-    let y = x
-        .par_chunks(d)
-        .map_init(TruckAnalyzer::new, |an, row| {
-            let mut p = Params::baseline();
-            for (&i, &v) in idx.iter().zip(row) {
-                p.set_at(i, v)?;
-            }
-            an.coefficients(&p)
-        })
-        .collect::<covib_vehicle::Result<Vec<_>>>()
-        .context("a study sample has no coefficients")?;
-    Ok(Samples { vars, bounds, x, y })
+impl Samples {
+    fn new(s: &doe_study::StudySamples) -> Samples {
+        let y =
+            s.y.chunks_exact(doe_study::RESPONSES.len())
+                .map(|r| TruckCoefficients {
+                    gamma_cab: r[0],
+                    gamma_car: r[1],
+                    lambda_cab: r[2],
+                    lambda_car: r[3],
+                })
+                .collect();
+        Samples {
+            vars: s.variables.clone(),
+            y,
+        }
+    }
 }
 
 /// A Table 2 entry: the paper's name, the paper's %, and our variables it stands for.
@@ -144,25 +131,30 @@ struct Fit {
     held_r2: f64,
 }
 
-fn fit(sm: &Samples, seed: u64, f: impl Fn(&TruckCoefficients) -> f64) -> Result<Fit> {
-    let y: Vec<f64> = sm.y.iter().map(f).collect();
-    let q = fit_quadratic(
-        &sm.x,
-        &y,
-        &sm.bounds,
-        &QuadraticOptions {
-            holdout_fraction: 0.2,
-            seed,
-        },
-    )?;
-    Ok(Fit {
-        contributions: q.contributions()?,
-        r2: q.r_squared(),
-        held_r2: q.held_out().map_or(f64::NAN, |h| h.r_squared),
-    })
+fn fits(c: &doe_study::ContributionStudy) -> (Fit, Fit) {
+    let one =
+        |q: &covib_doe::QuadraticSurface, f: &dyn Fn(&doe_study::ContributionRow) -> f64| Fit {
+            contributions: c.rows.iter().map(f).collect(),
+            r2: q.r_squared(),
+            held_r2: q.held_out().map_or(f64::NAN, |h| h.r_squared),
+        };
+    (
+        one(&c.surface_cab, &|r| r.cab),
+        one(&c.surface_car, &|r| r.car),
+    )
 }
 
-fn table2(sm: &Samples, cab: &Fit, car: &Fit) -> (String, String, Vec<Row>) {
+/// How many Table 2 pair rows there are, and how many would match valued by the sum of
+/// the pair and by the larger of the two.
+#[derive(Default)]
+struct PairCounts {
+    pairs: usize,
+    sum_match: usize,
+    larger_match: usize,
+}
+
+fn table2(sm: &Samples, cab: &Fit, car: &Fit) -> (String, String, Vec<Row>, PairCounts) {
+    let mut counts = PairCounts::default();
     let mut csv = Csv::new(&[
         "column",
         "rank",
@@ -200,6 +192,11 @@ fn table2(sm: &Samples, cab: &Fit, car: &Fit) -> (String, String, Vec<Row>) {
                 Cell::Text(&sig_num(at.1, 6)),
             ]);
             let pair = en.ours.len() == 2;
+            if pair {
+                counts.pairs += 1;
+                counts.sum_match += usize::from(crate::verdict::within(en.pct, entry.1));
+                counts.larger_match += usize::from(crate::verdict::within(en.pct, entry.2));
+            }
             let what = if pair {
                 format!(
                     "{} (sum of the pair; larger one {} %):",
@@ -210,7 +207,7 @@ fn table2(sm: &Samples, cab: &Fit, car: &Fit) -> (String, String, Vec<Row>) {
                 format!("{key}:")
             };
             let part = Part::value(&what, en.pct, entry.1);
-            let mut row = Row::from_parts(
+            let row = Row::from_parts(
                 &format!("T2-{col}-{}", k + 1),
                 "Table 2",
                 &format!("rank {} ({col}): {} {:.2} %", k + 1, en.paper, en.pct),
@@ -222,16 +219,6 @@ fn table2(sm: &Samples, cab: &Fit, car: &Fit) -> (String, String, Vec<Row>) {
                     sig(at.1, 3)
                 ),
             );
-            if col == "carriage" && k == 0 {
-                row.note
-                    .push_str(". Conflict in the paper: C8 says l1-l4 change both γ by < 1 %");
-            }
-            if col == "carriage" && k == 5 {
-                row.note.push_str(
-                    ". Conflict in the paper: C10 says suspension stiffness changes both γ by \
-                     < 1 %",
-                );
-            }
             rows.push(row);
         }
     }
@@ -253,7 +240,7 @@ fn table2(sm: &Samples, cab: &Fit, car: &Fit) -> (String, String, Vec<Row>) {
             Cell::Num(rk_car[i] as f64),
         ]);
     }
-    (csv.finish(), all.finish(), rows)
+    (csv.finish(), all.finish(), rows, counts)
 }
 
 /// Grid points per axis of the Fig 15 surfaces.
@@ -318,32 +305,21 @@ fn surface(sm: &Samples, net: &TrainedNet) -> Result<Surface> {
     })
 }
 
-/// Runs the study.
+/// Runs the study through `covib_doe::study`, as `covib study` does.
 pub fn run(s: &Settings) -> Result<StudyOut> {
-    let sm = sample(s)?;
-    let cab = fit(&sm, s.seed, |c| c.gamma_cab)?;
-    let car = fit(&sm, s.seed, |c| c.gamma_car)?;
-    let (t2, contrib, table2_rows) = table2(&sm, &cab, &car);
-
-    let n = sm.y.len();
-    let xin: Vec<f64> =
-        sm.y.iter()
-            .flat_map(|c| [c.gamma_cab, c.gamma_car])
-            .collect();
-    let tout: Vec<f64> =
-        sm.y.iter()
-            .flat_map(|c| [c.lambda_cab, c.lambda_car])
-            .collect();
-    let config = BpnnConfig {
-        split: Split {
-            test_fraction: (n - s.bpnn_train) as f64 / n as f64,
-            val_fraction: 0.15,
+    let raw = doe_study::sample(
+        &StudyConfig {
+            samples: s.samples,
             seed: s.seed,
         },
-        init_seed: s.seed,
-        ..BpnnConfig::default()
-    };
-    let net = train_bpnn(&xin, &tout, 2, 2, &config)?;
+        &|_| {},
+    )?;
+    let cs = doe_study::contribution_study(&raw, s.seed)?;
+    let net = doe_study::attenuation_network(&raw, s.seed)?;
+    let sm = Samples::new(&raw);
+    let n = sm.y.len();
+    let (cab, car) = fits(&cs);
+    let (t2, contrib, table2_rows, pc) = table2(&sm, &cab, &car);
     let mse = net
         .test_mse()
         .ok_or_else(|| anyhow!("the network has no test set"))?
@@ -368,7 +344,8 @@ pub fn run(s: &Settings) -> Result<StudyOut> {
     let lc = minmax(sm.y.iter().map(|c| c.lambda_cab));
     let lr = minmax(sm.y.iter().map(|c| c.lambda_car));
     let summary = format!(
-        "The design study: {n} Latin hypercube samples (plain LHS, ChaCha8 seed {seed}) over \
+        "The design study (`covib_doe::study`, the same as `covib study`): {n} Latin \
+         hypercube samples (plain LHS, ChaCha8 seed {seed}) over \
          the 55 study variables within ±10 % of baseline; per sample γ and λ of the cab and \
          the carriage. Quadratic regression (1596 terms, 20 % of the samples held out, seed \
          {seed}): R² = {r2c} (held out {h2c}) for γ_cab, {r2r} (held out {h2r}) for γ_car. \
@@ -377,15 +354,18 @@ pub fn run(s: &Settings) -> Result<StudyOut> {
          variables take {cc} % (cab) and {cr} % (carriage) of the total. A pair such as \
          k_cab1(2) is one rank, valued by the **sum** of its two variables (the pair as one \
          design variable, as the paper's Figs 9-11 sweep it); the larger of the two is shown \
-         too. We looked at both: with the larger one, every pair row would be *differs* (about \
-         half the paper's value); with the sum most pair rows match. This is a reading of the \
-         paper's notation, not a change of the model. Table 2 \
+         too. We computed both: of the {pairs} pair rows, {sum_match} are within a factor 1.5 \
+         of the paper valued by the sum, {larger_match} valued by the larger one. The sum is a \
+         reading of the paper's notation, not a change of the model. Table 2 \
          names lengths in the paper's equation numbering (MODEL.md §3 map). Network 2-10-2: \
          {n_train} training, {n_val} validation, {n_test} test samples, {epochs} epochs \
          (stop: {stop:?}). Over the study, λ_cab ranges {lc0}-{lc1} and λ_car {lr0}-{lr1} \
          (eq 28 as written). Files: [table2.csv](figures/table2.csv), \
          [contributions.csv](figures/contributions.csv), [Fig 15](figures/fig15.svg).\n\n",
         seed = s.seed,
+        pairs = pc.pairs,
+        sum_match = pc.sum_match,
+        larger_match = pc.larger_match,
         r2c = sig(cab.r2, 4),
         h2c = sig(cab.held_r2, 4),
         r2r = sig(car.r2, 4),
@@ -399,11 +379,18 @@ pub fn run(s: &Settings) -> Result<StudyOut> {
         lr0 = sig(lr.0, 4),
         lr1 = sig(lr.1, 4),
     );
+    let car_contributions = sm
+        .vars
+        .iter()
+        .map(|v| v.name)
+        .zip(car.contributions.iter().copied())
+        .collect();
     Ok(StudyOut {
         files,
         table2_rows,
         n_rows,
         summary,
+        car_contributions,
     })
 }
 
