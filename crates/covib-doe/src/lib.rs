@@ -25,7 +25,10 @@
 //! `ŷ = b_0 + Σ_i b_i u_i + Σ_i b_ii u_i² + Σ_{i<j} b_ij u_i u_j`,
 //!
 //! `1 + d + d + d(d−1)/2` terms (1596 for the paper's `d = 55`), fitted by least
-//! squares with faer's Householder QR (in place, no normal equations). Reported: `R²`
+//! squares: faer Cholesky of `AᵀA` with iterative refinement on the least-squares
+//! residual (corrected semi-normal equations, Björck 1987; `A` formed in row blocks,
+//! never stored), falling back to faer's Householder QR when `AᵀA` is numerically
+//! singular; bit-identical for any thread count. Reported: `R²`
 //! on the fitted samples and RMSE and `R²` on held-out samples (choice: a seeded
 //! random 20 % held out by default, [`QuadraticOptions`]; the coefficients are those
 //! of the fit to the other 80 %).

@@ -5,8 +5,11 @@ use crate::error::{DoeError, Result, check_finite};
 use crate::interval::{Interval, check_bounds};
 use crate::split;
 use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::cholesky::llt;
+use faer::linalg::matmul;
 use faer::linalg::qr::no_pivoting::{factor, solve};
-use faer::{Mat, Par};
+use faer::{Accum, Mat, MatRef, Par};
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// Number of terms of the full quadratic model in `d` variables:
@@ -78,9 +81,13 @@ pub struct QuadraticSurface {
 /// `d = bounds.len()`, original units) by least squares.
 ///
 /// A seeded random `round(holdout_fraction · n)` samples are held out; the rest (at
-/// least as many as there are terms) are fitted by Householder QR of the
-/// `n_train × p` regression matrix, in place (the only large allocation,
-/// `8·n_train·p` bytes), then `Qᵀy` and back substitution with `R`. A pivot
+/// least as many as there are terms) are fitted. Solver: the normal equations by
+/// faer's Cholesky with iterative refinement on the least-squares residual
+/// (corrected semi-normal equations, Björck 1987), the regression matrix formed in
+/// blocks and never stored (memory `8·p²` bytes for `AᵀA` plus one block), the
+/// product parallel but independent of the thread count. If `AᵀA` is numerically
+/// singular or the corrections do not settle, the fit falls back to Householder QR
+/// of the whole `n_train × p` matrix, in place (`8·n_train·p` bytes), where a pivot
 /// `|R_kk| ≤ max(n_train, p)·ε·max_j |R_jj|` is reported as rank deficiency.
 pub fn fit_quadratic(
     x: &[f64],
@@ -126,15 +133,6 @@ pub fn fit_quadratic(
         }
     };
 
-    // Scaled training inputs, column-major m × d (small: m·d values).
-    let mut uc = vec![0.0; m * d];
-    let mut row = vec![0.0; d];
-    for (r, &i) in train.iter().enumerate() {
-        scale(i, &mut row);
-        for j in 0..d {
-            uc[j * m + r] = row[j];
-        }
-    }
     let ytr: Vec<f64> = train.iter().map(|&i| y[i]).collect();
     let mean = ytr.iter().sum::<f64>() / m as f64;
     let sst: f64 = ytr.iter().map(|v| (v - mean) * (v - mean)).sum();
@@ -145,64 +143,17 @@ pub fn fit_quadratic(
             value: mean,
         });
     }
+    let rows = Rows {
+        x,
+        bounds,
+        idx: train,
+    };
+    let coefficients = match solve_normal_refined(&rows, &ytr) {
+        Some(b) => b,
+        None => solve_householder(&rows, &ytr)?,
+    };
 
-    // Regression matrix, column by column (column-major, as faer's QR prefers).
-    let mut a = Mat::<f64>::zeros(m, p);
-    a.col_as_slice_mut(0).fill(1.0);
-    for j in 0..d {
-        let uj = &uc[j * m..(j + 1) * m];
-        a.col_as_slice_mut(1 + j).copy_from_slice(uj);
-        for (o, &v) in a.col_as_slice_mut(1 + d + j).iter_mut().zip(uj) {
-            *o = v * v;
-        }
-    }
-    let mut k = 1 + 2 * d;
-    for i in 0..d {
-        for j in i + 1..d {
-            let (ui, uj) = (&uc[i * m..(i + 1) * m], &uc[j * m..(j + 1) * m]);
-            for ((o, &a1), &a2) in a.col_as_slice_mut(k).iter_mut().zip(ui).zip(uj) {
-                *o = a1 * a2;
-            }
-            k += 1;
-        }
-    }
-    drop(uc);
-
-    // Sequential on purpose: faer's parallel QR splits its reductions by thread count, so
-    // with `Par::rayon(0)` the coefficients (and the study's contributions.csv) change in
-    // the last bits between machines with different core counts.
-    let par = Par::Seq;
-    let bs = factor::recommended_block_size::<f64>(m, p);
-    let mut q_coeff = Mat::<f64>::zeros(bs, p);
-    let mut rhs = Mat::<f64>::from_fn(m, 1, |i, _| ytr[i]);
-    {
-        let req = factor::qr_in_place_scratch::<f64>(m, p, bs, par, Default::default())
-            .or(solve::solve_lstsq_in_place_scratch::<f64>(m, p, bs, 1, par));
-        let mut buf = MemBuffer::new(req);
-        let stack = MemStack::new(&mut buf);
-        factor::qr_in_place(a.as_mut(), q_coeff.as_mut(), par, stack, Default::default());
-        let rmax = (0..p).map(|k| a[(k, k)].abs()).fold(0.0, f64::max);
-        let tol = (m.max(p) as f64) * f64::EPSILON * rmax;
-        if let Some(k) = (0..p).find(|&k| a[(k, k)].abs() <= tol || a[(k, k)].is_nan()) {
-            return Err(DoeError::RankDeficient {
-                column: k,
-                pivot: a[(k, k)].abs(),
-                tolerance: tol,
-                terms: p,
-            });
-        }
-        solve::solve_lstsq_in_place(
-            a.as_ref(),
-            q_coeff.as_ref(),
-            a.as_ref(),
-            rhs.as_mut(),
-            par,
-            stack,
-        );
-    }
-    drop(a);
-    let coefficients: Vec<f64> = (0..p).map(|k| rhs[(k, 0)]).collect();
-
+    let mut row = vec![0.0; d];
     let mut surface = QuadraticSurface {
         bounds: bounds.to_vec(),
         coefficients,
@@ -239,6 +190,220 @@ pub fn fit_quadratic(
     surface.rmse = (sse / m as f64).sqrt();
     surface.held_out = held;
     Ok(surface)
+}
+
+/// The regression rows of a subset of the samples.
+struct Rows<'a> {
+    x: &'a [f64],
+    bounds: &'a [Interval],
+    idx: &'a [usize],
+}
+
+impl Rows<'_> {
+    /// Writes the regressors of rows `range` into `out` (row-major, `len × p`), in
+    /// parallel over rows (each row is computed alone, so the values do not depend on
+    /// the thread count).
+    fn fill(&self, range: std::ops::Range<usize>, out: &mut [f64]) {
+        let d = self.bounds.len();
+        let p = n_quadratic_terms(d);
+        out.par_chunks_mut(p).zip(&self.idx[range]).for_each_init(
+            || vec![0.0; d],
+            |u, (row, &i)| {
+                for ((uj, &xj), b) in u
+                    .iter_mut()
+                    .zip(&self.x[i * d..(i + 1) * d])
+                    .zip(self.bounds)
+                {
+                    *uj = b.to_unit(xj);
+                }
+                quadratic_features(u, row);
+            },
+        );
+    }
+}
+
+/// Rows per block of the regression matrix in [`solve_normal_refined`].
+const ROW_BLOCK: usize = 1024;
+/// Columns per parallel work item of the `AᵀA` product.
+const COL_BLOCK: usize = 128;
+
+/// `Aᵀv` accumulated block by block over rows (fixed blocks, fixed order).
+fn at_times(rows: &Rows, v: &[f64], buf: &mut [f64], p: usize) -> Vec<f64> {
+    let m = rows.idx.len();
+    let mut out = Mat::<f64>::zeros(p, 1);
+    for r0 in (0..m).step_by(ROW_BLOCK) {
+        let r1 = (r0 + ROW_BLOCK).min(m);
+        let blk = &mut buf[..(r1 - r0) * p];
+        rows.fill(r0..r1, blk);
+        let a = MatRef::from_row_major_slice(blk, r1 - r0, p);
+        let vb = MatRef::from_column_major_slice(&v[r0..r1], r1 - r0, 1);
+        matmul::matmul(out.as_mut(), Accum::Add, a.transpose(), vb, 1.0, Par::Seq);
+    }
+    (0..p).map(|k| out[(k, 0)]).collect()
+}
+
+/// `y − A b` over the rows.
+fn residual(rows: &Rows, y: &[f64], b: &[f64], buf: &mut [f64], p: usize) -> Vec<f64> {
+    let m = rows.idx.len();
+    let mut r = y.to_vec();
+    for r0 in (0..m).step_by(ROW_BLOCK) {
+        let r1 = (r0 + ROW_BLOCK).min(m);
+        let blk = &mut buf[..(r1 - r0) * p];
+        rows.fill(r0..r1, blk);
+        for (ri, arow) in r[r0..r1].iter_mut().zip(blk.chunks_exact(p)) {
+            *ri -= arow.iter().zip(b).map(|(a, c)| a * c).sum::<f64>();
+        }
+    }
+    r
+}
+
+/// Least squares by the normal equations `AᵀA b = Aᵀy` (Cholesky) with iterative
+/// refinement on the least-squares residual, `b ← b + (AᵀA)⁻¹ Aᵀ(y − A b)`, the
+/// corrected semi-normal equations of Björck ("Stability analysis of the method of
+/// seminormal equations", Linear Algebra Appl. 88/89, 1987): with a few corrections
+/// the accuracy is that of a QR solution unless `A` is ill-conditioned. `A` is never
+/// stored: it is formed in blocks of [`ROW_BLOCK`] rows, and `AᵀA` (lower half) is
+/// accumulated with the blocks in a fixed order, parallel over fixed column blocks,
+/// so the result does not depend on the thread count. Returns `None` (the caller then
+/// uses Householder QR) if a Cholesky pivot is below `max(m, p)·ε·max_j (AᵀA)_jj`
+/// (`cond(A)` beyond about `1/√(mε)`) or the corrections do not settle below
+/// [`SETTLED`] in [`MAX_CORRECTIONS`] steps.
+fn solve_normal_refined(rows: &Rows, y: &[f64]) -> Option<Vec<f64>> {
+    let p = n_quadratic_terms(rows.bounds.len());
+    let m = rows.idx.len();
+    let mut buf = vec![0.0; ROW_BLOCK.min(m) * p];
+    // Lower half of AᵀA by column blocks: block c holds rows c0.. of columns c0..c1.
+    let starts: Vec<usize> = (0..p).step_by(COL_BLOCK).collect();
+    let mut gblocks: Vec<Mat<f64>> = starts
+        .iter()
+        .map(|&c0| Mat::zeros(p - c0, (c0 + COL_BLOCK).min(p) - c0))
+        .collect();
+    for r0 in (0..m).step_by(ROW_BLOCK) {
+        let r1 = (r0 + ROW_BLOCK).min(m);
+        let blk = &mut buf[..(r1 - r0) * p];
+        rows.fill(r0..r1, blk);
+        let a = MatRef::from_row_major_slice(blk, r1 - r0, p);
+        gblocks.par_iter_mut().zip(&starts).for_each(|(g, &c0)| {
+            let c1 = c0 + g.ncols();
+            matmul::matmul(
+                g.as_mut(),
+                Accum::Add,
+                a.get(.., c0..).transpose(),
+                a.get(.., c0..c1),
+                1.0,
+                Par::Seq,
+            );
+        });
+    }
+    let mut l = Mat::<f64>::zeros(p, p);
+    for (g, &c0) in gblocks.iter().zip(&starts) {
+        l.as_mut()
+            .get_mut(c0.., c0..c0 + g.ncols())
+            .copy_from(g.as_ref());
+    }
+    drop(gblocks);
+    let dmax = (0..p).map(|k| l[(k, k)]).fold(0.0, f64::max);
+    let tol = (m.max(p) as f64) * f64::EPSILON * dmax;
+    {
+        let req = llt::factor::cholesky_in_place_scratch::<f64>(p, Par::Seq, Default::default())
+            .or(llt::solve::solve_in_place_scratch::<f64>(p, 1, Par::Seq));
+        let mut mem = MemBuffer::new(req);
+        let stack = MemStack::new(&mut mem);
+        let reg = llt::factor::LltRegularization {
+            dynamic_regularization_delta: 0.0,
+            dynamic_regularization_epsilon: 0.0,
+        };
+        llt::factor::cholesky_in_place(l.as_mut(), reg, Par::Seq, stack, Default::default())
+            .ok()?;
+    }
+    if (0..p).any(|k| {
+        let l2 = l[(k, k)] * l[(k, k)];
+        l2 <= tol || l2.is_nan()
+    }) {
+        return None;
+    }
+    let solve = |rhs: Vec<f64>| {
+        let mut r = Mat::<f64>::from_fn(p, 1, |k, _| rhs[k]);
+        let mut mem = MemBuffer::new(llt::solve::solve_in_place_scratch::<f64>(p, 1, Par::Seq));
+        llt::solve::solve_in_place(l.as_ref(), r.as_mut(), Par::Seq, MemStack::new(&mut mem));
+        (0..p).map(|k| r[(k, 0)]).collect::<Vec<f64>>()
+    };
+    let mut b = solve(at_times(rows, y, &mut buf, p));
+    // Corrections shrink by about cond(A)²·ε per step until they reach the rounding
+    // floor of the residual; stop there (or at ε) and give up only if they stay large.
+    let mut prev = f64::INFINITY;
+    for _ in 0..MAX_CORRECTIONS {
+        let r = residual(rows, y, &b, &mut buf, p);
+        let delta = solve(at_times(rows, &r, &mut buf, p));
+        let bmax = b.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+        let dmax = delta.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+        if !dmax.is_finite() {
+            return None;
+        }
+        b.iter_mut().zip(&delta).for_each(|(bi, di)| *bi += di);
+        let settled = dmax <= 8.0 * f64::EPSILON * bmax || dmax > 0.5 * prev;
+        if settled && dmax <= SETTLED * bmax {
+            return Some(b);
+        }
+        prev = dmax;
+    }
+    None
+}
+
+/// Most corrections tried before falling back to Householder QR.
+const MAX_CORRECTIONS: usize = 5;
+/// Largest accepted final correction, relative to the largest coefficient.
+const SETTLED: f64 = 1e-10;
+
+/// Least squares by Householder QR of the whole `m × p` regression matrix, in place
+/// (`8·m·p` bytes), then `Qᵀy` and back substitution. A pivot
+/// `|R_kk| ≤ max(m, p)·ε·max_j |R_jj|` is reported as rank deficiency.
+fn solve_householder(rows: &Rows, y: &[f64]) -> Result<Vec<f64>> {
+    let p = n_quadratic_terms(rows.bounds.len());
+    let m = rows.idx.len();
+    // Column-major regression matrix, filled block by block through a row-major buffer.
+    let mut a = Mat::<f64>::zeros(m, p);
+    let mut buf = vec![0.0; ROW_BLOCK.min(m) * p];
+    for r0 in (0..m).step_by(ROW_BLOCK) {
+        let r1 = (r0 + ROW_BLOCK).min(m);
+        let blk = &mut buf[..(r1 - r0) * p];
+        rows.fill(r0..r1, blk);
+        a.as_mut()
+            .get_mut(r0..r1, ..)
+            .copy_from(MatRef::from_row_major_slice(blk, r1 - r0, p));
+    }
+    drop(buf);
+    // Sequential on purpose: faer's parallel QR splits its reductions by thread count, so
+    // with `Par::rayon(0)` the coefficients (and the study's contributions.csv) change in
+    // the last bits between machines with different core counts.
+    let par = Par::Seq;
+    let bs = factor::recommended_block_size::<f64>(m, p);
+    let mut q_coeff = Mat::<f64>::zeros(bs, p);
+    let mut rhs = Mat::<f64>::from_fn(m, 1, |i, _| y[i]);
+    let req = factor::qr_in_place_scratch::<f64>(m, p, bs, par, Default::default())
+        .or(solve::solve_lstsq_in_place_scratch::<f64>(m, p, bs, 1, par));
+    let mut mem = MemBuffer::new(req);
+    let stack = MemStack::new(&mut mem);
+    factor::qr_in_place(a.as_mut(), q_coeff.as_mut(), par, stack, Default::default());
+    let rmax = (0..p).map(|k| a[(k, k)].abs()).fold(0.0, f64::max);
+    let tol = (m.max(p) as f64) * f64::EPSILON * rmax;
+    if let Some(k) = (0..p).find(|&k| a[(k, k)].abs() <= tol || a[(k, k)].is_nan()) {
+        return Err(DoeError::RankDeficient {
+            column: k,
+            pivot: a[(k, k)].abs(),
+            tolerance: tol,
+            terms: p,
+        });
+    }
+    solve::solve_lstsq_in_place(
+        a.as_ref(),
+        q_coeff.as_ref(),
+        a.as_ref(),
+        rhs.as_mut(),
+        par,
+        stack,
+    );
+    Ok((0..p).map(|k| rhs[(k, 0)]).collect())
 }
 
 impl QuadraticSurface {
@@ -451,6 +616,52 @@ mod tests {
         assert_relative_eq!(s.square(1), 3.0, epsilon = 1e-10);
         assert_relative_eq!(s.product(2, 0), 4.0, epsilon = 1e-10);
         assert_relative_eq!(s.intercept(), 1.0, epsilon = 1e-10);
+    }
+
+    /// The refined normal equations and Householder QR (an independent algorithm) give
+    /// the same coefficients on a noisy, non-quadratic response; and the fit is
+    /// bit-identical with 1 and 3 threads.
+    #[test]
+    fn normal_equations_agree_with_householder_and_threads() {
+        let d = 7;
+        let bounds = unit_bounds(d);
+        let n = 2300; // several row blocks
+        let x = latin_hypercube(n, d, 21).unwrap().map_to(&bounds).unwrap();
+        let y: Vec<f64> = x
+            .chunks_exact(d)
+            .enumerate()
+            .map(|(k, r)| {
+                r.iter().map(|v| v.sin()).sum::<f64>() * r[0].exp() + ((k * 37) % 11) as f64 * 1e-3
+            })
+            .collect();
+        let idx: Vec<usize> = (0..n).collect();
+        let rows = Rows {
+            x: &x,
+            bounds: &bounds,
+            idx: &idx,
+        };
+        let bn = solve_normal_refined(&rows, &y).expect("well conditioned");
+        let bq = solve_householder(&rows, &y).unwrap();
+        let scale = bq.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+        for (a, b) in bn.iter().zip(&bq) {
+            assert!((a - b).abs() <= 1e-11 * scale, "{a} vs {b}");
+        }
+        let opts = QuadraticOptions::default();
+        let run = |threads| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| fit_quadratic(&x, &y, &bounds, &opts).unwrap())
+        };
+        let (s1, s3) = (run(1), run(3));
+        let bits = |s: &QuadraticSurface| {
+            s.coefficients()
+                .iter()
+                .map(|v| v.to_bits())
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(bits(&s1), bits(&s3));
     }
 
     #[test]
