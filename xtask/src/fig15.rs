@@ -192,17 +192,17 @@ pub fn rows(s: &Surface, mse: &[f64], corr: f64) -> Vec<Row> {
     let at = |p: (f64, f64)| format!("(γ_cab = {}, γ_car = {})", sig(p.0, 2), sig(p.1, 2));
     let near = |p: (f64, f64), q: (f64, f64)| (p.0 - q.0).abs() <= 0.1 && (p.1 - q.1).abs() <= 0.1;
     let [pc, pr] = s.peak;
-    // How much data supports a peak: overlaid samples within 0.1 of it, and where the
-    // largest sampled value lies.
+    // How much data supports a peak: samples within 0.1 of it, and where the largest
+    // sampled value lies.
     let support = |p: (f64, f64)| {
-        s.samples
+        s.all
             .iter()
             .filter(|q| (q[0] - p.0).abs() <= 0.1 && (q[1] - p.1).abs() <= 0.1)
             .count()
     };
     let best = |k: usize| {
         let q = s
-            .samples
+            .all
             .iter()
             .max_by(|a, b| a[k].total_cmp(&b[k]))
             .copied()
@@ -211,9 +211,10 @@ pub fn rows(s: &Surface, mse: &[f64], corr: f64) -> Vec<Row> {
     };
     let data_note = |p: (f64, f64), k: usize| {
         format!(
-            " {} of the overlaid samples lie within 0.1 of the maximum (so it is the network's \
-             extrapolation where that is 0); the largest overlaid sample is at {}.",
+            " {} of the {} samples lie within 0.1 of the maximum (where none do, the maximum \
+             is the network's extrapolation); the sample with the largest value is at {}.",
             support(p),
+            s.all.len(),
             at(best(k))
         )
     };

@@ -59,8 +59,43 @@ pub fn markdown(
     );
     m.push_str(&format!(" ({} rows).\n\n", rows.len()));
 
-    let section = |m: &mut String, title: &str, pred: &dyn Fn(&Row) -> bool| {
+    m.push_str("## Tables and figures\n\n");
+    m.push_str("| the paper | ours | data |\n|---|---|---|\n");
+    m.push_str(
+        "| Table 1 (design variables) | [table1.md](figures/table1.md): every registered \
+         parameter with meaning, unit, baseline, ±10 % range and role | \
+         [table1.csv](figures/table1.csv) |\n",
+    );
+    m.push_str(
+        "| Figs 2-3 (the truck and its model) | one plan view, [fig02_03.svg](figures/fig02_03.svg), \
+         drawn from the parameters: bodies, CoGs, every mount and suspension (every element is \
+         vertical, so the plan carries all of the model's geometry; body outlines are boxes \
+         around their mounts) | [fig02_03.csv](figures/fig02_03.csv) |\n",
+    );
+    m.push_str(
+        "| Fig 4 (carriage floor acceleration) | [fig04.svg](figures/fig04.svg): RMS at 40-80 \
+         km/h, time and frequency domain, and the PSD at each speed | \
+         [fig04.csv](figures/fig04.csv), [fig04_psd.csv](figures/fig04_psd.csv) |\n",
+    );
+    for f in 5..=14 {
+        m.push_str(&format!(
+            "| Fig {f} | [fig{f:02}.svg](figures/fig{f:02}.svg): ±10 % one-at-a-time sweeps, (a) \
+             γ_cab, (b) γ_car | [fig{f:02}.csv](figures/fig{f:02}.csv) |\n"
+        ));
+    }
+    m.push_str(
+        "| Table 2 (top-ten contributions) | the rows below | [table2.csv](figures/table2.csv), \
+         all 55: [contributions.csv](figures/contributions.csv) |\n",
+    );
+    m.push_str(
+        "| Fig 15 (network λ over γ) | [fig15.svg](figures/fig15.svg): heat maps with samples | \
+         [fig15_grid.csv](figures/fig15_grid.csv), \
+         [fig15_samples.csv](figures/fig15_samples.csv) |\n\n",
+    );
+
+    let section = |m: &mut String, title: &str, intro: &str, pred: &dyn Fn(&Row) -> bool| {
         m.push_str(&format!("## {title}\n\n"));
+        m.push_str(intro);
         m.push_str("| id | paper's figure | the paper | ours | verdict | note |\n");
         m.push_str("|---|---|---|---|---|---|\n");
         for r in rows.iter().filter(|r| pred(r)) {
@@ -79,23 +114,21 @@ pub fn markdown(
     section(
         &mut m,
         "Coupling coefficients (§4.5-4.7, Figs 5-14)",
+        "",
         &|r| r.id.starts_with('C'),
     );
-    for f in 5..=14 {
-        m.push_str(&format!("[Fig {f}](figures/fig{f:02}.svg) "));
-    }
-    m.push_str("\n\n");
-    m.push_str(study);
-    section(&mut m, "Contributions (§4.4, Table 2)", &|r| {
+    section(&mut m, "Contributions (§4.4, Table 2)", study, &|r| {
         r.id.starts_with("T2")
     });
     section(
         &mut m,
         "Attenuation and the neural network (§4.8, Fig 15)",
+        "",
         &|r| r.id.starts_with('N'),
     );
-    m.push_str(ride);
-    section(&mut m, "Time response (§4.1, Fig 4)", &|r| r.id == "T1");
+    section(&mut m, "Time response (§4.1, Fig 4)", ride, &|r| {
+        r.id == "T1"
+    });
 
     m.push_str("## Modelling choices (MODEL.md)\n\n");
     for (sec, text) in CHOICES {

@@ -253,8 +253,11 @@ pub const SAMPLE_STEP: usize = 20;
 pub struct Surface {
     /// `(t_cab, t_car, λ_cab scaled, λ_car scaled)` per grid point, row-major in `t_car`.
     pub grid: Vec<[f64; 4]>,
-    /// Overlaid samples, normalized: `(t_cab, t_car, λ_cab, λ_car)`.
+    /// Overlaid samples (every [`SAMPLE_STEP`]-th), normalized:
+    /// `(t_cab, t_car, λ_cab, λ_car)`.
     pub samples: Vec<[f64; 4]>,
+    /// Every sample, normalized likewise.
+    pub all: Vec<[f64; 4]>,
     /// Grid maxima `(t_cab, t_car)` of the two outputs.
     pub peak: [(f64, f64); 2],
 }
@@ -286,9 +289,8 @@ fn surface(sm: &Samples, net: &TrainedNet) -> Result<Surface> {
             grid.push([tc, tr, a, b]);
         }
     }
-    let samples =
+    let all: Vec<[f64; 4]> =
         sm.y.iter()
-            .step_by(SAMPLE_STEP)
             .map(|c| {
                 [
                     n(c.gamma_cab, gc),
@@ -298,9 +300,11 @@ fn surface(sm: &Samples, net: &TrainedNet) -> Result<Surface> {
                 ]
             })
             .collect();
+    let samples = all.iter().step_by(SAMPLE_STEP).copied().collect();
     Ok(Surface {
         grid,
         samples,
+        all,
         peak: [(best[0].1, best[0].2), (best[1].1, best[1].2)],
     })
 }
