@@ -113,3 +113,31 @@ fn docs_cannot_take_a_quick_run() {
     let e = xtask::update_docs(&report, tmp.path()).unwrap_err();
     assert!(e.to_string().contains("--quick"), "{e}");
 }
+
+#[test]
+fn check_names_stale_missing_and_extra_files() {
+    let out = tempfile::tempdir().unwrap();
+    let root = tempfile::tempdir().unwrap();
+    let report = run(out.path());
+    std::fs::create_dir_all(root.path().join("docs/figures")).unwrap();
+    for f in &report.files {
+        std::fs::copy(out.path().join(f), xtask::committed_path(root.path(), f)).unwrap();
+    }
+    assert_eq!(
+        xtask::check_run(root.path(), true).unwrap(),
+        Vec::<String>::new()
+    );
+    // One edited, one deleted, one unknown file: each is named.
+    std::fs::write(root.path().join("docs/figures/table1.csv"), "edited\n").unwrap();
+    std::fs::remove_file(root.path().join("docs/REPRODUCTION.md")).unwrap();
+    std::fs::write(root.path().join("docs/figures/old.svg"), "<svg/>").unwrap();
+    let stale = xtask::check_run(root.path(), true).unwrap();
+    assert_eq!(
+        stale,
+        [
+            "docs/REPRODUCTION.md (missing)",
+            "docs/figures/table1.csv (differs from a fresh run)",
+            "docs/figures/old.svg (no longer generated)",
+        ]
+    );
+}

@@ -50,12 +50,6 @@ impl Csv {
         self.text.push('\n');
     }
 
-    /// Appends a row of numbers.
-    pub fn nums(&mut self, values: &[f64]) {
-        let cells: Vec<Cell<'_>> = values.iter().map(|&v| Cell::Num(v)).collect();
-        self.row(&cells);
-    }
-
     /// The file's text.
     pub fn finish(self) -> String {
         self.text

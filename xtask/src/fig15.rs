@@ -38,7 +38,13 @@ pub fn files(s: &Surface) -> Result<Vec<(String, String)>> {
         "lambda_car_normalized",
     ]);
     for p in &s.samples {
-        m.nums(p);
+        let c: Vec<String> = p.iter().map(|&v| crate::numfmt::sig_num(v, 6)).collect();
+        m.row(&[
+            Cell::Text(&c[0]),
+            Cell::Text(&c[1]),
+            Cell::Text(&c[2]),
+            Cell::Text(&c[3]),
+        ]);
     }
     Ok(vec![
         ("fig15_grid.csv".into(), g.finish()),

@@ -6,7 +6,8 @@
 //! temporary directory and lists the committed files under `docs/` that differ;
 //! [`update_docs`] copies a run's output into `docs/` (`REPRODUCTION.md` and
 //! `docs/figures/`). Everything is deterministic: fixed seeds, no timestamps or timings
-//! in the files, numbers rounded to ten significant digits in CSVs.
+//! in the files, numbers rounded to eight significant digits in CSVs (six for
+//! results of the design study).
 //!
 //! The modelling choices of MODEL.md that the results depend on are listed in the
 //! generated report ([`choices::CHOICES`]); the verdict rules are in [`verdict`].
@@ -232,10 +233,22 @@ fn stale_extras(figures: &Path, files: &[String]) -> Result<Vec<String>> {
 /// # Errors
 /// A failed run or an unreadable temporary directory.
 pub fn check(root: &Path) -> Result<Vec<String>> {
-    let tmp = std::env::temp_dir().join(format!("covib-reproduce-check-{}", std::process::id()));
+    check_run(root, false)
+}
+
+/// [`check`] against a run with `quick` as given (the tests check a quick run).
+///
+/// # Errors
+/// As [`check`].
+pub fn check_run(root: &Path, quick: bool) -> Result<Vec<String>> {
+    let tmp = std::env::temp_dir().join(format!(
+        "covib-reproduce-check-{}-{}",
+        std::process::id(),
+        if quick { "quick" } else { "full" }
+    ));
     let report = reproduce(&Options {
         out: tmp.clone(),
-        quick: false,
+        quick,
     })?;
     let mut stale = Vec::new();
     for name in &report.files {

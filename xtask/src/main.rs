@@ -19,6 +19,7 @@ options:
                   and docs/figures/)
 ";
 
+#[derive(Debug)]
 struct Args {
     out: PathBuf,
     quick: bool,
@@ -152,5 +153,49 @@ fn main() -> ExitCode {
             eprintln!("error: {e:#}");
             ExitCode::FAILURE
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn args(a: &[&str]) -> Vec<String> {
+        a.iter().map(|s| s.to_string()).collect()
+    }
+
+    #[test]
+    fn no_arguments_asks_for_help() {
+        assert_eq!(parse(&[]).err().as_deref(), Some(""));
+        assert_eq!(
+            parse(&args(&["reproduce", "--help"])).err().as_deref(),
+            Some("")
+        );
+    }
+
+    #[test]
+    fn options_are_parsed() {
+        let a = parse(&args(&["reproduce", "--out", "x/y", "--quick"])).unwrap();
+        assert_eq!(a.out, PathBuf::from("x/y"));
+        assert!(a.quick && !a.check && !a.update_docs);
+        let a = parse(&args(&["reproduce", "--check"])).unwrap();
+        assert!(a.check && !a.quick);
+        assert!(a.out.ends_with("target/reproduce"));
+    }
+
+    #[test]
+    fn bad_arguments_are_errors_with_a_message() {
+        let e = parse(&args(&["reproduce", "--fast"])).unwrap_err();
+        assert!(e.contains("unknown option `--fast`"), "{e}");
+        let e = parse(&args(&["build"])).unwrap_err();
+        assert!(e.contains("unknown command `build`"), "{e}");
+        let e = parse(&args(&["reproduce", "--out"])).unwrap_err();
+        assert!(e.contains("--out needs a directory"), "{e}");
+        let e = parse(&args(&["reproduce", "--out", "--quick"])).unwrap_err();
+        assert!(e.contains("--out needs a directory"), "{e}");
+        let e = parse(&args(&["reproduce", "--check", "--quick"])).unwrap_err();
+        assert!(e.contains("--check"), "{e}");
+        let e = parse(&args(&["reproduce", "--quick", "--update-docs"])).unwrap_err();
+        assert!(e.contains("--update-docs"), "{e}");
     }
 }

@@ -1,8 +1,9 @@
 //! Stable number formatting for the committed files: the same value always prints the
 //! same text, and round-off below ten significant digits never shows.
 
-/// `x` rounded to 10 significant digits, printed in Rust's shortest round-trip form
-/// (`30.8`, `0.0012345`, `1e-12`). Negative zero prints as `0`.
+/// `x` rounded to 8 significant digits, printed in Rust's shortest round-trip form
+/// (`30.8`, `0.0012345`, `1e-12`). Negative zero prints as `0`. Eight digits keep
+/// round-off (and round-off-level changes of the numerical kernels) out of the files.
 pub fn num(x: f64) -> String {
     if x == 0.0 {
         return "0".into();
@@ -10,7 +11,7 @@ pub fn num(x: f64) -> String {
     if !x.is_finite() {
         return format!("{x}");
     }
-    let r: f64 = format!("{x:.9e}").parse().unwrap_or(x);
+    let r: f64 = format!("{x:.7e}").parse().unwrap_or(x);
     format!("{r}")
 }
 
