@@ -125,7 +125,7 @@ pub use error::{DoeError, Result};
 pub use interval::Interval;
 pub use lhs::{Design, MaximinReport, latin_hypercube, maximin_improve};
 pub use mapminmax::MinMax;
-pub use mlp::{Mlp, n_weights};
+pub use mlp::{Mlp, n_weights, tansig};
 pub use quadratic::{
     HeldOut, QuadraticOptions, QuadraticSurface, fit_quadratic, n_quadratic_terms,
     quadratic_features,

@@ -180,6 +180,37 @@ pub fn tansig(z: f64) -> f64 {
     2.0 / (1.0 + (-2.0 * z).exp()) - 1.0
 }
 
+/// [`forward`] for consecutive samples: inputs `x` (`len × n_in`), hidden
+/// activations into `a` (`len × n_hidden`), outputs into `y` (`len × n_out`), all
+/// row-major. Bit-identical to [`forward`] sample by sample (same operation order).
+pub(crate) fn forward_block(dm: Dims, w: &[f64], x: &[f64], a: &mut [f64], y: &mut [f64]) {
+    let (ni, nh, no) = (dm.n_in, dm.n_hidden, dm.n_out);
+    let (w1, rest) = w.split_at(nh * ni);
+    let (b1, rest) = rest.split_at(nh);
+    let (w2, b2) = rest.split_at(no * nh);
+    for (xs, zs) in x.chunks_exact(ni).zip(a.chunks_exact_mut(nh)) {
+        for ((z, &bh), wrow) in zs.iter_mut().zip(b1).zip(w1.chunks_exact(ni)) {
+            let mut acc = bh;
+            for (&wv, &xv) in wrow.iter().zip(xs) {
+                acc += wv * xv;
+            }
+            *z = acc;
+        }
+    }
+    for v in a.iter_mut() {
+        *v = tansig(*v);
+    }
+    for (as_, ys) in a.chunks_exact(nh).zip(y.chunks_exact_mut(no)) {
+        for ((yo, &bo), wrow) in ys.iter_mut().zip(b2).zip(w2.chunks_exact(nh)) {
+            let mut acc = bo;
+            for (&wv, &av) in wrow.iter().zip(as_) {
+                acc += wv * av;
+            }
+            *yo = acc;
+        }
+    }
+}
+
 /// Forward pass with flat weights `w`: hidden activations into `a`, outputs into `y`.
 #[inline]
 pub(crate) fn forward(dm: Dims, w: &[f64], x: &[f64], a: &mut [f64], y: &mut [f64]) {
@@ -195,13 +226,12 @@ pub(crate) fn forward(dm: Dims, w: &[f64], x: &[f64], a: &mut [f64], y: &mut [f6
         }
         *ah = tansig(z);
     }
-    for k in 0..dm.n_out {
-        y[k] = b2[k]
-            + w2[k * nh..(k + 1) * nh]
-                .iter()
-                .zip(&*a)
-                .map(|(p, q)| p * q)
-                .sum::<f64>();
+    for ((yo, &bo), wrow) in y.iter_mut().zip(b2).zip(w2.chunks_exact(nh)) {
+        let mut acc = bo;
+        for (&wv, &av) in wrow.iter().zip(&*a) {
+            acc += wv * av;
+        }
+        *yo = acc;
     }
 }
 
@@ -292,9 +322,27 @@ mod tests {
 
     #[test]
     fn tansig_is_tanh() {
-        for z in [-800.0, -20.0, -1.0, -1e-3, 0.0, 1e-3, 0.5, 3.0, 800.0] {
+        // Against the platform's tanh over [-24.4, 24.4].
+        for k in -4000..=4000 {
+            let z = k as f64 * 0.0061;
             let t: f64 = f64::tanh(z);
             assert!((tansig(z) - t).abs() <= 4.0 * f64::EPSILON, "{z}");
+        }
+        for z in [-800.0, -20.0, 20.0, 800.0, f64::MAX, f64::MIN] {
+            assert_eq!(tansig(z), z.signum());
+        }
+    }
+
+    #[test]
+    fn block_forward_equals_per_sample_forward() {
+        let net = Mlp::nguyen_widrow(3, 4, 2, 8).unwrap();
+        let x: Vec<f64> = (0..15).map(|k| (k as f64 * 0.37).sin()).collect();
+        let (mut a, mut y) = (vec![0.0; 20], vec![0.0; 10]);
+        forward_block(net.dims(), net.weights(), &x, &mut a, &mut y);
+        for s in 0..5 {
+            let ys = net.eval(&x[3 * s..3 * s + 3]).unwrap();
+            assert_eq!(ys[0].to_bits(), y[2 * s].to_bits());
+            assert_eq!(ys[1].to_bits(), y[2 * s + 1].to_bits());
         }
     }
 

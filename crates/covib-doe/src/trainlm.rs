@@ -1,7 +1,7 @@
 //! Levenberg-Marquardt training with MATLAB `trainlm` semantics.
 
 use crate::error::{DoeError, Result};
-use crate::mlp::{Dims, Mlp, forward, n_weights};
+use crate::mlp::{Dims, Mlp, forward_block, n_weights};
 use nalgebra::{DMatrix, DVector};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -139,20 +139,15 @@ fn sse(dm: Dims, w: &[f64], d: Data, a: &mut [f64], e: &mut [f64]) -> f64 {
         .zip(e[..d.n * no].par_chunks_mut(CHUNK * no))
         .enumerate()
         .map(|(c, (ac, ec))| {
-            let mut y = vec![0.0; no];
+            let len = ac.len() / nh;
+            let k0 = c * CHUNK;
+            let mut y = vec![0.0; len * no];
+            forward_block(dm, w, &d.x[k0 * ni..(k0 + len) * ni], ac, &mut y);
             let mut s = 0.0;
-            for (j, (a_k, e_k)) in ac
-                .chunks_exact_mut(nh)
-                .zip(ec.chunks_exact_mut(no))
-                .enumerate()
-            {
-                let k = c * CHUNK + j;
-                forward(dm, w, &d.x[k * ni..(k + 1) * ni], a_k, &mut y);
-                for o in 0..no {
-                    let err = d.t[k * no + o] - y[o];
-                    e_k[o] = err;
-                    s += err * err;
-                }
+            for ((ek, &yk), &tk) in ec.iter_mut().zip(&y).zip(&d.t[k0 * no..(k0 + len) * no]) {
+                let err = tk - yk;
+                *ek = err;
+                s += err * err;
             }
             s
         })
