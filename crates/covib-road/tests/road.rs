@@ -95,17 +95,20 @@ fn check_spectrum(spec: RoadSpec, tol: f64) {
 #[test]
 fn averaged_periodogram_matches_iso8608() {
     // 20 km, 4096-sample Hann segments (204.8 m, 50 % overlap, ~195 per track, both
-    // tracks): each octave band averages >= 20 bins x ~390 periodograms, a relative
-    // standard error of a few percent; the tolerance is 10 %.
+    // tracks), octave bands of >= 20 bins from 0.1 to 2.4 cycles/m. The amplitudes are
+    // deterministic (a_k² = 2 G_d Δn), so the usual χ² scatter of a periodogram is absent;
+    // what remains is the interference of the ~24 components per bin with random phases,
+    // averaged over ~390 periodograms and >= 20 bins: well under 1 % (seen: <= 0.6 %).
+    // Tolerance 3 %.
     for (class, seed) in [(RoadClass::A, 11), (RoadClass::D, 12), (RoadClass::H, 13)] {
-        check_spectrum(RoadSpec::new(class, 20_000.0).with_seed(seed), 0.10);
+        check_spectrum(RoadSpec::new(class, 20_000.0).with_seed(seed), 0.03);
     }
     // The waviness exponent is honoured too.
     check_spectrum(
         RoadSpec::new(RoadClass::C, 20_000.0)
             .with_seed(14)
             .with_waviness(1.5),
-        0.10,
+        0.03,
     );
 }
 
