@@ -100,12 +100,6 @@ pub enum RoadError {
         /// The largest count allowed.
         max: usize,
     },
-    /// The left-right coherence is not in `[0, 1]`.
-    #[error("left-right coherence must be finite and in [0, 1], got {value}")]
-    InvalidCoherence {
-        /// The value given.
-        value: f64,
-    },
     /// The simulated duration does not exceed the settling time.
     #[error(
         "duration {duration} s must exceed the settling time {settling} s (statistics use only \
