@@ -31,7 +31,10 @@ fn quadratic_data() -> (Vec<f64>, Vec<f64>, Vec<Interval>) {
     let bounds: Vec<Interval> = (0..d)
         .map(|i| Interval::relative(1.0 + i as f64, 0.1).unwrap())
         .collect();
-    let x = latin_hypercube(10_000, d, 3).unwrap().map_to(&bounds).unwrap();
+    let x = latin_hypercube(10_000, d, 3)
+        .unwrap()
+        .map_to(&bounds)
+        .unwrap();
     let y = x
         .chunks_exact(d)
         .map(|r| {
@@ -65,7 +68,10 @@ fn quadratic(c: &mut Criterion) {
 /// 10 000 samples of the smooth map (sin x1 + x2², x1·x2) on [-2, 2] × [0, 1]; the
 /// default split trains on 9000 (7650 training + 1350 validation), 1000 test.
 fn bpnn(c: &mut Criterion) {
-    let b = [Interval::new(-2.0, 2.0).unwrap(), Interval::new(0.0, 1.0).unwrap()];
+    let b = [
+        Interval::new(-2.0, 2.0).unwrap(),
+        Interval::new(0.0, 1.0).unwrap(),
+    ];
     let x = latin_hypercube(10_000, 2, 5).unwrap().map_to(&b).unwrap();
     let t: Vec<f64> = x
         .chunks_exact(2)
