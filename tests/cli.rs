@@ -45,10 +45,12 @@ fn analyze_table_is_for_people() {
     let t = stdout(&o);
     assert!(t.contains("chassis-cab") && t.contains("chassis-carriage"));
     assert!(t.contains("frequency Hz"));
-    assert_eq!(
-        t.lines().filter(|l| l.contains("oscillatory")).count() >= 7,
-        true
-    );
+    // MODEL.md §2: 7 oscillatory pairs at baseline, one table row each.
+    let rows = t
+        .lines()
+        .filter(|l| l.split("  ").any(|c| c.trim() == "oscillatory"))
+        .count();
+    assert_eq!(rows, 7);
 }
 
 #[test]

@@ -48,7 +48,7 @@ fn road_json_rms_matches_the_class() {
         v["components"].as_u64(),
         Some(((2.83f64 - 0.011) * 5000.0).ceil() as u64)
     );
-    let sigma = (1024e-6 * 0.01 * (1.0 / 0.011 - 1.0 / 2.83) as f64).sqrt();
+    let sigma = (1024e-6_f64 * 0.01 * (1.0 / 0.011 - 1.0 / 2.83)).sqrt();
     for key in ["left_m", "right_m"] {
         let w: Vec<f64> = v[key]
             .as_array()

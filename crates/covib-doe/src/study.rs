@@ -129,7 +129,7 @@ pub fn sample(config: &StudyConfig, progress: &(dyn Fn(usize) + Sync)) -> Result
                 }
                 let c = analyzer.coefficients(p).map_err(failed)?;
                 let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-                if n % 64 == 0 || n == config.samples {
+                if n.is_multiple_of(64) || n == config.samples {
                     progress(n);
                 }
                 Ok([c.gamma_cab, c.gamma_car, c.lambda_cab, c.lambda_car])
