@@ -27,8 +27,8 @@ pub fn files(s: &Surface) -> Result<Vec<(String, String)>> {
         g.row(&[
             Cell::Num(p[0]),
             Cell::Num(p[1]),
-            Cell::Text(&crate::numfmt::sig_num(p[2], 6)),
-            Cell::Text(&crate::numfmt::sig_num(p[3], 6)),
+            Cell::Text(&crate::numfmt::sig_num(p[2], 5)),
+            Cell::Text(&crate::numfmt::sig_num(p[3], 5)),
         ]);
     }
     let mut m = Csv::new(&[

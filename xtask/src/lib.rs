@@ -6,8 +6,8 @@
 //! temporary directory and lists the committed files under `docs/` that differ;
 //! [`update_docs`] copies a run's output into `docs/` (`REPRODUCTION.md` and
 //! `docs/figures/`). Everything is deterministic: fixed seeds, no timestamps or timings
-//! in the files, numbers rounded to eight significant digits in CSVs (six for
-//! results of the design study).
+//! in the files, numbers rounded to eight significant digits in CSVs (six for the
+//! results of the design study, five for the network surface of Fig 15).
 //!
 //! The modelling choices of MODEL.md that the results depend on are listed in the
 //! generated report ([`choices::CHOICES`]); the verdict rules are in [`verdict`].
