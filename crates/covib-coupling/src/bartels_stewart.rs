@@ -28,7 +28,7 @@ fn block_size(t: &[f64], n: usize, i: usize) -> Option<usize> {
 
 /// Checks that `t` is quasi-upper-triangular: zero below the first subdiagonal and no two
 /// consecutive nonzero subdiagonal entries.
-pub fn is_quasi_triangular(t: &[f64], n: usize) -> bool {
+pub(crate) fn is_quasi_triangular(t: &[f64], n: usize) -> bool {
     for j in 0..n {
         for i in j + 2..n {
             if t[j * n + i] != 0.0 {
@@ -47,7 +47,7 @@ pub fn is_quasi_triangular(t: &[f64], n: usize) -> bool {
 }
 
 /// Calls `f` with every eigenvalue of the quasi-triangular `t` (a 2x2 block gives a pair).
-pub fn for_each_eigenvalue(t: &[f64], n: usize, mut f: impl FnMut(Complex64)) {
+pub(crate) fn for_each_eigenvalue(t: &[f64], n: usize, mut f: impl FnMut(Complex64)) {
     let mut i = 0;
     while i < n {
         if block_size(t, n, i) == Some(2) {
@@ -88,15 +88,29 @@ fn gauss<const M: usize>(mut a: [[f64; M]; M], mut r: [f64; M]) -> [f64; M] {
         }
     }
     let smin = (f64::EPSILON * amax).max(f64::MIN_POSITIVE);
+    let mut perm = [0usize; M];
+    for (i, p) in perm.iter_mut().enumerate() {
+        *p = i;
+    }
     for k in 0..M {
-        let mut p = k;
-        for i in k + 1..M {
-            if a[i][k].abs() > a[p][k].abs() {
-                p = i;
+        // complete pivoting: the 2x2-by-2x2 systems can be strongly non-normal
+        let (mut pi, mut pj) = (k, k);
+        for i in k..M {
+            for j in k..M {
+                if a[i][j].abs() > a[pi][pj].abs() {
+                    pi = i;
+                    pj = j;
+                }
             }
         }
-        a.swap(p, k);
-        r.swap(p, k);
+        a.swap(pi, k);
+        r.swap(pi, k);
+        if pj != k {
+            for row in a.iter_mut() {
+                row.swap(pj, k);
+            }
+            perm.swap(pj, k);
+        }
         if a[k][k].abs() < smin {
             a[k][k] = smin;
         }
@@ -117,7 +131,11 @@ fn gauss<const M: usize>(mut a: [[f64; M]; M], mut r: [f64; M]) -> [f64; M] {
         }
         y[k] = s / a[k][k];
     }
-    y
+    let mut out = [0.0_f64; M];
+    for k in 0..M {
+        out[perm[k]] = y[k];
+    }
+    out
 }
 
 /// Solves the `p x q` Sylvester equation `Aᵀ Y + Y B = R` (`p, q ∈ {1, 2}`) where `A` is the
@@ -182,7 +200,17 @@ fn small_sylvester(
 /// Solves `Tᵀ X + X T + I = 0` for the symmetric `X` (written to `x`, `n x n`), `T`
 /// quasi-upper-triangular in `t`. Returns `false` if `t` is not quasi-triangular. Cost
 /// about `n³` flops; no allocation.
-pub fn solve(t: &[f64], n: usize, x: &mut [f64]) -> bool {
+pub(crate) fn solve(t: &[f64], n: usize, x: &mut [f64]) -> bool {
+    solve_impl(t, n, x, |i, j| if i == j { -1.0 } else { 0.0 })
+}
+
+/// Solves `Tᵀ X + X T = C` for a symmetric right-hand side `c` (`n x n`, column-major).
+pub(crate) fn solve_with_rhs(t: &[f64], n: usize, c: &[f64], x: &mut [f64]) -> bool {
+    solve_impl(t, n, x, |i, j| c[j * n + i])
+}
+
+#[inline(always)]
+fn solve_impl(t: &[f64], n: usize, x: &mut [f64], rhs: impl Fn(usize, usize) -> f64) -> bool {
     x[..n * n].fill(0.0);
     let mut l0 = 0;
     while l0 < n {
@@ -199,7 +227,7 @@ pub fn solve(t: &[f64], n: usize, x: &mut [f64]) -> bool {
                 let j = l0 + b;
                 for a in 0..p {
                     let i = k0 + a;
-                    let mut s = if i == j { -1.0 } else { 0.0 };
+                    let mut s = rhs(i, j);
                     // Σ_{m < k0} T[m, i] X[m, j]
                     s -= dot(&t[i * n..i * n + k0], &x[j * n..j * n + k0]);
                     // Σ_{m < l0} X[i, m] T[m, j] = Σ X[m, i] T[m, j] (X symmetric)
@@ -250,7 +278,7 @@ pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
 }
 
 /// Frobenius norm of a dense slice.
-pub fn frobenius(a: &[f64]) -> f64 {
+pub(crate) fn frobenius(a: &[f64]) -> f64 {
     a.iter().map(|v| v * v).sum::<f64>().sqrt()
 }
 

@@ -85,10 +85,64 @@ pub(crate) fn residual_bound(n: usize, d_norm: f64, h_norm: f64) -> f64 {
     RESIDUAL_FACTOR * n as f64 * f64::EPSILON * d_norm * h_norm
 }
 
+/// Diagonal balancing `D' = S⁻¹ D S` with `S = diag(s)`, `s_i` powers of two (so exact),
+/// equalizing row and column norms (the EISPACK `balanc` / LAPACK `dgebal` scaling loop,
+/// without permutations). State matrices in SI units are badly balanced (velocity rows of
+/// size `k/m`, identity rows of size 1); balancing keeps the Schur form's rounding errors
+/// relative to each entry's scale.
+pub(crate) fn balance(d: &mut DMatrix<f64>) -> Vec<f64> {
+    const RADIX: f64 = 2.0;
+    let n = d.nrows();
+    let mut s = vec![1.0; n];
+    for _ in 0..100 {
+        let mut changed = false;
+        for i in 0..n {
+            let (mut c, mut r) = (0.0, 0.0);
+            for j in 0..n {
+                if j != i {
+                    c += d[(j, i)].abs();
+                    r += d[(i, j)].abs();
+                }
+            }
+            if c == 0.0 || r == 0.0 {
+                continue;
+            }
+            let total = c + r;
+            let mut f = 1.0;
+            let mut g = r / RADIX;
+            while c < g {
+                f *= RADIX;
+                c *= RADIX * RADIX;
+            }
+            g = r * RADIX;
+            while c >= g {
+                f /= RADIX;
+                c /= RADIX * RADIX;
+            }
+            if (c + r) / f < 0.95 * total {
+                changed = true;
+                s[i] *= f;
+                for j in 0..n {
+                    d[(i, j)] /= f;
+                    d[(j, i)] *= f;
+                }
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    s
+}
+
 pub(crate) fn inspection_matrix_capped(d: &DMatrix<f64>, max_niter: usize) -> Result<DMatrix<f64>> {
     let n = check_square(d)?;
+    // D = S D' S⁻¹ with D' balanced; then H' = S H S solves D'ᵀH' + H'D' = -S², and with
+    // D' = U T Uᵀ, X = Uᵀ H' U solves Tᵀ X + X T = -Uᵀ S² U.
+    let mut db = d.clone();
+    let s = balance(&mut db);
     let schur =
-        Schur::try_new(d.clone(), f64::EPSILON, max_niter).ok_or(CouplingError::NoConvergence {
+        Schur::try_new(db, f64::EPSILON, max_niter).ok_or(CouplingError::NoConvergence {
             what: "real Schur form",
             n,
             max_iterations: max_niter,
@@ -110,9 +164,13 @@ pub(crate) fn inspection_matrix_capped(d: &DMatrix<f64>, max_niter: usize) -> Re
     let mut eigs = Vec::with_capacity(n);
     bartels_stewart::for_each_eigenvalue(t.as_slice(), n, |s| eigs.push(s));
     check_hurwitz(eigs.into_iter())?;
+    let minus_s2 = nalgebra::DVector::from_iterator(n, s.iter().map(|v| -v * v));
+    let c = u.transpose() * DMatrix::from_diagonal(&minus_s2) * &u;
+    let c = (&c + c.transpose()) * 0.5;
     let mut x = DMatrix::<f64>::zeros(n, n);
-    bartels_stewart::solve(t.as_slice(), n, x.as_mut_slice());
-    let mut h = &u * x * u.transpose();
+    bartels_stewart::solve_with_rhs(t.as_slice(), n, c.as_slice(), x.as_mut_slice());
+    let hp = &u * x * u.transpose();
+    let mut h = DMatrix::from_fn(n, n, |i, j| hp[(i, j)] / (s[i] * s[j]));
     let ht = h.transpose();
     h = (h + ht) * 0.5;
     let mut r = d.transpose() * &h + &h * d;
@@ -486,5 +544,81 @@ mod timing {
                 std::hint::black_box(ws.inspection_norm(&d).unwrap());
             });
         }
+    }
+}
+
+#[cfg(test)]
+mod lightly_damped {
+    use super::*;
+
+    /// The carriage block `D_car` of a truck configuration inside the study bounds (8 stiff
+    /// mounts, damping ratio below 1 %): strongly unbalanced and lightly damped.
+    fn carriage_block() -> DMatrix<f64> {
+        DMatrix::from_column_slice(
+            6,
+            6,
+            &[
+                -0.9896091297762297,
+                0.05798127895227882,
+                0.39259374423134524,
+                1.0,
+                0.0,
+                0.0,
+                0.006221283426890025,
+                -8.43021985722823,
+                0.4177378907401189,
+                0.0,
+                1.0,
+                0.0,
+                0.05090472172317572,
+                0.5048081591362297,
+                -20.646149009651282,
+                0.0,
+                0.0,
+                1.0,
+                -3604.8600041229834,
+                837.9383088271879,
+                -1665.309470847684,
+                0.0,
+                0.0,
+                0.0,
+                89.90922255705009,
+                -30602.181791620416,
+                330.0773842844895,
+                0.0,
+                0.0,
+                0.0,
+                -215.92833926186145,
+                398.8763299348763,
+                -75510.81127153207,
+                0.0,
+                0.0,
+                0.0,
+            ],
+        )
+    }
+
+    /// `H` by the Kronecker form `(I⊗Dᵀ + Dᵀ⊗I) vec(H) = -vec(I)` (dense LU).
+    fn kronecker(d: &DMatrix<f64>) -> DMatrix<f64> {
+        let n = d.nrows();
+        let i = DMatrix::<f64>::identity(n, n);
+        let dt = d.transpose();
+        let op = i.kronecker(&dt) + dt.kronecker(&i);
+        let rhs = DMatrix::from_fn(n * n, 1, |k, _| if k % (n + 1) == 0 { -1.0 } else { 0.0 });
+        DMatrix::from_column_slice(n, n, op.lu().solve(&rhs).unwrap().as_slice())
+    }
+
+    #[test]
+    fn both_paths_match_the_kronecker_solve() {
+        // Regression: with LAPACK-standardized 2x2 blocks the fast path was off by 1.2e-9.
+        let d = carriage_block();
+        let want = kronecker(&d).symmetric_eigenvalues().max();
+        let fast = LyapunovWorkspace::new().inspection_norm(&d).unwrap();
+        let reference = inspection_norm(&d).unwrap();
+        assert!((fast - want).abs() < 1e-10 * want, "{fast} vs {want}");
+        assert!(
+            (reference - want).abs() < 1e-10 * want,
+            "{reference} vs {want}"
+        );
     }
 }

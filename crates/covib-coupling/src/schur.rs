@@ -1,6 +1,7 @@
 //! A real Schur kernel for small dense matrices: Householder reduction to upper Hessenberg
 //! form, then Francis double-shift QR (a port of LAPACK's `dlahqr` with `wantt = true`,
-//! `wantz = false`, and `dlanv2` for the 2x2 blocks), on contiguous column-major storage.
+//! `wantz = false`; the 2x2 blocks are not standardized, see [`hqr`]), on contiguous
+//! column-major storage.
 //!
 //! Only the quasi-triangular factor `T` is formed: `Lyapunov` needs `‖H‖₂ = ‖X‖₂` with
 //! `Tᵀ X + X T + I = 0`, which does not involve the orthogonal factor. The iteration is
@@ -81,94 +82,8 @@ pub(crate) fn hessenberg(a: &mut [f64], n: usize, v: &mut [f64], w: &mut [f64]) 
     }
 }
 
-/// Standardizes the 2x2 block `[a b; c d]` (LAPACK `dlanv2`): on return either `c = 0`
-/// (real eigenvalues `a`, `d`) or `a = d` and `b c < 0` (a complex pair). Returns the
-/// rotation `(cs, sn)` applied: `[a b; c d] ← [cs sn; -sn cs] [a b; c d] [cs -sn; sn cs]`.
-fn lanv2(a: &mut f64, b: &mut f64, c: &mut f64, d: &mut f64) -> (f64, f64) {
-    const MULTPL: f64 = 4.0;
-    let eps = f64::EPSILON;
-    let (cs, sn);
-    if *c == 0.0 {
-        cs = 1.0;
-        sn = 0.0;
-    } else if *b == 0.0 {
-        cs = 0.0;
-        sn = 1.0;
-        std::mem::swap(a, d);
-        *b = -*c;
-        *c = 0.0;
-    } else if *a - *d == 0.0 && sign(1.0, *b) != sign(1.0, *c) {
-        cs = 1.0;
-        sn = 0.0;
-    } else {
-        let temp = *a - *d;
-        let mut p = 0.5 * temp;
-        let bcmax = b.abs().max(c.abs());
-        let bcmis = b.abs().min(c.abs()) * sign(1.0, *b) * sign(1.0, *c);
-        let scale = p.abs().max(bcmax);
-        let mut z = (p / scale) * p + (bcmax / scale) * bcmis;
-        if z >= MULTPL * eps {
-            // real eigenvalues
-            z = p + sign(scale.sqrt() * z.sqrt(), p);
-            *a = *d + z;
-            *d -= (bcmax / z) * bcmis;
-            let tau = c.hypot(z);
-            cs = z / tau;
-            sn = *c / tau;
-            *b -= *c;
-            *c = 0.0;
-        } else {
-            // complex or nearly equal real eigenvalues: make the diagonal equal
-            let sigma = *b + *c;
-            let tau = sigma.hypot(temp);
-            let mut cs0 = (0.5 * (1.0 + sigma.abs() / tau)).sqrt();
-            let mut sn0 = -(p / (tau * cs0)) * sign(1.0, sigma);
-            let aa = *a * cs0 + *b * sn0;
-            let bb = -*a * sn0 + *b * cs0;
-            let cc = *c * cs0 + *d * sn0;
-            let dd = -*c * sn0 + *d * cs0;
-            *a = aa * cs0 + cc * sn0;
-            *b = bb * cs0 + dd * sn0;
-            *c = -aa * sn0 + cc * cs0;
-            *d = -bb * sn0 + dd * cs0;
-            let temp = 0.5 * (*a + *d);
-            *a = temp;
-            *d = temp;
-            if *c != 0.0 {
-                if *b != 0.0 {
-                    if sign(1.0, *b) == sign(1.0, *c) {
-                        // real eigenvalues: reduce to upper triangular form
-                        let sab = b.abs().sqrt();
-                        let sac = c.abs().sqrt();
-                        p = sign(sab * sac, *c);
-                        let tau = 1.0 / (*b + *c).abs().sqrt();
-                        *a = temp + p;
-                        *d = temp - p;
-                        *b -= *c;
-                        *c = 0.0;
-                        let cs1 = sab * tau;
-                        let sn1 = sac * tau;
-                        let t = cs0 * cs1 - sn0 * sn1;
-                        sn0 = cs0 * sn1 + sn0 * cs1;
-                        cs0 = t;
-                    }
-                } else {
-                    *b = -*c;
-                    *c = 0.0;
-                    let t = cs0;
-                    cs0 = -sn0;
-                    sn0 = t;
-                }
-            }
-            cs = cs0;
-            sn = sn0;
-        }
-    }
-    (cs, sn)
-}
-
 /// Francis double-shift QR on the upper Hessenberg `h` (`n x n`, column-major), in place,
-/// to real Schur form (quasi-upper-triangular, standardized 2x2 blocks, exact zeros below).
+/// to real Schur form (quasi-upper-triangular, exact zeros below; 2x2 blocks not standardized).
 /// `max_iter` caps the iterations spent on each deflation (LAPACK uses `30·max(10, n)`).
 /// Returns `false` if the cap is reached.
 pub(crate) fn hqr(h: &mut [f64], n: usize, max_iter: usize) -> bool {
@@ -404,32 +319,12 @@ pub(crate) fn hqr(h: &mut [f64], n: usize, max_iter: usize) -> bool {
         if !converged {
             return false;
         }
-        if l + 1 == i {
-            // a 2x2 block has split off: standardize it and apply the rotation to the rest
-            let (mut a, mut b, mut c, mut d) = (
-                h[idx(i - 1, i - 1)],
-                h[idx(i - 1, i)],
-                h[idx(i, i - 1)],
-                h[idx(i, i)],
-            );
-            let (cs, sn) = lanv2(&mut a, &mut b, &mut c, &mut d);
-            h[idx(i - 1, i - 1)] = a;
-            h[idx(i - 1, i)] = b;
-            h[idx(i, i - 1)] = c;
-            h[idx(i, i)] = d;
-            for j in i + 1..=i2 {
-                let x = h[idx(i - 1, j)];
-                let y = h[idx(i, j)];
-                h[idx(i - 1, j)] = cs * x + sn * y;
-                h[idx(i, j)] = cs * y - sn * x;
-            }
-            for j in i1..i - 1 {
-                let x = h[idx(j, i - 1)];
-                let y = h[idx(j, i)];
-                h[idx(j, i - 1)] = cs * x + sn * y;
-                h[idx(j, i)] = cs * y - sn * x;
-            }
-        }
+        // A 1x1 or 2x2 block has split off. A 2x2 block is left as the iteration delivered
+        // it: LAPACK's standardization (`dlanv2`, equal diagonal entries) makes the blocks
+        // of these unbalanced state matrices strongly non-normal, and Bartels-Stewart on
+        // the standardized form then loses up to three digits (seen on a lightly damped
+        // 6x6 body block: residual 2000x larger, ‖H‖₂ off by 1e-9). The eigenvalues of a
+        // 2x2 block are computed from it directly (`bartels_stewart::for_each_eigenvalue`).
         kdefl = 0;
         i_opt = l.checked_sub(1);
     }

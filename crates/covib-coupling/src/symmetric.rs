@@ -6,7 +6,7 @@
 
 /// Largest eigenvalue of the symmetric `n x n` column-major `a` (destroyed). `v`, `p`, `d`,
 /// `e` need `n` entries each. No allocation. Accurate to a few ulps of `‖a‖₂`.
-pub fn max_eigenvalue(
+pub(crate) fn max_eigenvalue(
     a: &mut [f64],
     n: usize,
     v: &mut [f64],
