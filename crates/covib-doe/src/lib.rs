@@ -2,7 +2,8 @@
 //! §4.2-4.4 and §4.8; MODEL.md §5): Latin hypercube sampling, a full quadratic
 //! response surface with the contribution of each variable, and a small
 //! back-propagation neural network (BPNN) trained by Levenberg-Marquardt as MATLAB's
-//! `trainlm` does it. Everything except the [`study`] module is generic and knows
+//! `trainlm` does it. Everything except the [`study`] module (behind the default feature `truck`, the only
+//! part that depends on another covib crate) is generic and knows
 //! nothing about trucks. The paper states these
 //! steps in words (§4.2 sampling, §4.3 BPNN, §4.4 contributions) without equation
 //! numbers; the equations below are MODEL.md §5's reconstruction.
@@ -116,6 +117,7 @@ mod mapminmax;
 mod mlp;
 mod quadratic;
 mod split;
+#[cfg(feature = "truck")]
 pub mod study;
 mod trainlm;
 
