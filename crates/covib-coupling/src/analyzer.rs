@@ -7,7 +7,7 @@
 //! rest. The Lyapunov solution of a block-diagonal matrix is block diagonal, hence
 //! `‖H(D_coupled − A_i)‖₂ = max(‖H(D_Si)‖₂, ‖H(D_rest)‖₂)` with `D_rest` the principal
 //! submatrix of `D_coupled` without the states of `S_i`. Each `‖H‖₂` comes from the crate's
-//! own small-matrix Schur kernel (no orthogonal factor) and Bartels-Stewart; see
+//! own small-matrix Schur kernel (after balancing) and Bartels-Stewart; see
 //! [`crate::LyapunovWorkspace`].
 
 // Index loops mirror the textbook (LAPACK) formulation of these kernels.

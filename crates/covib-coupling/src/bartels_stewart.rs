@@ -1,10 +1,10 @@
-//! Bartels-Stewart back substitution for `Tᵀ X + X T + I = 0` with `T` in real Schur form.
+//! Bartels-Stewart back substitution for `Tᵀ X + X T = C` with `T` in real Schur form.
 //!
 //! If `D = U T Uᵀ` (real Schur form, `U` orthogonal, `T` quasi-upper-triangular with 1x1 and
-//! 2x2 diagonal blocks), then `H = U X Uᵀ` solves the Lyapunov equation `Dᵀ H + H D + I = 0`
-//! (paper eq 29) exactly when `Tᵀ X + X T + I = 0`, because `Uᵀ I U = I`. `H` and `X` share
-//! their eigenvalues, so `‖H‖₂ = ‖X‖₂` needs no `U` at all. All matrices here are dense
-//! column-major slices of an `n x n` matrix.
+//! 2x2 diagonal blocks) and `H = U X Uᵀ`, then
+//! `Dᵀ H + H D = G` holds exactly when `Tᵀ X + X T = Uᵀ G U`. The diagonal blocks are solved
+//! through their small Kronecker systems, the rest by block back substitution. All matrices
+//! here are dense column-major slices of an `n x n` matrix.
 
 // Index loops mirror the textbook (LAPACK) formulation of these kernels.
 #![allow(clippy::needless_range_loop)]
@@ -200,6 +200,7 @@ fn small_sylvester(
 /// Solves `Tᵀ X + X T + I = 0` for the symmetric `X` (written to `x`, `n x n`), `T`
 /// quasi-upper-triangular in `t`. Returns `false` if `t` is not quasi-triangular. Cost
 /// about `n³` flops; no allocation.
+#[cfg_attr(not(test), allow(dead_code))]
 pub(crate) fn solve(t: &[f64], n: usize, x: &mut [f64]) -> bool {
     solve_impl(t, n, x, |i, j| if i == j { -1.0 } else { 0.0 })
 }
@@ -285,6 +286,7 @@ pub(crate) fn frobenius(a: &[f64]) -> f64 {
 /// `‖Tᵀ X + X T + I‖_F` for quasi-triangular `t` (entries below the first subdiagonal are
 /// zero) and symmetric `x`. With `P = Tᵀ X`, `X T = (Tᵀ X)ᵀ = Pᵀ` because `X = Xᵀ`, so the
 /// residual is `‖P + Pᵀ + I‖_F` and only `P` is formed (`n³` flops, no allocation).
+#[cfg_attr(not(test), allow(dead_code))]
 pub(crate) fn residual(t: &[f64], n: usize, x: &[f64]) -> f64 {
     let mut acc = 0.0;
     for j in 0..n {
@@ -295,6 +297,22 @@ pub(crate) fn residual(t: &[f64], n: usize, x: &[f64]) -> f64 {
             let pij = dot(&t[i * n..i * n + len_i], &x[j * n..j * n + len_i]);
             let pji = dot(&t[j * n..j * n + len_j], &x[i * n..i * n + len_j]);
             let r = pij + pji + if i == j { 1.0 } else { 0.0 };
+            acc += if i == j { r * r } else { 2.0 * r * r };
+        }
+    }
+    acc.sqrt()
+}
+
+/// `‖Tᵀ X + X T − C‖_F` for quasi-triangular `t`, symmetric `x` and `c` (as [`residual`]).
+pub(crate) fn residual_with_rhs(t: &[f64], n: usize, x: &[f64], c: &[f64]) -> f64 {
+    let mut acc = 0.0;
+    for j in 0..n {
+        for i in 0..=j {
+            let len_i = (i + 2).min(n);
+            let len_j = (j + 2).min(n);
+            let pij = dot(&t[i * n..i * n + len_i], &x[j * n..j * n + len_i]);
+            let pji = dot(&t[j * n..j * n + len_j], &x[i * n..i * n + len_j]);
+            let r = pij + pji - c[j * n + i];
             acc += if i == j { r * r } else { 2.0 * r * r };
         }
     }

@@ -23,7 +23,8 @@
 //!   `DᵀH + HD + I = 0`, by Bartels-Stewart on the real Schur form. It exists only for a
 //!   Hurwitz `D`; the test is `max Re(s) < −√ε·max|s|`, so that an undamped system (whose
 //!   eigenvalues are imaginary up to round-off) is always [`CouplingError::NotHurwitz`].
-//!   Every solve's residual is checked: `‖DᵀH + HD + I‖_F ≤ 64·n·ε·‖D‖_F·‖H‖_F`.
+//!   Every solve's residual is checked: `‖DᵀH + HD + I‖_F ≤ 64·n·ε·‖D‖_F·‖H‖_F` (the fast
+//!   path checks the equivalent quasi-triangular equation).
 //! - Attenuation coefficient (eqs 28, 30):
 //!   `λ_i = ‖H(D_coupled)‖₂ / ‖H(D_coupled − A_i)‖₂`, `‖H‖₂` the largest eigenvalue of the
 //!   SPD `H`. In `D_coupled − A_i` the mounts of coupling `i` stay in both bodies' own
@@ -56,9 +57,11 @@
 //! design studies: removing coupling `i` leaves `D_coupled − A_i` block diagonal after
 //! reordering (the states of `S_i`, and the rest), whose `H` is block diagonal, so
 //! `‖H(D_coupled − A_i)‖₂` is the larger of the two blocks' norms; each norm comes from the
-//! crate's own small-matrix Schur kernel (Hessenberg reduction and Francis double-shift QR,
-//! no orthogonal factor, which `‖H‖₂` does not need), with a reusable workspace. Tests hold
-//! the two paths to `1e-10` relative.
+//! crate's own small-matrix Schur kernel (Hessenberg reduction and Francis double-shift QR
+//! on contiguous storage), with a reusable workspace. Both paths balance `D` first (a
+//! diagonal power-of-two similarity, see [`LyapunovWorkspace`]): SI state matrices are badly
+//! scaled, and unbalanced solves were off by up to 8e-8 on truck matrices. Tests hold the
+//! two paths to `1e-10` relative and to an independent Kronecker solve.
 //!
 //! Units are whatever the assembly uses (SI in this project); γ and λ depend on them.
 //!

@@ -1,13 +1,21 @@
 //! The inspection matrix `H(D)` (paper eqs 27, 29): `Dᵀ H + H D + I = 0`, solved by
 //! Bartels-Stewart on the real Schur form.
 //!
-//! Two paths share the quasi-triangular back substitution of [`crate::bartels_stewart`]:
+//! Both paths first balance `D` by a diagonal power-of-two similarity, `D = S D' S⁻¹`
+//! ([`balance`]); then `H' = S H S` solves `D'ᵀ H' + H' D' = −S²`, and with the real Schur
+//! form `D' = U T Uᵀ`, `X = Uᵀ H' U` solves `Tᵀ X + X T = −Uᵀ S² U`, and
+//! `H = S⁻¹ U X Uᵀ S⁻¹`. Balancing matters: state matrices in SI units are badly scaled
+//! (velocity rows of size `k/m` ~ 1e4, identity rows of size 1), and without it the error of
+//! `‖H‖₂` against an independent Kronecker solve reached 8e-8 on truck matrices inside the
+//! study bounds; with it, 1e-13. The two paths share the quasi-triangular back
+//! substitution of [`crate::bartels_stewart`]:
 //! - the reference path [`inspection_matrix`] / [`inspection_norm`]: nalgebra's
-//!   `Schur::try_new` (with an iteration cap), `H = U X Uᵀ`, residual checked on `D`
-//!   itself, `‖H‖₂` from nalgebra's capped symmetric eigen solver;
+//!   `Schur::try_new` (with an iteration cap), residual checked on `D` itself, `‖H‖₂` from
+//!   nalgebra's capped symmetric eigen solver;
 //! - the fast path [`LyapunovWorkspace`]: the crate's own small-matrix Schur kernel
-//!   ([`crate::schur`]) without the orthogonal factor, residual checked on `T`, `‖X‖₂ = ‖H‖₂`
-//!   by tridiagonalization and bisection; no allocation once the workspace has grown.
+//!   ([`crate::schur`], `U` accumulated), residual checked on the quasi-triangular
+//!   equation, `‖H‖₂` by tridiagonalization, multisection and Newton; no allocation once
+//!   the workspace has grown.
 
 use nalgebra::{DMatrix, Schur, SymmetricEigen};
 use num_complex::Complex64;
@@ -91,17 +99,24 @@ pub(crate) fn residual_bound(n: usize, d_norm: f64, h_norm: f64) -> f64 {
 /// size `k/m`, identity rows of size 1); balancing keeps the Schur form's rounding errors
 /// relative to each entry's scale.
 pub(crate) fn balance(d: &mut DMatrix<f64>) -> Vec<f64> {
-    const RADIX: f64 = 2.0;
     let n = d.nrows();
     let mut s = vec![1.0; n];
+    balance_slice(d.as_mut_slice(), n, &mut s);
+    s
+}
+
+/// [`balance`] on a column-major `n x n` slice; the scale factors go to `s`.
+pub(crate) fn balance_slice(d: &mut [f64], n: usize, s: &mut [f64]) {
+    const RADIX: f64 = 2.0;
+    s[..n].fill(1.0);
     for _ in 0..100 {
         let mut changed = false;
         for i in 0..n {
             let (mut c, mut r) = (0.0, 0.0);
             for j in 0..n {
                 if j != i {
-                    c += d[(j, i)].abs();
-                    r += d[(i, j)].abs();
+                    c += d[i * n + j].abs();
+                    r += d[j * n + i].abs();
                 }
             }
             if c == 0.0 || r == 0.0 {
@@ -123,8 +138,8 @@ pub(crate) fn balance(d: &mut DMatrix<f64>) -> Vec<f64> {
                 changed = true;
                 s[i] *= f;
                 for j in 0..n {
-                    d[(i, j)] /= f;
-                    d[(j, i)] *= f;
+                    d[j * n + i] /= f;
+                    d[i * n + j] *= f;
                 }
             }
         }
@@ -132,7 +147,6 @@ pub(crate) fn balance(d: &mut DMatrix<f64>) -> Vec<f64> {
             break;
         }
     }
-    s
 }
 
 pub(crate) fn inspection_matrix_capped(d: &DMatrix<f64>, max_niter: usize) -> Result<DMatrix<f64>> {
@@ -234,8 +248,8 @@ pub fn inspection_norm(d: &DMatrix<f64>) -> Result<f64> {
     spectral_norm_spd(&inspection_matrix(d)?)
 }
 
-/// Reusable buffers for the fast `‖H(D)‖₂`: own Schur kernel without the orthogonal factor,
-/// Bartels-Stewart on `T`, the largest eigenvalue of `X` (which equals that of `H`).
+/// Reusable buffers for the fast `‖H(D)‖₂`: balancing, own Schur kernel, Bartels-Stewart on
+/// `T`, `H = S⁻¹ U X Uᵀ S⁻¹` and its largest eigenvalue (see the module docs).
 #[derive(Debug, Clone, Default)]
 pub struct LyapunovWorkspace {
     t: Vec<f64>,
@@ -244,6 +258,10 @@ pub struct LyapunovWorkspace {
     w: Vec<f64>,
     d: Vec<f64>,
     e: Vec<f64>,
+    s: Vec<f64>,
+    q: Vec<f64>,
+    wm: Vec<f64>,
+    g: Vec<f64>,
     idx: Vec<usize>,
 }
 
@@ -255,19 +273,35 @@ impl LyapunovWorkspace {
 
     fn grow(&mut self, n: usize) {
         if self.t.len() < n * n {
-            self.t.resize(n * n, 0.0);
-            self.x.resize(n * n, 0.0);
+            for b in [
+                &mut self.t,
+                &mut self.x,
+                &mut self.q,
+                &mut self.wm,
+                &mut self.g,
+            ] {
+                b.resize(n * n, 0.0);
+            }
         }
         if self.v.len() < n {
-            for b in [&mut self.v, &mut self.w, &mut self.d, &mut self.e] {
+            for b in [
+                &mut self.v,
+                &mut self.w,
+                &mut self.d,
+                &mut self.e,
+                &mut self.s,
+            ] {
                 b.resize(n, 0.0);
             }
         }
     }
 
     /// `‖H(D)‖₂` for `D` the principal submatrix of the column-major `src` (leading
-    /// dimension `ld`) on the rows and columns `idx`, through the fast path. The checks are
-    /// those of [`inspection_matrix`], the residual being that of `Tᵀ X + X T + I = 0`.
+    /// dimension `ld`) on the rows and columns `idx`, through the fast path: balance
+    /// (`D = S D' S⁻¹`, see [`balance_slice`]), own Schur kernel `D' = U T Uᵀ` with `U`
+    /// accumulated, Bartels-Stewart on `Tᵀ X + X T = −Uᵀ S² U`, `H = S⁻¹ U X Uᵀ S⁻¹`. The
+    /// checks are those of [`inspection_matrix`], the residual being that of the
+    /// quasi-triangular equation.
     pub(crate) fn norm_of_submatrix(
         &mut self,
         src: &[f64],
@@ -280,15 +314,23 @@ impl LyapunovWorkspace {
             return Err(CouplingError::NotSquare { rows: 0, cols: 0 });
         }
         self.grow(n);
-        let t = &mut self.t[..n * n];
+        let nn = n * n;
+        let t = &mut self.t[..nn];
         for (jj, &j) in idx.iter().enumerate() {
             for (ii, &i) in idx.iter().enumerate() {
                 t[jj * n + ii] = src[j * ld + i];
             }
         }
-        let d_norm = bartels_stewart::frobenius(t);
-        schur::hessenberg(t, n, &mut self.v, &mut self.w);
-        if !schur::hqr(t, n, max_iter_per_deflation) {
+        let s = &mut self.s[..n];
+        balance_slice(t, n, s);
+        let t_norm = bartels_stewart::frobenius(t);
+        let u = &mut self.q[..nn];
+        u.fill(0.0);
+        for i in 0..n {
+            u[i * n + i] = 1.0;
+        }
+        schur::hessenberg(t, n, &mut self.v, &mut self.w, Some(&mut *u));
+        if !schur::hqr(t, n, max_iter_per_deflation, Some(&mut *u)) {
             return Err(CouplingError::NoConvergence {
                 what: "real Schur form",
                 n,
@@ -298,11 +340,63 @@ impl LyapunovWorkspace {
         let mut tracker = HurwitzTracker::new();
         bartels_stewart::for_each_eigenvalue(t, n, |s| tracker.push(s));
         tracker.check()?;
-        let x = &mut self.x[..n * n];
-        bartels_stewart::solve(t, n, x);
-        let residual = bartels_stewart::residual(t, n, x);
-        let bound = residual_bound(n, d_norm, bartels_stewart::frobenius(x));
+        // C = −(S U)ᵀ (S U)
+        let wm = &mut self.wm[..nn];
+        for j in 0..n {
+            for i in 0..n {
+                wm[j * n + i] = s[i] * u[j * n + i];
+            }
+        }
+        let c = &mut self.g[..nn];
+        for b in 0..n {
+            for a in 0..=b {
+                let v = -bartels_stewart::dot(&wm[a * n..(a + 1) * n], &wm[b * n..(b + 1) * n]);
+                c[b * n + a] = v;
+                c[a * n + b] = v;
+            }
+        }
+        let x = &mut self.x[..nn];
+        bartels_stewart::solve_with_rhs(t, n, c, x);
+        let residual = bartels_stewart::residual_with_rhs(t, n, x, c);
+        let bound = RESIDUAL_FACTOR
+            * n as f64
+            * f64::EPSILON
+            * (t_norm * bartels_stewart::frobenius(x) + bartels_stewart::frobenius(c));
         check_residual(residual, bound)?;
+        // H = V X Vᵀ with V = S⁻¹ U: M = V X (into c), then H = M Vᵀ (into x)
+        for j in 0..n {
+            for i in 0..n {
+                wm[j * n + i] = u[j * n + i] / s[i];
+            }
+        }
+        c.fill(0.0);
+        for b in 0..n {
+            for a in 0..n {
+                let f = x[b * n + a];
+                let (va, mb) = (&wm[a * n..(a + 1) * n], &mut c[b * n..(b + 1) * n]);
+                for (m, v) in mb.iter_mut().zip(va) {
+                    *m += v * f;
+                }
+            }
+        }
+        x.fill(0.0);
+        for b in 0..n {
+            let mb = &c[b * n..(b + 1) * n];
+            for j in 0..n {
+                let f = wm[b * n + j];
+                let hj = &mut x[j * n..(j + 1) * n];
+                for (h, m) in hj.iter_mut().zip(mb) {
+                    *h += m * f;
+                }
+            }
+        }
+        for j in 0..n {
+            for i in 0..j {
+                let v = 0.5 * (x[j * n + i] + x[i * n + j]);
+                x[j * n + i] = v;
+                x[i * n + j] = v;
+            }
+        }
         Ok(symmetric::max_eigenvalue(
             x,
             n,
@@ -313,8 +407,8 @@ impl LyapunovWorkspace {
         ))
     }
 
-    /// `‖H(D)‖₂` of a whole matrix through the fast path (own Schur kernel, no orthogonal
-    /// factor). Agrees with [`inspection_norm`] to about `1e-12` relative.
+    /// `‖H(D)‖₂` of a whole matrix through the fast path (own Schur kernel). Agrees with
+    /// [`inspection_norm`] to about `1e-12` relative in the tests.
     ///
     /// # Errors
     /// As [`inspection_matrix`].
@@ -420,8 +514,8 @@ mod tests {
         // the quasi-triangular residual of the fast path detects a wrong X as well
         let mut t = d.as_slice().to_vec();
         let (mut v, mut w) = (vec![0.0; n], vec![0.0; n]);
-        schur::hessenberg(&mut t, n, &mut v, &mut w);
-        assert!(schur::hqr(&mut t, n, default_iteration_cap(n)));
+        schur::hessenberg(&mut t, n, &mut v, &mut w, None);
+        assert!(schur::hqr(&mut t, n, default_iteration_cap(n), None));
         let mut x = vec![0.0; n * n];
         assert!(bartels_stewart::solve(&t, n, &mut x));
         let ok = bartels_stewart::residual(&t, n, &x);
@@ -441,8 +535,8 @@ mod tests {
         let n = 4;
         let mut t = d.as_slice().to_vec();
         let (mut v, mut w) = (vec![0.0; n], vec![0.0; n]);
-        schur::hessenberg(&mut t, n, &mut v, &mut w);
-        assert!(schur::hqr(&mut t, n, default_iteration_cap(n)));
+        schur::hessenberg(&mut t, n, &mut v, &mut w, None);
+        assert!(schur::hqr(&mut t, n, default_iteration_cap(n), None));
         assert!(bartels_stewart::is_quasi_triangular(&t, n));
         let mut ours = Vec::new();
         bartels_stewart::for_each_eigenvalue(&t, n, |s| ours.push(s));
@@ -518,12 +612,12 @@ mod timing {
                 (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
             time(&format!("{n}: hessenberg"), 20000, || {
                 t.copy_from_slice(&src);
-                schur::hessenberg(&mut t, n, &mut v, &mut w);
+                schur::hessenberg(&mut t, n, &mut v, &mut w, None);
             });
             let hess = t.clone();
             time(&format!("{n}: hqr"), 20000, || {
                 t.copy_from_slice(&hess);
-                schur::hqr(&mut t, n, 300);
+                schur::hqr(&mut t, n, 300, None);
             });
             let mut x = vec![0.0; n * n];
             time(&format!("{n}: solve"), 20000, || {

@@ -1,11 +1,8 @@
 //! A real Schur kernel for small dense matrices: Householder reduction to upper Hessenberg
-//! form, then Francis double-shift QR (a port of LAPACK's `dlahqr` with `wantt = true`,
-//! `wantz = false`; the 2x2 blocks are not standardized, see [`hqr`]), on contiguous
-//! column-major storage.
-//!
-//! Only the quasi-triangular factor `T` is formed: `Lyapunov` needs `‖H‖₂ = ‖X‖₂` with
-//! `Tᵀ X + X T + I = 0`, which does not involve the orthogonal factor. The iteration is
-//! capped; exceeding the cap is reported, never looped on.
+//! form, then Francis double-shift QR (a port of LAPACK's `dlahqr` with `wantt = true` and
+//! optional accumulation of the orthogonal factor; the 2x2 blocks are not standardized, see
+//! [`hqr`]), on contiguous column-major storage. The iteration is capped; exceeding the cap
+//! is reported, never looped on.
 
 // Index loops mirror the textbook (LAPACK) formulation of these kernels.
 #![allow(clippy::needless_range_loop)]
@@ -30,7 +27,13 @@ fn norm3(a: f64, b: f64, c: f64) -> f64 {
 /// Reduces the `n x n` column-major `a` in place to upper Hessenberg form by Householder
 /// similarity transforms (entries below the subdiagonal are set to zero). `v` needs `n`
 /// entries, `w` needs `n` entries.
-pub(crate) fn hessenberg(a: &mut [f64], n: usize, v: &mut [f64], w: &mut [f64]) {
+pub(crate) fn hessenberg(
+    a: &mut [f64],
+    n: usize,
+    v: &mut [f64],
+    w: &mut [f64],
+    mut q: Option<&mut [f64]>,
+) {
     if n < 3 {
         return;
     }
@@ -79,6 +82,23 @@ pub(crate) fn hessenberg(a: &mut [f64], n: usize, v: &mut [f64], w: &mut [f64]) 
                 *ci -= f * wi;
             }
         }
+        if let Some(q) = q.as_deref_mut() {
+            // Q ← Q (I - τ v vᵀ) on columns k+1..
+            w.fill(0.0);
+            for (jj, vj) in v.iter().enumerate() {
+                let c = &q[(k + 1 + jj) * n..(k + 2 + jj) * n];
+                for (wi, ci) in w.iter_mut().zip(c) {
+                    *wi += ci * vj;
+                }
+            }
+            for (jj, vj) in v.iter().enumerate() {
+                let f = tau * vj;
+                let c = &mut q[(k + 1 + jj) * n..(k + 2 + jj) * n];
+                for (ci, wi) in c.iter_mut().zip(w.iter()) {
+                    *ci -= f * wi;
+                }
+            }
+        }
     }
 }
 
@@ -86,7 +106,7 @@ pub(crate) fn hessenberg(a: &mut [f64], n: usize, v: &mut [f64], w: &mut [f64]) 
 /// to real Schur form (quasi-upper-triangular, exact zeros below; 2x2 blocks not standardized).
 /// `max_iter` caps the iterations spent on each deflation (LAPACK uses `30·max(10, n)`).
 /// Returns `false` if the cap is reached.
-pub(crate) fn hqr(h: &mut [f64], n: usize, max_iter: usize) -> bool {
+pub(crate) fn hqr(h: &mut [f64], n: usize, max_iter: usize, mut z: Option<&mut [f64]>) -> bool {
     if n == 0 {
         return true;
     }
@@ -302,6 +322,20 @@ pub(crate) fn hqr(h: &mut [f64], n: usize, max_iter: usize) -> bool {
                         *a1 -= sum * t2;
                         *a2 -= sum * t3;
                     }
+                    if let Some(z) = z.as_deref_mut() {
+                        // Z ← Z (I - τ v vᵀ) on columns k..k+2, all rows
+                        let (zk, rest) = z.split_at_mut(idx(0, k + 1));
+                        let zk = &mut zk[idx(0, k)..];
+                        let (zk1, zk2) = rest.split_at_mut(n);
+                        for ((a0, a1), a2) in
+                            zk.iter_mut().zip(zk1.iter_mut()).zip(zk2[..n].iter_mut())
+                        {
+                            let sum = *a0 + v2 * *a1 + v3 * *a2;
+                            *a0 -= sum * t1;
+                            *a1 -= sum * t2;
+                            *a2 -= sum * t3;
+                        }
+                    }
                 } else if nr == 2 {
                     for j in k..=i2 {
                         let sum = h[idx(k, j)] + v2 * h[idx(k + 1, j)];
@@ -312,6 +346,13 @@ pub(crate) fn hqr(h: &mut [f64], n: usize, max_iter: usize) -> bool {
                         let sum = h[idx(j, k)] + v2 * h[idx(j, k + 1)];
                         h[idx(j, k)] -= sum * t1;
                         h[idx(j, k + 1)] -= sum * t2;
+                    }
+                    if let Some(z) = z.as_deref_mut() {
+                        for j in 0..n {
+                            let sum = z[idx(j, k)] + v2 * z[idx(j, k + 1)];
+                            z[idx(j, k)] -= sum * t1;
+                            z[idx(j, k + 1)] -= sum * t2;
+                        }
                     }
                 }
             }
