@@ -19,6 +19,8 @@ proptest! {
         prop_assert!(c.lambda_cab.is_finite() && c.lambda_car.is_finite());
         prop_assert_eq!(a.modes.iter().map(|m| if m.oscillatory { 2 } else { 1 }).sum::<usize>(), 18);
         let fast = TruckAnalyzer::new().coefficients(&p).unwrap();
-        prop_assert!((fast.lambda_car - c.lambda_car).abs() <= 1e-9 * c.lambda_car);
+        for (f, r) in [(fast.lambda_cab, c.lambda_cab), (fast.lambda_car, c.lambda_car), (fast.gamma_cab, c.gamma_cab), (fast.gamma_car, c.gamma_car)] {
+            prop_assert!((f - r).abs() <= 1e-9 * r, "fast {f} vs reference {r}: relative {}", (f - r).abs() / r);
+        }
     }
 }
