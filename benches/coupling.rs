@@ -3,115 +3,34 @@
 //! both λ), by the fast [`covib_coupling::Analyzer`] and by the reference path, plus the
 //! `‖H‖₂` kernels alone. Run with `cargo bench -p covib-benches --bench coupling`.
 //!
-//! The truck is built here by hand (not with covib-vehicle) so that the bench measures
-//! covib-coupling only: a vertical spring `k` at plan point `(x, y)` relative to a body's
-//! CoG has displacement row `e = (1, y, -x)` over `(z, α, β)`, and a mount joining body `s`
-//! to body `b` adds `k [e_s, -e_b]ᵀ [e_s, -e_b]` to `K` (and `c …` to `C`).
+//! The truck is assembled by covib-vehicle before the timed loops, so the bench measures
+//! covib-coupling only.
 
 use std::hint::black_box;
 
 use covib_coupling::{Analyzer, Coefficients, LyapunovWorkspace, StateSpace, inspection_norm};
-use covib_mount::{Assembly, BodyBlock};
+use covib_mount::Assembly;
+use covib_vehicle::{Params, Quantity, REGISTRY, Role};
 use criterion::{Criterion, criterion_group, criterion_main};
-use nalgebra::{DMatrix, DVector};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-/// Adds a vertical spring-damper between body `s` (row `e_s`) and body `b` (row `e_b`, or
-/// the ground).
-fn add_mount(
-    asm: &mut Assembly,
-    s: usize,
-    e_s: [f64; 3],
-    b: Option<(usize, [f64; 3])>,
-    k: f64,
-    c: f64,
-) {
-    let mut e = [0.0; 9];
-    for i in 0..3 {
-        e[asm.bodies[s].offset + i] += e_s[i];
-    }
-    if let Some((b, e_b)) = b {
-        for i in 0..3 {
-            e[asm.bodies[b].offset + i] -= e_b[i];
-        }
-    }
-    for i in 0..9 {
-        for j in 0..9 {
-            asm.k[(i, j)] += k * e[i] * e[j];
-            asm.c[(i, j)] += c * e[i] * e[j];
-        }
-    }
-}
-
-/// The baseline truck of MODEL.md §3 (chassis mass and inertias, suspension damping: the
-/// assumed values), each stiffness and damping scaled by `1 + jitter·u`, `u` uniform in
-/// `[-1, 1]` from `rng` (jitter 0 gives the baseline).
+/// The baseline truck (covib-vehicle's assembly of MODEL.md §3, with its assumed chassis and
+/// suspension values), every stiffness and damping of the coupling model scaled by
+/// `1 + jitter·u`, `u` uniform in `[-1, 1]` from `rng` (jitter 0 gives the baseline). Built
+/// outside the timed loops, so the bench measures covib-coupling only.
 fn truck(rng: &mut ChaCha8Rng, jitter: f64) -> Assembly {
-    let mut f = || 1.0 + jitter * rng.random_range(-1.0..=1.0);
-    let m = DMatrix::from_diagonal(&DVector::from_vec(vec![
-        3500.0, 800.0, 20000.0, 2280.0, 314.0, 478.0, 10000.0, 1257.0, 1519.0,
-    ]));
-    let bodies = ["chassis", "cab", "carriage"]
-        .iter()
-        .enumerate()
-        .map(|(i, n)| BodyBlock {
-            name: n.to_string(),
-            offset: 3 * i,
-            ndof: 3,
-        })
-        .collect();
-    let mut asm = Assembly {
-        bodies,
-        m,
-        c: DMatrix::zeros(9, 9),
-        k: DMatrix::zeros(9, 9),
-    };
-    let row = |x: f64, y: f64| [1.0, y, -x];
-    let (l1, l2, l3, l4, l5, l6) = (3.2, 0.875, 0.9, 0.9, 2.704, 0.2);
-    for (x, y, k, c) in [
-        (l1, l3, 595390.0, 12000.0),
-        (l1, -l3, 595390.0, 12000.0),
-        (-l2, l4, 1552200.0, 24000.0),
-        (-l2, -l4, 1552200.0, 24000.0),
-    ] {
-        add_mount(&mut asm, 0, row(x, y), None, k * f(), c * f());
+    let mut p = Params::baseline();
+    for s in REGISTRY.iter().filter(|s| {
+        matches!(s.quantity, Quantity::Stiffness | Quantity::Damping) && s.role != Role::RideAssumed
+    }) {
+        p.set(
+            s.name,
+            s.baseline * (1.0 + jitter * rng.random_range(-1.0..=1.0)),
+        )
+        .expect("a jitter below 100 % keeps every value >= 0");
     }
-    for (x, y, k, c) in [
-        (0.977, 0.8, 48000.0, 5300.0),
-        (0.977, -0.8, 48000.0, 5300.0),
-        (-0.977, 0.8, 30000.0, 6100.0),
-        (-0.977, -0.8, 30000.0, 6100.0),
-    ] {
-        add_mount(
-            &mut asm,
-            1,
-            row(x, y),
-            Some((0, row(l5 + x, y))),
-            k * f(),
-            c * f(),
-        );
-    }
-    for (x, y) in [
-        (2.0, 1.0),
-        (2.0, -1.0),
-        (1.1, 1.0),
-        (1.1, -1.0),
-        (-1.1, 1.0),
-        (-1.1, -1.0),
-        (-2.0, 1.0),
-        (-2.0, -1.0),
-    ] {
-        add_mount(
-            &mut asm,
-            2,
-            row(x, y),
-            Some((0, row(-l6 + x, y))),
-            4.83e6 * f(),
-            1300.0 * f(),
-        );
-    }
-    asm
+    covib_vehicle::truck::assemble(&p).expect("the jittered truck assembles")
 }
 
 const SPRUNG: [&str; 2] = ["cab", "carriage"];

@@ -104,16 +104,8 @@ impl TruckModel {
     /// Assembles the model from the parameter set (MODEL.md §3 positions, §4 ride values).
     pub fn from_params(p: &Params) -> Self {
         let mut m = Mat15::zeros();
-        let masses = [
-            p["m_cha"],
-            p["ix_cha"],
-            p["iy_cha"],
-            p["m_cab"],
-            p["ix_cab"],
-            p["iy_cab"],
-            p["m_car"],
-            p["ix_car"],
-            p["iy_car"],
+        let bodies = covib_vehicle::truck::mass_diagonal(p);
+        let axles = [
             p["m_ax1"],
             p["ix_ax1"],
             p["m_ax2"],
@@ -121,7 +113,7 @@ impl TruckModel {
             p["m_ax3"],
             p["ix_ax3"],
         ];
-        for (i, v) in masses.into_iter().enumerate() {
+        for (i, v) in bodies.into_iter().chain(axles).enumerate() {
             m[(i, i)] = v;
         }
         let mut k = Mat15::zeros();

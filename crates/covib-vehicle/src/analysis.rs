@@ -112,17 +112,7 @@ pub const COORDINATES: [(BodyId, &str); 9] = [
 /// (the mass matrix is diagonal, eqs 35, 42, 47), in [`COORDINATES`] order. It tells which
 /// body and motion dominates a mode, independent of the units of the shape's entries.
 pub fn kinetic_energy_shares(p: &Params, mode: &Mode) -> [f64; 9] {
-    let mass = [
-        p["m_cha"],
-        p["ix_cha"],
-        p["iy_cha"],
-        p["m_cab"],
-        p["ix_cab"],
-        p["iy_cab"],
-        p["m_car"],
-        p["ix_car"],
-        p["iy_car"],
-    ];
+    let mass = truck::mass_diagonal(p);
     let mut e = [0.0; 9];
     for (j, v) in e.iter_mut().enumerate() {
         *v = mass[j] * mode.shape.get(j).map_or(0.0, |c| c.norm_sqr());

@@ -8,6 +8,22 @@ use crate::{Params, Result};
 /// The DOFs every body of the coupling model keeps: bounce, roll, pitch (eqs 31-33).
 pub const DOFS: [Dof; 3] = [Dof::Z, Dof::Alpha, Dof::Beta];
 
+/// The diagonal of the 9-DOF mass matrix, `diag(m, I_x, I_y)` of chassis, cab and carriage
+/// in state order (eqs 35, 42, 47).
+pub fn mass_diagonal(p: &Params) -> [f64; 9] {
+    [
+        p["m_cha"],
+        p["ix_cha"],
+        p["iy_cha"],
+        p["m_cab"],
+        p["ix_cab"],
+        p["iy_cab"],
+        p["m_car"],
+        p["ix_car"],
+        p["iy_car"],
+    ]
+}
+
 /// The mount-model system of MODEL.md §3: chassis on four ground suspensions, cab on four
 /// mounts, carriage on eight, all vertical.
 pub fn system(p: &Params) -> Result<System> {
