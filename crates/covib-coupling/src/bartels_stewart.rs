@@ -283,27 +283,9 @@ pub(crate) fn frobenius(a: &[f64]) -> f64 {
     a.iter().map(|v| v * v).sum::<f64>().sqrt()
 }
 
-/// `‖Tᵀ X + X T + I‖_F` for quasi-triangular `t` (entries below the first subdiagonal are
-/// zero) and symmetric `x`. With `P = Tᵀ X`, `X T = (Tᵀ X)ᵀ = Pᵀ` because `X = Xᵀ`, so the
-/// residual is `‖P + Pᵀ + I‖_F` and only `P` is formed (`n³` flops, no allocation).
-#[cfg_attr(not(test), allow(dead_code))]
-pub(crate) fn residual(t: &[f64], n: usize, x: &[f64]) -> f64 {
-    let mut acc = 0.0;
-    for j in 0..n {
-        for i in 0..=j {
-            let len_i = (i + 2).min(n);
-            let len_j = (j + 2).min(n);
-            // P[i, j] = Σ_m T[m, i] X[m, j] and P[j, i] = Σ_m T[m, j] X[m, i]
-            let pij = dot(&t[i * n..i * n + len_i], &x[j * n..j * n + len_i]);
-            let pji = dot(&t[j * n..j * n + len_j], &x[i * n..i * n + len_j]);
-            let r = pij + pji + if i == j { 1.0 } else { 0.0 };
-            acc += if i == j { r * r } else { 2.0 * r * r };
-        }
-    }
-    acc.sqrt()
-}
-
-/// `‖Tᵀ X + X T − C‖_F` for quasi-triangular `t`, symmetric `x` and `c` (as [`residual`]).
+/// `‖Tᵀ X + X T − C‖_F` for quasi-triangular `t` (entries below the first subdiagonal are
+/// zero), symmetric `x` and `c`. With `P = Tᵀ X`, `X T = (Tᵀ X)ᵀ = Pᵀ` because `X = Xᵀ`, so
+/// the residual is `‖P + Pᵀ − C‖_F` and only `P` is formed (`n³` flops, no allocation).
 pub(crate) fn residual_with_rhs(t: &[f64], n: usize, x: &[f64], c: &[f64]) -> f64 {
     let mut acc = 0.0;
     for j in 0..n {

@@ -432,6 +432,13 @@ pub(crate) fn default_iteration_cap(n: usize) -> usize {
 mod tests {
     use super::*;
 
+    /// `−I` (`n x n`, column-major): the right-hand side `C` of `TᵀX + XT = C` for eq 29.
+    pub(super) fn minus_identity(n: usize) -> Vec<f64> {
+        let mut c = vec![0.0; n * n];
+        (0..n).for_each(|i| c[i * n + i] = -1.0);
+        c
+    }
+
     fn rotation_like() -> DMatrix<f64> {
         // a Hurwitz, non-normal 4x4 matrix with two complex pairs
         DMatrix::from_row_slice(
@@ -518,9 +525,10 @@ mod tests {
         assert!(schur::hqr(&mut t, n, default_iteration_cap(n), None));
         let mut x = vec![0.0; n * n];
         assert!(bartels_stewart::solve(&t, n, &mut x));
-        let ok = bartels_stewart::residual(&t, n, &x);
+        let minus_i = minus_identity(n);
+        let ok = bartels_stewart::residual_with_rhs(&t, n, &x, &minus_i);
         x[0] *= 1.0 + 1e-6;
-        let bad = bartels_stewart::residual(&t, n, &x);
+        let bad = bartels_stewart::residual_with_rhs(&t, n, &x, &minus_i);
         let bound = residual_bound(
             n,
             bartels_stewart::frobenius(&t),
@@ -623,8 +631,9 @@ mod timing {
             time(&format!("{n}: solve"), 20000, || {
                 bartels_stewart::solve(&t, n, &mut x);
             });
+            let minus_i = super::tests::minus_identity(n);
             time(&format!("{n}: residual"), 20000, || {
-                std::hint::black_box(bartels_stewart::residual(&t, n, &x));
+                std::hint::black_box(bartels_stewart::residual_with_rhs(&t, n, &x, &minus_i));
             });
             let mut xx = x.clone();
             time(&format!("{n}: max eigenvalue"), 20000, || {
