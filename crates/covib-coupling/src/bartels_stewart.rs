@@ -88,35 +88,24 @@ fn gauss<const M: usize>(mut a: [[f64; M]; M], mut r: [f64; M]) -> [f64; M] {
         }
     }
     let smin = (f64::EPSILON * amax).max(f64::MIN_POSITIVE);
-    let mut perm = [0usize; M];
-    for (i, p) in perm.iter_mut().enumerate() {
-        *p = i;
-    }
+    let mut inv = [0.0_f64; M];
     for k in 0..M {
-        // complete pivoting: the 2x2-by-2x2 systems can be strongly non-normal
-        let (mut pi, mut pj) = (k, k);
-        for i in k..M {
-            for j in k..M {
-                if a[i][j].abs() > a[pi][pj].abs() {
-                    pi = i;
-                    pj = j;
-                }
+        // partial (row) pivoting: for these at most 4x4 systems the growth factor is at
+        // most 2^(M-1), and the residual of every Lyapunov solve is checked anyway
+        let mut pi = k;
+        for i in k + 1..M {
+            if a[i][k].abs() > a[pi][k].abs() {
+                pi = i;
             }
         }
         a.swap(pi, k);
         r.swap(pi, k);
-        if pj != k {
-            for row in a.iter_mut() {
-                row.swap(pj, k);
-            }
-            perm.swap(pj, k);
-        }
         if a[k][k].abs() < smin {
             a[k][k] = smin;
         }
-        let inv = 1.0 / a[k][k];
+        inv[k] = 1.0 / a[k][k];
         for i in k + 1..M {
-            let f = a[i][k] * inv;
+            let f = a[i][k] * inv[k];
             for j in k + 1..M {
                 a[i][j] -= f * a[k][j];
             }
@@ -129,13 +118,9 @@ fn gauss<const M: usize>(mut a: [[f64; M]; M], mut r: [f64; M]) -> [f64; M] {
         for j in k + 1..M {
             s -= a[k][j] * y[j];
         }
-        y[k] = s / a[k][k];
+        y[k] = s * inv[k];
     }
-    let mut out = [0.0_f64; M];
-    for k in 0..M {
-        out[perm[k]] = y[k];
-    }
-    out
+    y
 }
 
 /// Solves the `p x q` Sylvester equation `Aᵀ Y + Y B = R` (`p, q ∈ {1, 2}`) where `A` is the
@@ -202,59 +187,135 @@ fn small_sylvester(
 /// about `n³` flops; no allocation.
 #[cfg_attr(not(test), allow(dead_code))]
 pub(crate) fn solve(t: &[f64], n: usize, x: &mut [f64]) -> bool {
-    solve_impl(t, n, x, |i, j| if i == j { -1.0 } else { 0.0 })
+    let mut tt = vec![0.0; n * n];
+    solve_impl(t, n, x, &mut tt, |i, j| if i == j { -1.0 } else { 0.0 })
 }
 
-/// Solves `Tᵀ X + X T = C` for a symmetric right-hand side `c` (`n x n`, column-major).
-pub(crate) fn solve_with_rhs(t: &[f64], n: usize, c: &[f64], x: &mut [f64]) -> bool {
-    solve_impl(t, n, x, |i, j| c[j * n + i])
+/// Solves `Tᵀ X + X T = C` for a symmetric right-hand side `c` (`n x n`, column-major);
+/// `tt` is workspace of `n * n` entries.
+pub(crate) fn solve_with_rhs(
+    t: &[f64],
+    n: usize,
+    c: &[f64],
+    x: &mut [f64],
+    tt: &mut [f64],
+) -> bool {
+    solve_impl(t, n, x, tt, |i, j| c[j * n + i])
 }
 
+/// Column-block Bartels-Stewart. For block column `l` (columns `j` of `X` from `l0`), the
+/// upper part `X[0..l0, j]` is found by forward substitution over the row blocks `k`:
+/// `T_kkᵀ X_kl + X_kl T_ll = C_kl − Σ_{m<k0} T[m, k]ᵀ X[m, j] − Σ_{m<l0} X[k, m] T[m, j]`.
+/// The last sum involves only the finished leading block `X[0..l0, 0..l0]`, so it is
+/// subtracted first, for all rows at once, by contiguous column updates (in the storage of
+/// `X[0..l0, j]` itself); the first is subtracted as each block `X_kl` is found, along the
+/// rows of `T`, which `tt` holds as columns (`tt = Tᵀ`). The diagonal block is symmetric
+/// and comes last. `X` is kept full (both triangles).
 #[inline(always)]
-fn solve_impl(t: &[f64], n: usize, x: &mut [f64], rhs: impl Fn(usize, usize) -> f64) -> bool {
-    x[..n * n].fill(0.0);
+fn solve_impl(
+    t: &[f64],
+    n: usize,
+    x: &mut [f64],
+    tt: &mut [f64],
+    rhs: impl Fn(usize, usize) -> f64,
+) -> bool {
+    let nn = n * n;
+    let (x, t, tt) = (&mut x[..nn], &t[..nn], &mut tt[..nn]);
+    for j in 0..n {
+        for i in 0..n {
+            tt[i * n + j] = t[j * n + i];
+        }
+    }
     let mut l0 = 0;
     while l0 < n {
         let Some(q) = block_size(t, n, l0) else {
             return false;
         };
+        let l1 = l0 + q;
+        // R[0..l1, j] = C[0..l1, j] − X[0..l0, 0..l0] T[0..l0, j] (rows < l0), in X[.., j]
+        for b in 0..q {
+            let j = l0 + b;
+            let (done, rest) = x.split_at_mut(l0 * n);
+            let col = &mut rest[b * n..b * n + l1];
+            for (i, ci) in col.iter_mut().enumerate() {
+                *ci = rhs(i, j);
+            }
+            let col = &mut col[..l0];
+            for (m, &f) in t[j * n..j * n + l0].iter().enumerate() {
+                if f != 0.0 {
+                    for (ci, xi) in col.iter_mut().zip(&done[m * n..m * n + l0]) {
+                        *ci -= f * xi;
+                    }
+                }
+            }
+        }
         let mut k0 = 0;
-        while k0 <= l0 {
+        while k0 < l0 {
             let Some(p) = block_size(t, n, k0) else {
                 return false;
             };
+            let k1 = k0 + p;
             let mut r = [0.0_f64; 4];
             for b in 0..q {
-                let j = l0 + b;
                 for a in 0..p {
-                    let i = k0 + a;
-                    let mut s = rhs(i, j);
-                    // Σ_{m < k0} T[m, i] X[m, j]
-                    s -= dot(&t[i * n..i * n + k0], &x[j * n..j * n + k0]);
-                    // Σ_{m < l0} X[i, m] T[m, j] = Σ X[m, i] T[m, j] (X symmetric)
-                    s -= dot(&x[i * n..i * n + l0], &t[j * n..j * n + l0]);
-                    r[a + b * p] = s;
+                    r[a + b * p] = x[(l0 + b) * n + k0 + a];
                 }
             }
             small_sylvester(t, n, k0, p, l0, q, &mut r);
             for b in 0..q {
+                let j = l0 + b;
                 for a in 0..p {
-                    let (i, j) = (k0 + a, l0 + b);
-                    x[j * n + i] = r[a + b * p];
-                    x[i * n + j] = r[a + b * p];
+                    let (i, y) = (k0 + a, r[a + b * p]);
+                    x[j * n + i] = y;
+                    x[i * n + j] = y;
+                    // rows k1..l1 of column j: − T[i, k1..l1]ᵀ y
+                    let trow = &tt[i * n + k1..i * n + l1];
+                    for (ci, ti) in x[j * n + k1..j * n + l1].iter_mut().zip(trow) {
+                        *ci -= ti * y;
+                    }
                 }
             }
-            if k0 == l0 && p == 2 {
-                // the diagonal block is symmetric in exact arithmetic
-                let s = 0.5 * (x[(k0 + 1) * n + k0] + x[k0 * n + k0 + 1]);
-                x[(k0 + 1) * n + k0] = s;
-                x[k0 * n + k0 + 1] = s;
-            }
-            k0 += p;
+            k0 = k1;
         }
-        l0 += q;
+        // the diagonal block: T_llᵀ X_ll + X_ll T_ll = C_ll − (known sums), X_ll symmetric
+        let mut r = [0.0_f64; 4];
+        for b in 0..q {
+            let j = l0 + b;
+            for a in 0..=b {
+                let i = l0 + a;
+                r[a + b * q] = x[j * n + i] - dot(&x[i * n..i * n + l0], &t[j * n..j * n + l0]);
+            }
+        }
+        let y = symmetric_diagonal_block(t, n, l0, q, &r);
+        for b in 0..q {
+            for a in 0..q {
+                x[(l0 + b) * n + l0 + a] = y[a.min(b) + a.max(b) * q];
+            }
+        }
+        l0 = l1;
     }
     true
+}
+
+/// Solves `Aᵀ Y + Y A = R` for the symmetric `q x q` `Y` (`q ∈ {1, 2}`), `A` the diagonal
+/// block of `t` at `(l0, l0)`; `r` holds the upper triangle of `R` column-major (`q` rows)
+/// and the result comes back the same way. For `q = 2` the unknowns `(y00, y01, y11)` solve
+/// `[2a00, 2a10, 0; a01, a00 + a11, a10; 0, 2a01, 2a11] y = (r00, r01, r11)`.
+#[inline]
+fn symmetric_diagonal_block(t: &[f64], n: usize, l0: usize, q: usize, r: &[f64; 4]) -> [f64; 4] {
+    let a = |i: usize, j: usize| t[(l0 + j) * n + l0 + i];
+    if q == 1 {
+        let s = 2.0 * a(0, 0);
+        let smin = (f64::EPSILON * s.abs()).max(f64::MIN_POSITIVE);
+        return [r[0] / if s.abs() < smin { smin } else { s }, 0.0, 0.0, 0.0];
+    }
+    let m = [
+        [2.0 * a(0, 0), 2.0 * a(1, 0), 0.0],
+        [a(0, 1), a(0, 0) + a(1, 1), a(1, 0)],
+        [0.0, 2.0 * a(0, 1), 2.0 * a(1, 1)],
+    ];
+    let y = gauss(m, [r[0], r[2], r[3]]);
+    [y[0], 0.0, y[1], y[2]]
 }
 
 /// Dot product with four independent accumulators (lets the compiler use SIMD lanes).

@@ -182,7 +182,8 @@ pub(crate) fn inspection_matrix_capped(d: &DMatrix<f64>, max_niter: usize) -> Re
     let c = u.transpose() * DMatrix::from_diagonal(&minus_s2) * &u;
     let c = (&c + c.transpose()) * 0.5;
     let mut x = DMatrix::<f64>::zeros(n, n);
-    bartels_stewart::solve_with_rhs(t.as_slice(), n, c.as_slice(), x.as_mut_slice());
+    let mut tt = vec![0.0; n * n];
+    bartels_stewart::solve_with_rhs(t.as_slice(), n, c.as_slice(), x.as_mut_slice(), &mut tt);
     let hp = &u * x * u.transpose();
     let mut h = DMatrix::from_fn(n, n, |i, j| hp[(i, j)] / (s[i] * s[j]));
     let ht = h.transpose();
@@ -356,7 +357,8 @@ impl LyapunovWorkspace {
             }
         }
         let x = &mut self.x[..nn];
-        bartels_stewart::solve_with_rhs(t, n, c, x);
+        // S U is no longer needed: its storage holds Tᵀ during the solve
+        bartels_stewart::solve_with_rhs(t, n, c, x, wm);
         let residual = bartels_stewart::residual_with_rhs(t, n, x, c);
         let bound = RESIDUAL_FACTOR
             * n as f64
@@ -563,28 +565,23 @@ mod tests {
     }
 }
 
-/// Timing of the fast-path kernels on a truck-like 18-state matrix, for tuning only:
-/// `cargo test --release -p covib-coupling --lib -- --ignored --nocapture kernel_timing`.
+/// Timing of the fast-path stages on truck-like state matrices of 18, 12 and 6 states, for
+/// tuning only: `cargo test --release -p covib-coupling --lib -- --ignored --nocapture
+/// kernel_timing` (the criterion bench `coupling` is the measurement of record).
 #[cfg(test)]
 mod timing {
     use super::*;
+    use std::time::Instant;
 
-    fn cpu_ns() -> u64 {
-        std::fs::read_to_string("/proc/thread-self/schedstat")
-            .ok()
-            .and_then(|s| s.split_whitespace().next()?.parse().ok())
-            .unwrap_or(0)
-    }
-
-    /// Minimum over ten rounds of the mean CPU time per call (robust to a loaded machine).
+    /// Minimum over twenty rounds of the mean wall time per call.
     fn time(label: &str, reps: usize, mut f: impl FnMut()) {
         let mut best = f64::INFINITY;
-        for _ in 0..10 {
-            let t0 = cpu_ns();
-            for _ in 0..reps / 10 {
+        for _ in 0..20 {
+            let t0 = Instant::now();
+            for _ in 0..reps {
                 f();
             }
-            best = best.min((cpu_ns() - t0) as f64 / (reps / 10) as f64 / 1e3);
+            best = best.min(t0.elapsed().as_secs_f64() / reps as f64 * 1e6);
         }
         println!("{label}: {best:.2} µs");
     }
@@ -613,38 +610,51 @@ mod timing {
     #[ignore]
     fn kernel_timing() {
         for n in [18usize, 12, 6] {
-            let d = state_matrix(n / 2);
-            let src = d.as_slice().to_vec();
+            let src = state_matrix(n / 2).as_slice().to_vec();
             let mut t = src.clone();
-            let (mut v, mut w, mut dd, mut e) =
-                (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-            time(&format!("{n}: hessenberg"), 20000, || {
+            let mut s = vec![0.0; n];
+            let (mut v, mut w) = (vec![0.0; n], vec![0.0; n]);
+            time(&format!("{n}: balance"), 2000, || {
                 t.copy_from_slice(&src);
-                schur::hessenberg(&mut t, n, &mut v, &mut w, None);
+                balance_slice(&mut t, n, &mut s);
             });
-            let hess = t.clone();
-            time(&format!("{n}: hqr"), 20000, || {
+            let balanced = t.clone();
+            let mut u = vec![0.0; n * n];
+            time(&format!("{n}: hessenberg with Q"), 2000, || {
+                t.copy_from_slice(&balanced);
+                u.fill(0.0);
+                (0..n).for_each(|i| u[i * n + i] = 1.0);
+                schur::hessenberg(&mut t, n, &mut v, &mut w, Some(&mut u));
+            });
+            let (hess, uh) = (t.clone(), u.clone());
+            time(&format!("{n}: hqr"), 2000, || {
                 t.copy_from_slice(&hess);
                 schur::hqr(&mut t, n, 300, None);
             });
-            let mut x = vec![0.0; n * n];
-            time(&format!("{n}: solve"), 20000, || {
-                bartels_stewart::solve(&t, n, &mut x);
+            time(&format!("{n}: hqr with Z"), 2000, || {
+                t.copy_from_slice(&hess);
+                u.copy_from_slice(&uh);
+                schur::hqr(&mut t, n, 300, Some(&mut u));
             });
-            let minus_i = super::tests::minus_identity(n);
-            time(&format!("{n}: residual"), 20000, || {
-                std::hint::black_box(bartels_stewart::residual_with_rhs(&t, n, &x, &minus_i));
+            let (mut x, mut tt) = (vec![0.0; n * n], vec![0.0; n * n]);
+            let c = super::tests::minus_identity(n);
+            time(&format!("{n}: Bartels-Stewart"), 2000, || {
+                bartels_stewart::solve_with_rhs(&t, n, &c, &mut x, &mut tt);
             });
-            let mut xx = x.clone();
-            time(&format!("{n}: max eigenvalue"), 20000, || {
+            time(&format!("{n}: residual"), 2000, || {
+                std::hint::black_box(bartels_stewart::residual_with_rhs(&t, n, &x, &c));
+            });
+            let (mut xx, mut dd, mut e) = (x.clone(), vec![0.0; n], vec![0.0; n]);
+            time(&format!("{n}: max eigenvalue"), 2000, || {
                 xx.copy_from_slice(&x);
                 std::hint::black_box(symmetric::max_eigenvalue(
                     &mut xx, n, &mut v, &mut w, &mut dd, &mut e,
                 ));
             });
+            let idx: Vec<usize> = (0..n).collect();
             let mut ws = LyapunovWorkspace::new();
-            time(&format!("{n}: whole"), 20000, || {
-                std::hint::black_box(ws.inspection_norm(&d).unwrap());
+            time(&format!("{n}: whole"), 2000, || {
+                std::hint::black_box(ws.norm_of_submatrix(&src, n, &idx, 300).unwrap());
             });
         }
     }
