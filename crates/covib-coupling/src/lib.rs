@@ -101,6 +101,7 @@
 mod analyzer;
 mod bartels_stewart;
 mod complex_lu;
+mod dense;
 mod error;
 mod layout;
 mod lyapunov;

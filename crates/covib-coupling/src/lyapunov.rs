@@ -21,6 +21,7 @@ use nalgebra::{DMatrix, Schur, SymmetricEigen};
 use num_complex::Complex64;
 
 use crate::bartels_stewart;
+use crate::dense;
 use crate::error::{CouplingError, Result};
 use crate::layout::check_finite;
 use crate::schur;
@@ -341,23 +342,18 @@ impl LyapunovWorkspace {
         let mut tracker = HurwitzTracker::new();
         bartels_stewart::for_each_eigenvalue(t, n, |s| tracker.push(s));
         tracker.check()?;
-        // C = −(S U)ᵀ (S U)
+        // C = −(S U)ᵀ (S U) = −Wᵀ (Wᵀ)ᵀ with Wᵀ in wm
         let wm = &mut self.wm[..nn];
         for j in 0..n {
             for i in 0..n {
-                wm[j * n + i] = s[i] * u[j * n + i];
+                wm[i * n + j] = s[i] * u[j * n + i];
             }
         }
         let c = &mut self.g[..nn];
-        for b in 0..n {
-            for a in 0..=b {
-                let v = -bartels_stewart::dot(&wm[a * n..(a + 1) * n], &wm[b * n..(b + 1) * n]);
-                c[b * n + a] = v;
-                c[a * n + b] = v;
-            }
-        }
+        dense::gemm_nt(c, wm, wm, n, true);
+        c.iter_mut().for_each(|v| *v = -*v);
         let x = &mut self.x[..nn];
-        // S U is no longer needed: its storage holds Tᵀ during the solve
+        // Wᵀ is no longer needed: its storage holds Tᵀ during the solve
         bartels_stewart::solve_with_rhs(t, n, c, x, wm);
         let residual = bartels_stewart::residual_with_rhs(t, n, x, c);
         let bound = RESIDUAL_FACTOR
@@ -365,40 +361,16 @@ impl LyapunovWorkspace {
             * f64::EPSILON
             * (t_norm * bartels_stewart::frobenius(x) + bartels_stewart::frobenius(c));
         check_residual(residual, bound)?;
-        // H = V X Vᵀ with V = S⁻¹ U: M = V X (into c), then H = M Vᵀ (into x)
-        for j in 0..n {
-            for i in 0..n {
-                wm[j * n + i] = u[j * n + i] / s[i];
-            }
-        }
-        c.fill(0.0);
-        for b in 0..n {
-            for a in 0..n {
-                let f = x[b * n + a];
-                let (va, mb) = (&wm[a * n..(a + 1) * n], &mut c[b * n..(b + 1) * n]);
-                for (m, v) in mb.iter_mut().zip(va) {
-                    *m += v * f;
-                }
-            }
-        }
-        x.fill(0.0);
-        for b in 0..n {
-            let mb = &c[b * n..(b + 1) * n];
+        // H = V X Vᵀ with V = S⁻¹ U (the scale factors are powers of two: 1/s is exact):
+        // M = V Xᵀ (X is symmetric) into c, then the symmetric H = M Vᵀ into x
+        for i in 0..n {
+            let r = 1.0 / s[i];
             for j in 0..n {
-                let f = wm[b * n + j];
-                let hj = &mut x[j * n..(j + 1) * n];
-                for (h, m) in hj.iter_mut().zip(mb) {
-                    *h += m * f;
-                }
+                wm[j * n + i] = u[j * n + i] * r;
             }
         }
-        for j in 0..n {
-            for i in 0..j {
-                let v = 0.5 * (x[j * n + i] + x[i * n + j]);
-                x[j * n + i] = v;
-                x[i * n + j] = v;
-            }
-        }
+        dense::gemm_nt(c, wm, x, n, false);
+        dense::gemm_nt(x, c, wm, n, true);
         Ok(symmetric::max_eigenvalue(
             x,
             n,

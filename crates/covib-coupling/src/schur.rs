@@ -24,6 +24,27 @@ fn norm3(a: f64, b: f64, c: f64) -> f64 {
     }
 }
 
+/// `sqrt(α² + ‖x‖²)`, the norm of a Householder column `(α, x)`: the plain sum of squares,
+/// unless it over- or underflows, then a scaled sum (as LAPACK's `dnrm2`). Returns the
+/// norm and whether `x` is zero.
+#[inline]
+pub(crate) fn column_norm(alpha: f64, x: &[f64]) -> (f64, bool) {
+    let xx: f64 = x.iter().map(|v| v * v).sum();
+    if xx == 0.0 && x.iter().all(|v| *v == 0.0) {
+        return (alpha.abs(), true);
+    }
+    let ss = alpha * alpha + xx;
+    if ss.is_finite() && ss > 1e-290 && xx > 1e-290 {
+        return (ss.sqrt(), false);
+    }
+    let scale = x.iter().fold(alpha.abs(), |m, v| m.max(v.abs()));
+    let sum: f64 = std::iter::once(alpha)
+        .chain(x.iter().copied())
+        .map(|v| (v / scale) * (v / scale))
+        .sum();
+    (scale * sum.sqrt(), false)
+}
+
 /// Reduces the `n x n` column-major `a` in place to upper Hessenberg form by Householder
 /// similarity transforms (entries below the subdiagonal are set to zero). `v` needs `n`
 /// entries, `w` needs `n` entries.
@@ -42,11 +63,11 @@ pub(crate) fn hessenberg(
         let m = n - k - 1;
         let col = &a[k * n + k + 1..k * n + n];
         let alpha = col[0];
-        let xnorm = col[1..].iter().map(|x| x * x).sum::<f64>().sqrt();
-        if xnorm == 0.0 {
+        let (norm, x_is_zero) = column_norm(alpha, &col[1..]);
+        if x_is_zero {
             continue;
         }
-        let beta = -sign(alpha.hypot(xnorm), alpha);
+        let beta = -sign(norm, alpha);
         let tau = (beta - alpha) / beta;
         let scal = 1.0 / (alpha - beta);
         let v = &mut v[..m];

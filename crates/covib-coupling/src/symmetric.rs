@@ -21,21 +21,13 @@ pub(crate) fn max_eigenvalue(
     for k in 0..n.saturating_sub(2) {
         let m = n - k - 1;
         let alpha = a[k * n + k + 1];
-        let xnorm = a[k * n + k + 2..k * n + n]
-            .iter()
-            .map(|x| x * x)
-            .sum::<f64>()
-            .sqrt();
+        let (norm, x_is_zero) = crate::schur::column_norm(alpha, &a[k * n + k + 2..k * n + n]);
         d[k] = a[k * n + k];
-        if xnorm == 0.0 {
+        if x_is_zero {
             e[k] = alpha;
             continue;
         }
-        let beta = if alpha >= 0.0 {
-            -alpha.hypot(xnorm)
-        } else {
-            alpha.hypot(xnorm)
-        };
+        let beta = if alpha >= 0.0 { -norm } else { norm };
         let tau = (beta - alpha) / beta;
         let scal = 1.0 / (alpha - beta);
         let v = &mut v[..m];

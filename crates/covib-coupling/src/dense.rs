@@ -1,0 +1,81 @@
+//! Small dense products for the fast path: `C = A Bᵀ` on `n x n` column-major slices,
+//! register-tiled (4 x 4 tiles of `C`, the sum over `k` kept in registers). Each entry is
+//! summed over `k` in ascending order whatever the tile, so the result does not depend on
+//! where a tile boundary falls.
+
+/// `C = A Bᵀ` (`n x n`, column-major). With `upper_only`, only the tiles on or above the
+/// diagonal are computed and the strict lower triangle is mirrored from the upper one (for a
+/// product known to be symmetric, such as `V X Vᵀ` or `Wᵀ W`).
+pub(crate) fn gemm_nt(c: &mut [f64], a: &[f64], b: &[f64], n: usize, upper_only: bool) {
+    let nn = n * n;
+    let (c, a, b) = (&mut c[..nn], &a[..nn], &b[..nn]);
+    let mut j0 = 0;
+    while j0 < n {
+        let nj = (n - j0).min(4);
+        let mut i0 = 0;
+        while i0 < n && (!upper_only || i0 < j0 + nj) {
+            let ni = (n - i0).min(4);
+            if ni == 4 && nj == 4 {
+                let mut acc = [[0.0_f64; 4]; 4];
+                for k in 0..n {
+                    let ak: &[f64; 4] = a[k * n + i0..k * n + i0 + 4].try_into().expect("4");
+                    let bk: &[f64; 4] = b[k * n + j0..k * n + j0 + 4].try_into().expect("4");
+                    for (accj, &bkj) in acc.iter_mut().zip(bk) {
+                        for (acc_ij, &aik) in accj.iter_mut().zip(ak) {
+                            *acc_ij += aik * bkj;
+                        }
+                    }
+                }
+                for (jj, accj) in acc.iter().enumerate() {
+                    c[(j0 + jj) * n + i0..(j0 + jj) * n + i0 + 4].copy_from_slice(accj);
+                }
+            } else {
+                for jj in 0..nj {
+                    for ii in 0..ni {
+                        let mut s = 0.0;
+                        for k in 0..n {
+                            s += a[k * n + i0 + ii] * b[k * n + j0 + jj];
+                        }
+                        c[(j0 + jj) * n + i0 + ii] = s;
+                    }
+                }
+            }
+            i0 += 4;
+        }
+        j0 += 4;
+    }
+    if upper_only {
+        for j in 0..n {
+            for i in j + 1..n {
+                c[j * n + i] = c[i * n + j];
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::DMatrix;
+
+    #[test]
+    fn matches_nalgebra_for_every_tile_remainder() {
+        for n in 1..=11 {
+            let a = DMatrix::from_fn(n, n, |i, j| ((i * 7 + j * 3) % 5) as f64 - 1.5);
+            let b = DMatrix::from_fn(n, n, |i, j| ((i * 2 + j * 5) % 7) as f64 * 0.25);
+            let mut c = vec![f64::NAN; n * n];
+            gemm_nt(&mut c, a.as_slice(), b.as_slice(), n, false);
+            let want = &a * b.transpose();
+            assert_eq!(c.as_slice(), want.as_slice(), "n = {n}");
+            // a symmetric product: only the upper tiles are computed, the rest mirrored
+            let mut s = vec![f64::NAN; n * n];
+            gemm_nt(&mut s, a.as_slice(), a.as_slice(), n, true);
+            let want = &a * a.transpose();
+            for j in 0..n {
+                for i in 0..n {
+                    assert_eq!(s[j * n + i], want[(i.min(j), i.max(j))], "n = {n}");
+                }
+            }
+        }
+    }
+}
