@@ -1,5 +1,6 @@
-//! Criterion bench `doe`: Latin hypercube sampling, the d = 55 quadratic response
-//! surface fit and BPNN training, all with fixed seeds.
+//! Criterion bench `doe`: Latin hypercube sampling, `γ` and `λ` of the truck at 10 000
+//! study samples (the sampling stage of `covib study`, on every core), the d = 55 quadratic
+//! response surface fit and BPNN training, all with fixed seeds.
 //! Run with `cargo bench -p covib-benches --bench doe`.
 use covib_doe::{
     BpnnConfig, Interval, QuadraticOptions, fit_quadratic, latin_hypercube, maximin_improve,
@@ -21,6 +22,24 @@ fn lhs(c: &mut Criterion) {
             let mut d = base.clone();
             maximin_improve(&mut d, 1000, 2)
         })
+    });
+    g.finish();
+}
+
+/// The sampling stage of `covib study --samples 10000 --seed 1`: the Latin hypercube over
+/// the 55 study variables and the coupling analysis (both `γ`, both `λ`) of every sample,
+/// in parallel on rayon's default pool (every core of the machine).
+fn study_sampling(c: &mut Criterion) {
+    use covib_doe::study::{StudyConfig, sample};
+    let config = StudyConfig {
+        samples: 10_000,
+        seed: 1,
+    };
+    let mut g = c.benchmark_group("study");
+    g.sample_size(10);
+    g.measurement_time(Duration::from_secs(10));
+    g.bench_function("sample_gamma_lambda_n10000_seed1", |b| {
+        b.iter(|| sample(black_box(&config), &|_| {}).unwrap())
     });
     g.finish();
 }
@@ -93,5 +112,5 @@ fn bpnn(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, lhs, quadratic, bpnn);
+criterion_group!(benches, lhs, study_sampling, quadratic, bpnn);
 criterion_main!(benches);

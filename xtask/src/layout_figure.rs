@@ -48,7 +48,7 @@ pub fn csv(layout: &Layout) -> String {
     }
     for e in &layout.elements {
         c.row(&[
-            Cell::Text(&e.name),
+            Cell::Text(e.name),
             Cell::Text(e.upper.name()),
             Cell::Text(e.lower.map_or("ground", |b| b.name())),
             Cell::Num(e.global[0]),
@@ -182,7 +182,7 @@ pub fn svg(params: &Params) -> Result<String> {
             // Labels outside the body, above for the left side and below for the right.
             let dy = if e.global[1] > 0.0 { -22 } else { 8 };
             c.draw_series([
-                EmptyElement::at(p) + Text::new(short(&e.name), (-8, dy), small.clone())
+                EmptyElement::at(p) + Text::new(short(e.name), (-8, dy), small.clone())
             ])
             .map_err(err)?;
         }

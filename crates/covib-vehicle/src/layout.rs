@@ -34,7 +34,7 @@ impl BodyId {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Element {
     /// Its name, e.g. `cab_mount_3`, `suspension_1`.
-    pub name: String,
+    pub name: &'static str,
     /// The stiffness parameter's name, e.g. `k_cab3`.
     pub stiffness_param: &'static str,
     /// The damping parameter's name, e.g. `c_cab3`.
@@ -67,6 +67,23 @@ const CAR_K: [&str; 8] = [
 const CAR_C: [&str; 8] = [
     "c_car1", "c_car2", "c_car3", "c_car4", "c_car5", "c_car6", "c_car7", "c_car8",
 ];
+const SUS_NAME: [&str; 4] = [
+    "suspension_1",
+    "suspension_2",
+    "suspension_3",
+    "suspension_4",
+];
+const CAB_NAME: [&str; 4] = ["cab_mount_1", "cab_mount_2", "cab_mount_3", "cab_mount_4"];
+const CAR_NAME: [&str; 8] = [
+    "carriage_mount_1",
+    "carriage_mount_2",
+    "carriage_mount_3",
+    "carriage_mount_4",
+    "carriage_mount_5",
+    "carriage_mount_6",
+    "carriage_mount_7",
+    "carriage_mount_8",
+];
 const SUS_K: [&str; 4] = ["k_sus1", "k_sus2", "k_sus3", "k_sus4"];
 const SUS_C: [&str; 4] = ["c_sus1", "c_sus2", "c_sus3", "c_sus4"];
 
@@ -85,7 +102,7 @@ impl Layout {
         ];
         for (i, xy) in sus.into_iter().enumerate() {
             elements.push(Element {
-                name: format!("suspension_{}", i + 1),
+                name: SUS_NAME[i],
                 stiffness_param: SUS_K[i],
                 damping_param: SUS_C[i],
                 upper: BodyId::Chassis,
@@ -103,7 +120,7 @@ impl Layout {
         ];
         for (i, xy) in cab_mounts.into_iter().enumerate() {
             elements.push(Element {
-                name: format!("cab_mount_{}", i + 1),
+                name: CAB_NAME[i],
                 stiffness_param: CAB_K[i],
                 damping_param: CAB_C[i],
                 upper: BodyId::Cab,
@@ -127,7 +144,7 @@ impl Layout {
         ];
         for (i, xy) in car_mounts.into_iter().enumerate() {
             elements.push(Element {
-                name: format!("carriage_mount_{}", i + 1),
+                name: CAR_NAME[i],
                 stiffness_param: CAR_K[i],
                 damping_param: CAR_C[i],
                 upper: BodyId::Carriage,

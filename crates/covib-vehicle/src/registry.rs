@@ -686,7 +686,19 @@ pub const COUNT: usize = 73;
 
 /// The registered parameter called `name`, with its index in [`REGISTRY`].
 pub fn lookup(name: &str) -> Option<(usize, &'static ParamSpec)> {
-    REGISTRY.iter().enumerate().find(|(_, s)| s.name == name)
+    // The truck's assembly looks up about a hundred names per design (hot in a study): a
+    // hash map built once instead of a linear scan of the 73 names (measured: the assembly
+    // 7.5 -> 6.4 µs; a binary search in a sorted table was slower than the scan).
+    static INDEX: std::sync::OnceLock<std::collections::HashMap<&'static str, usize>> =
+        std::sync::OnceLock::new();
+    let index = INDEX.get_or_init(|| {
+        REGISTRY
+            .iter()
+            .enumerate()
+            .map(|(i, s)| (s.name, i))
+            .collect()
+    });
+    index.get(name).map(|&i| (i, &REGISTRY[i]))
 }
 
 /// The registered name closest to `name` (normalized Levenshtein similarity), for

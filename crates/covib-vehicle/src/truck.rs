@@ -50,7 +50,7 @@ pub fn system(p: &Params) -> Result<System> {
             }
         };
         sys.add_mount(Mount::vertical(
-            &e.name,
+            e.name,
             upper,
             lower,
             p[e.stiffness_param],
