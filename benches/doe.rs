@@ -1,6 +1,7 @@
 //! Criterion bench `doe`: Latin hypercube sampling, `γ` and `λ` of the truck at 10 000
 //! study samples (the sampling stage of `covib study`, on every core), the d = 55 quadratic
-//! response surface fit and BPNN training, all with fixed seeds.
+//! response surface fit, and BPNN training (on a smooth synthetic map to the 1e-8 goal, and
+//! the study's own `γ → λ` network), all with fixed seeds.
 //! Run with `cargo bench -p covib-benches --bench doe`.
 use covib_doe::{
     BpnnConfig, Interval, QuadraticOptions, fit_quadratic, latin_hypercube, maximin_improve,
@@ -108,6 +109,25 @@ fn bpnn(c: &mut Criterion) {
     g.measurement_time(Duration::from_secs(20));
     g.bench_function("train_2_10_2_n10000_default_split", |bch| {
         bch.iter(|| train_bpnn(&x, &t, 2, 2, &cfg).unwrap())
+    });
+    // The study's own network: (γ_cab, γ_car) → (λ_cab, λ_car) of the truck at the 10 000
+    // samples of `covib study --seed 1`, trained on 9000 of them (MODEL.md §5 split).
+    let samples = covib_doe::study::sample(
+        &covib_doe::study::StudyConfig {
+            samples: 10_000,
+            seed: 1,
+        },
+        &|_| {},
+    )
+    .unwrap();
+    let net = covib_doe::study::attenuation_network(&samples, 1).unwrap();
+    eprintln!(
+        "study network: {:?}, test MSE [0,1] {:?}",
+        net.report(),
+        net.test_mse()
+    );
+    g.bench_function("train_study_lambda_n10000_seed1", |bch| {
+        bch.iter(|| covib_doe::study::attenuation_network(black_box(&samples), 1).unwrap())
     });
     g.finish();
 }

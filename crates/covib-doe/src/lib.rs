@@ -116,6 +116,7 @@ mod lhs;
 mod mapminmax;
 mod mlp;
 mod quadratic;
+mod simd_state;
 mod split;
 #[cfg(feature = "truck")]
 pub mod study;

@@ -9,6 +9,8 @@ use faer::linalg::cholesky::llt;
 use faer::linalg::matmul;
 use faer::linalg::qr::no_pivoting::{factor, solve};
 use faer::{Accum, Mat, MatRef, Par};
+
+use crate::simd_state::clear_upper_state;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -238,6 +240,7 @@ fn at_times(rows: &Rows, v: &[f64], buf: &mut [f64], p: usize) -> Vec<f64> {
         let a = MatRef::from_row_major_slice(blk, r1 - r0, p);
         let vb = MatRef::from_column_major_slice(&v[r0..r1], r1 - r0, 1);
         matmul::matmul(out.as_mut(), Accum::Add, a.transpose(), vb, 1.0, Par::Seq);
+        clear_upper_state();
     }
     (0..p).map(|k| out[(k, 0)]).collect()
 }
@@ -293,6 +296,7 @@ fn solve_normal_refined(rows: &Rows, y: &[f64]) -> Option<Vec<f64>> {
                 1.0,
                 Par::Seq,
             );
+            clear_upper_state();
         });
     }
     let mut l = Mat::<f64>::zeros(p, p);
@@ -313,8 +317,10 @@ fn solve_normal_refined(rows: &Rows, y: &[f64]) -> Option<Vec<f64>> {
             dynamic_regularization_delta: 0.0,
             dynamic_regularization_epsilon: 0.0,
         };
-        llt::factor::cholesky_in_place(l.as_mut(), reg, Par::Seq, stack, Default::default())
-            .ok()?;
+        let factored =
+            llt::factor::cholesky_in_place(l.as_mut(), reg, Par::Seq, stack, Default::default());
+        clear_upper_state();
+        factored.ok()?;
     }
     if (0..p).any(|k| {
         let l2 = l[(k, k)] * l[(k, k)];
@@ -326,6 +332,7 @@ fn solve_normal_refined(rows: &Rows, y: &[f64]) -> Option<Vec<f64>> {
         let mut r = Mat::<f64>::from_fn(p, 1, |k, _| rhs[k]);
         let mut mem = MemBuffer::new(llt::solve::solve_in_place_scratch::<f64>(p, 1, Par::Seq));
         llt::solve::solve_in_place(l.as_ref(), r.as_mut(), Par::Seq, MemStack::new(&mut mem));
+        clear_upper_state();
         (0..p).map(|k| r[(k, 0)]).collect::<Vec<f64>>()
     };
     let mut b = solve(at_times(rows, y, &mut buf, p));
@@ -385,6 +392,7 @@ fn solve_householder(rows: &Rows, y: &[f64]) -> Result<Vec<f64>> {
     let mut mem = MemBuffer::new(req);
     let stack = MemStack::new(&mut mem);
     factor::qr_in_place(a.as_mut(), q_coeff.as_mut(), par, stack, Default::default());
+    clear_upper_state();
     let rmax = (0..p).map(|k| a[(k, k)].abs()).fold(0.0, f64::max);
     let tol = (m.max(p) as f64) * f64::EPSILON * rmax;
     if let Some(k) = (0..p).find(|&k| a[(k, k)].abs() <= tol || a[(k, k)].is_nan()) {
@@ -403,6 +411,7 @@ fn solve_householder(rows: &Rows, y: &[f64]) -> Result<Vec<f64>> {
         par,
         stack,
     );
+    clear_upper_state();
     Ok((0..p).map(|k| rhs[(k, 0)]).collect())
 }
 

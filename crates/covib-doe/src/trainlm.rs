@@ -213,6 +213,7 @@ fn gram_chunk(
         1.0,
         faer::Par::Seq,
     );
+    crate::simd_state::clear_upper_state();
     (g, je_a, je_b)
 }
 
