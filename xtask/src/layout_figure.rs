@@ -181,9 +181,9 @@ pub fn svg(params: &Params) -> Result<String> {
             }
             // Labels outside the body, above for the left side and below for the right.
             let dy = if e.global[1] > 0.0 { -22 } else { 8 };
-            c.draw_series([
-                EmptyElement::at(p) + Text::new(short(e.name), (-8, dy), small.clone())
-            ])
+            c.draw_series(
+                [EmptyElement::at(p) + Text::new(short(e.name), (-8, dy), small.clone())],
+            )
             .map_err(err)?;
         }
         let names = ["chassis CoG", "cab CoG", "carriage CoG"];
