@@ -303,12 +303,12 @@ fn solve_impl(
 /// `[2a00, 2a10, 0; a01, a00 + a11, a10; 0, 2a01, 2a11] y = (r00, r01, r11)`.
 #[inline]
 fn symmetric_diagonal_block(t: &[f64], n: usize, l0: usize, q: usize, r: &[f64; 4]) -> [f64; 4] {
-    let a = |i: usize, j: usize| t[(l0 + j) * n + l0 + i];
     if q == 1 {
-        let s = 2.0 * a(0, 0);
-        let smin = (f64::EPSILON * s.abs()).max(f64::MIN_POSITIVE);
-        return [r[0] / if s.abs() < smin { smin } else { s }, 0.0, 0.0, 0.0];
+        let mut y = *r;
+        small_sylvester(t, n, l0, 1, l0, 1, &mut y);
+        return y;
     }
+    let a = |i: usize, j: usize| t[(l0 + j) * n + l0 + i];
     let m = [
         [2.0 * a(0, 0), 2.0 * a(1, 0), 0.0],
         [a(0, 1), a(0, 0) + a(1, 1), a(1, 0)],
