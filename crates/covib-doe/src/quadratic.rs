@@ -3,14 +3,13 @@
 use crate::contribution;
 use crate::error::{DoeError, Result, check_finite};
 use crate::interval::{Interval, check_bounds};
+use crate::simd_state::clear_upper_state;
 use crate::split;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt;
 use faer::linalg::matmul;
 use faer::linalg::qr::no_pivoting::{factor, solve};
 use faer::{Accum, Mat, MatRef, Par};
-
-use crate::simd_state::clear_upper_state;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
