@@ -58,7 +58,11 @@
 //! reordering (the states of `S_i`, and the rest), whose `H` is block diagonal, so
 //! `‖H(D_coupled − A_i)‖₂` is the larger of the two blocks' norms; each norm comes from the
 //! crate's own small-matrix Schur kernel (Hessenberg reduction and Francis double-shift QR
-//! on contiguous storage), with a reusable workspace. Both paths balance `D` first (a
+//! on contiguous storage), with a reusable workspace. The same argument is applied once
+//! more, generally: the fast path first splits any `D` into the connected components of its
+//! zero pattern (exactly decoupled subsystems; in a vehicle that is symmetric left to right,
+//! the roll motions decouple from bounce and pitch) and solves them one by one, with the
+//! Hurwitz margin taken over all eigenvalues. Both paths balance `D` first (a
 //! diagonal power-of-two similarity, see [`LyapunovWorkspace`]): SI state matrices are badly
 //! scaled, and unbalanced solves were off by up to 8e-8 on truck matrices. Tests hold the
 //! two paths to `1e-10` relative and to an independent Kronecker solve.

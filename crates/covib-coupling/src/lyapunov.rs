@@ -12,7 +12,10 @@
 //! - the reference path [`inspection_matrix`] / [`inspection_norm`]: nalgebra's
 //!   `Schur::try_new` (with an iteration cap), residual checked on `D` itself, `‖H‖₂` from
 //!   nalgebra's capped symmetric eigen solver;
-//! - the fast path [`LyapunovWorkspace`]: the crate's own small-matrix Schur kernel
+//! - the fast path [`LyapunovWorkspace`]: the matrix split into its exactly decoupled
+//!   subsystems (connected components of the zero pattern; `H` is block diagonal in the
+//!   same reordering, so `‖H‖₂` is the largest block norm), then for each block the crate's
+//!   own small-matrix Schur kernel
 //!   ([`crate::schur`], `U` accumulated), residual checked on the quasi-triangular
 //!   equation, `‖H‖₂` by tridiagonalization, multisection and Newton; no allocation once
 //!   the workspace has grown.
@@ -250,21 +253,42 @@ pub fn inspection_norm(d: &DMatrix<f64>) -> Result<f64> {
     spectral_norm_spd(&inspection_matrix(d)?)
 }
 
-/// Reusable buffers for the fast `‖H(D)‖₂`: balancing, own Schur kernel, Bartels-Stewart on
-/// `T`, `H = S⁻¹ U X Uᵀ S⁻¹` and its largest eigenvalue (see the module docs).
+/// Reusable buffers for the fast `‖H(D)‖₂`: decoupled components, balancing, own Schur
+/// kernel, Bartels-Stewart on `T`, `H = S⁻¹ U X Uᵀ S⁻¹` and its largest eigenvalue (see the
+/// module docs).
 #[derive(Debug, Clone, Default)]
 pub struct LyapunovWorkspace {
+    /// Schur forms `T` of all components, packed one after the other.
     t: Vec<f64>,
+    /// Schur vectors `U` of all components, packed as `t`.
+    q: Vec<f64>,
+    /// Scale factors of all components (in `order`).
+    s: Vec<f64>,
     x: Vec<f64>,
+    wm: Vec<f64>,
+    g: Vec<f64>,
     v: Vec<f64>,
     w: Vec<f64>,
     d: Vec<f64>,
     e: Vec<f64>,
-    s: Vec<f64>,
-    q: Vec<f64>,
-    wm: Vec<f64>,
-    g: Vec<f64>,
+    /// Union-find parents over the positions of the index set.
+    parent: Vec<usize>,
+    /// Members of the components (indices into the source matrix), component after component.
+    order: Vec<usize>,
+    /// Start of each component in `order`, and the end of the last.
+    bounds: Vec<usize>,
+    /// `‖T‖_F` of each balanced component.
+    t_norm: Vec<f64>,
     idx: Vec<usize>,
+}
+
+/// Root of `i` in the union-find forest `parent`, halving the path on the way.
+fn find(parent: &mut [usize], mut i: usize) -> usize {
+    while parent[i] != i {
+        parent[i] = parent[parent[i]];
+        i = parent[i];
+    }
+    i
 }
 
 impl LyapunovWorkspace {
@@ -277,8 +301,8 @@ impl LyapunovWorkspace {
         if self.t.len() < n * n {
             for b in [
                 &mut self.t,
-                &mut self.x,
                 &mut self.q,
+                &mut self.x,
                 &mut self.wm,
                 &mut self.g,
             ] {
@@ -292,18 +316,63 @@ impl LyapunovWorkspace {
                 &mut self.d,
                 &mut self.e,
                 &mut self.s,
+                &mut self.t_norm,
             ] {
                 b.resize(n, 0.0);
             }
         }
     }
 
+    /// Splits the index set `idx` into the connected components of the zero pattern of the
+    /// principal submatrix (states `i`, `j` are joined when `D[i, j] ≠ 0` or `D[j, i] ≠ 0`):
+    /// members to `order` (ascending within a component, components by their first
+    /// member), component starts to `bounds`.
+    fn split(&mut self, src: &[f64], ld: usize, idx: &[usize]) {
+        let n = idx.len();
+        let parent = &mut self.parent;
+        parent.clear();
+        parent.extend(0..n);
+        for (jj, &j) in idx.iter().enumerate() {
+            let col = &src[j * ld..];
+            for (ii, &i) in idx.iter().enumerate() {
+                if ii != jj && col[i] != 0.0 {
+                    let (a, b) = (find(parent, ii), find(parent, jj));
+                    // the smaller position becomes the root: roots are first members
+                    if a != b {
+                        parent[a.max(b)] = a.min(b);
+                    }
+                }
+            }
+        }
+        self.order.clear();
+        self.bounds.clear();
+        for root in 0..n {
+            if find(parent, root) != root {
+                continue;
+            }
+            self.bounds.push(self.order.len());
+            for ii in root..n {
+                if find(parent, ii) == root {
+                    self.order.push(idx[ii]);
+                }
+            }
+        }
+        self.bounds.push(self.order.len());
+    }
+
     /// `‖H(D)‖₂` for `D` the principal submatrix of the column-major `src` (leading
-    /// dimension `ld`) on the rows and columns `idx`, through the fast path: balance
-    /// (`D = S D' S⁻¹`, see [`balance_slice`]), own Schur kernel `D' = U T Uᵀ` with `U`
-    /// accumulated, Bartels-Stewart on `Tᵀ X + X T = −Uᵀ S² U`, `H = S⁻¹ U X Uᵀ S⁻¹`. The
-    /// checks are those of [`inspection_matrix`], the residual being that of the
-    /// quasi-triangular equation.
+    /// dimension `ld`) on the rows and columns `idx`, through the fast path.
+    ///
+    /// The states first split into the connected components of the zero pattern of `D`
+    /// (exactly decoupled subsystems, such as the roll and the bounce-pitch motions of a
+    /// vehicle that is symmetric left to right): after reordering, `D` is block diagonal,
+    /// so is `H`, and `‖H‖₂` is the largest of the blocks' norms. Each block is balanced
+    /// (`D = S D' S⁻¹`, see [`balance_slice`]) and brought to real Schur form by the own
+    /// kernel, `D' = U T Uᵀ` with `U` accumulated; once the eigenvalues of all blocks
+    /// passed the Hurwitz test (the margin taken over all of them, as for the whole
+    /// matrix), each block solves `Tᵀ X + X T = −Uᵀ S² U` by Bartels-Stewart and forms
+    /// `H = S⁻¹ U X Uᵀ S⁻¹`. The checks are those of [`inspection_matrix`], the residual
+    /// being that of each quasi-triangular equation.
     pub(crate) fn norm_of_submatrix(
         &mut self,
         src: &[f64],
@@ -316,64 +385,93 @@ impl LyapunovWorkspace {
             return Err(CouplingError::NotSquare { rows: 0, cols: 0 });
         }
         self.grow(n);
-        let nn = n * n;
-        let t = &mut self.t[..nn];
-        for (jj, &j) in idx.iter().enumerate() {
-            for (ii, &i) in idx.iter().enumerate() {
-                t[jj * n + ii] = src[j * ld + i];
-            }
-        }
-        let s = &mut self.s[..n];
-        balance_slice(t, n, s);
-        let t_norm = bartels_stewart::frobenius(t);
-        let u = &mut self.q[..nn];
-        u.fill(0.0);
-        for i in 0..n {
-            u[i * n + i] = 1.0;
-        }
-        schur::hessenberg(t, n, &mut self.v, &mut self.w, Some(&mut *u));
-        if !schur::hqr(t, n, max_iter_per_deflation, Some(&mut *u)) {
-            return Err(CouplingError::NoConvergence {
-                what: "real Schur form",
-                n,
-                max_iterations: max_iter_per_deflation,
-            });
-        }
+        self.split(src, ld, idx);
+        let ncomp = self.bounds.len() - 1;
+        // Schur forms of all components, and the Hurwitz test over all eigenvalues
         let mut tracker = HurwitzTracker::new();
-        bartels_stewart::for_each_eigenvalue(t, n, |s| tracker.push(s));
+        let mut off = 0;
+        for c in 0..ncomp {
+            let (b0, b1) = (self.bounds[c], self.bounds[c + 1]);
+            let m = b1 - b0;
+            let members = &self.order[b0..b1];
+            let t = &mut self.t[off..off + m * m];
+            for (jj, &j) in members.iter().enumerate() {
+                for (ii, &i) in members.iter().enumerate() {
+                    t[jj * m + ii] = src[j * ld + i];
+                }
+            }
+            balance_slice(t, m, &mut self.s[b0..b1]);
+            self.t_norm[c] = bartels_stewart::frobenius(t);
+            let u = &mut self.q[off..off + m * m];
+            u.fill(0.0);
+            for i in 0..m {
+                u[i * m + i] = 1.0;
+            }
+            schur::hessenberg(t, m, &mut self.v, &mut self.w, Some(&mut *u));
+            if !schur::hqr(t, m, max_iter_per_deflation, Some(&mut *u)) {
+                return Err(CouplingError::NoConvergence {
+                    what: "real Schur form",
+                    n: m,
+                    max_iterations: max_iter_per_deflation,
+                });
+            }
+            bartels_stewart::for_each_eigenvalue(t, m, |s| tracker.push(s));
+            off += m * m;
+        }
         tracker.check()?;
+        let mut h_norm = 0.0_f64;
+        let mut off = 0;
+        for c in 0..ncomp {
+            let (b0, b1) = (self.bounds[c], self.bounds[c + 1]);
+            let m = b1 - b0;
+            let mm = m * m;
+            h_norm = h_norm.max(self.solve_component(off, m, b0, c)?);
+            off += mm;
+        }
+        Ok(h_norm)
+    }
+
+    /// Bartels-Stewart and `‖H‖₂` for the component `c` of size `m`, whose Schur form starts
+    /// at `off` in the packed buffers and whose scale factors start at `b0`.
+    fn solve_component(&mut self, off: usize, m: usize, b0: usize, c: usize) -> Result<f64> {
+        let mm = m * m;
+        let (t, u, s) = (
+            &self.t[off..off + mm],
+            &self.q[off..off + mm],
+            &self.s[b0..b0 + m],
+        );
         // C = −(S U)ᵀ (S U) = −Wᵀ (Wᵀ)ᵀ with Wᵀ in wm
-        let wm = &mut self.wm[..nn];
-        for j in 0..n {
-            for i in 0..n {
-                wm[i * n + j] = s[i] * u[j * n + i];
+        let wm = &mut self.wm[..mm];
+        for j in 0..m {
+            for i in 0..m {
+                wm[i * m + j] = s[i] * u[j * m + i];
             }
         }
-        let c = &mut self.g[..nn];
-        dense::gemm_nt(c, wm, wm, n, true);
-        c.iter_mut().for_each(|v| *v = -*v);
-        let x = &mut self.x[..nn];
+        let g = &mut self.g[..mm];
+        dense::gemm_nt(g, wm, wm, m, true);
+        g.iter_mut().for_each(|v| *v = -*v);
+        let x = &mut self.x[..mm];
         // Wᵀ is no longer needed: its storage holds Tᵀ during the solve
-        bartels_stewart::solve_with_rhs(t, n, c, x, wm);
-        let residual = bartels_stewart::residual_with_rhs(t, n, x, c);
+        bartels_stewart::solve_with_rhs(t, m, g, x, wm);
+        let residual = bartels_stewart::residual_with_rhs(t, m, x, g);
         let bound = RESIDUAL_FACTOR
-            * n as f64
+            * m as f64
             * f64::EPSILON
-            * (t_norm * bartels_stewart::frobenius(x) + bartels_stewart::frobenius(c));
+            * (self.t_norm[c] * bartels_stewart::frobenius(x) + bartels_stewart::frobenius(g));
         check_residual(residual, bound)?;
         // H = V X Vᵀ with V = S⁻¹ U (the scale factors are powers of two: 1/s is exact):
-        // M = V Xᵀ (X is symmetric) into c, then the symmetric H = M Vᵀ into x
-        for i in 0..n {
+        // M = V Xᵀ (X is symmetric) into g, then the symmetric H = M Vᵀ into x
+        for i in 0..m {
             let r = 1.0 / s[i];
-            for j in 0..n {
-                wm[j * n + i] = u[j * n + i] * r;
+            for j in 0..m {
+                wm[j * m + i] = u[j * m + i] * r;
             }
         }
-        dense::gemm_nt(c, wm, x, n, false);
-        dense::gemm_nt(x, c, wm, n, true);
+        dense::gemm_nt(g, wm, x, m, false);
+        dense::gemm_nt(x, g, wm, m, true);
         Ok(symmetric::max_eigenvalue(
             x,
-            n,
+            m,
             &mut self.v,
             &mut self.w,
             &mut self.d,

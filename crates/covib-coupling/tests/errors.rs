@@ -197,6 +197,23 @@ fn not_hurwitz() {
         "{e}"
     );
     assert!(e.to_string().contains("not Hurwitz"));
+    // decoupled subsystems share one margin, -√ε·max|s| over all eigenvalues: a lightly
+    // damped pair (-1e-3 ± i) beside a fast block (-2e9) is not Hurwitz for the whole
+    // matrix, though it would pass on its own; the fast path, which solves the blocks
+    // separately, must say so like the reference path
+    let d = DMatrix::from_row_slice(3, 3, &[-1e-3, 0.0, 1.0, 0.0, -2e9, 0.0, -1.0, 0.0, -1e-3]);
+    for e in [
+        inspection_matrix(&d).unwrap_err(),
+        LyapunovWorkspace::new().inspection_norm(&d).unwrap_err(),
+    ] {
+        assert!(
+            matches!(e, CouplingError::NotHurwitz { eigenvalue, margin }
+                if (eigenvalue.re + 1e-3).abs() < 1e-12 && margin < -20.0),
+            "{e}"
+        );
+    }
+    let pair = DMatrix::from_row_slice(2, 2, &[-1e-3, 1.0, -1.0, -1e-3]);
+    assert!(LyapunovWorkspace::new().inspection_norm(&pair).is_ok());
     // the zero matrix (max|s| = 0, margin 0) is not Hurwitz either
     assert!(matches!(
         inspection_matrix(&DMatrix::zeros(2, 2)),

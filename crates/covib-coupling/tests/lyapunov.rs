@@ -66,3 +66,49 @@ fn scalar_closed_form() {
     let h = inspection_matrix(&d).unwrap();
     assert!((h[(0, 0)] - 0.125).abs() < 1e-16);
 }
+
+/// A matrix whose zero pattern splits into independent subsystems (two dense Hurwitz blocks
+/// and a 1x1 block, states interleaved by a seeded permutation): the fast path solves the
+/// blocks one by one, and must agree with the whole-matrix Kronecker solve and with the
+/// reference path, which never splits.
+#[test]
+fn decoupled_subsystems_match_the_whole_solve() {
+    use rand::seq::SliceRandom;
+    let mut rng = ChaCha8Rng::seed_from_u64(8608);
+    let mut ws = LyapunovWorkspace::new();
+    for &(n1, n2) in &[(1usize, 1usize), (2, 3), (4, 8), (12, 6)] {
+        let a = random_hurwitz(&mut rng, n1, 0.3);
+        let b = random_hurwitz(&mut rng, n2, 0.3);
+        let n = n1 + n2 + 1;
+        let mut perm: Vec<usize> = (0..n).collect();
+        perm.shuffle(&mut rng);
+        let mut d = DMatrix::<f64>::zeros(n, n);
+        for j in 0..n1 {
+            for i in 0..n1 {
+                d[(perm[i], perm[j])] = a[(i, j)];
+            }
+        }
+        for j in 0..n2 {
+            for i in 0..n2 {
+                d[(perm[n1 + i], perm[n1 + j])] = b[(i, j)];
+            }
+        }
+        d[(perm[n - 1], perm[n - 1])] = -0.7;
+        let h2 = max_eig(&kronecker_lyapunov(&d));
+        let fast = ws.inspection_norm(&d).unwrap();
+        let reference = inspection_norm(&d).unwrap();
+        assert!(
+            (fast - h2).abs() <= 1e-11 * h2,
+            "{n1} + {n2} + 1: fast {fast} vs {h2}"
+        );
+        assert!((reference - h2).abs() <= 1e-11 * h2);
+        // ‖H‖₂ of the block-diagonal H is the largest block norm
+        let blocks = [
+            inspection_norm(&a).unwrap(),
+            inspection_norm(&b).unwrap(),
+            1.0 / 1.4,
+        ];
+        let largest = blocks.iter().fold(0.0_f64, |m, &v| m.max(v));
+        assert!((fast - largest).abs() <= 1e-11 * largest);
+    }
+}
