@@ -351,9 +351,9 @@ impl LyapunovWorkspace {
                 continue;
             }
             self.bounds.push(self.order.len());
-            for ii in root..n {
+            for (ii, &i) in idx.iter().enumerate().skip(root) {
                 if find(parent, ii) == root {
-                    self.order.push(idx[ii]);
+                    self.order.push(i);
                 }
             }
         }
