@@ -13,7 +13,7 @@ use num_complex::Complex64;
 
 /// Size of the diagonal block of `t` that starts at `i` (1 or 2), or `None` if `t` is not
 /// quasi-triangular there (two consecutive nonzero subdiagonal entries).
-#[inline]
+#[inline(always)]
 fn block_size(t: &[f64], n: usize, i: usize) -> Option<usize> {
     if i + 1 < n && t[i * n + i + 1] != 0.0 {
         if i + 2 < n && t[(i + 1) * n + i + 2] != 0.0 {
@@ -47,6 +47,7 @@ pub(crate) fn is_quasi_triangular(t: &[f64], n: usize) -> bool {
 }
 
 /// Calls `f` with every eigenvalue of the quasi-triangular `t` (a 2x2 block gives a pair).
+#[inline(always)]
 pub(crate) fn for_each_eigenvalue(t: &[f64], n: usize, mut f: impl FnMut(Complex64)) {
     let mut i = 0;
     while i < n {
@@ -107,16 +108,16 @@ fn gauss<const M: usize>(mut a: [[f64; M]; M], mut r: [f64; M]) -> [f64; M] {
         for i in k + 1..M {
             let f = a[i][k] * inv[k];
             for j in k + 1..M {
-                a[i][j] -= f * a[k][j];
+                a[i][j] = (-f).mul_add(a[k][j], a[i][j]);
             }
-            r[i] -= f * r[k];
+            r[i] = (-f).mul_add(r[k], r[i]);
         }
     }
     let mut y = [0.0_f64; M];
     for k in (0..M).rev() {
         let mut s = r[k];
         for j in k + 1..M {
-            s -= a[k][j] * y[j];
+            s = (-a[k][j]).mul_add(y[j], s);
         }
         y[k] = s * inv[k];
     }
@@ -128,7 +129,7 @@ fn gauss<const M: usize>(mut a: [[f64; M]; M], mut r: [f64; M]) -> [f64; M] {
 /// `pq x pq` Kronecker form `(I_q ⊗ Aᵀ + Bᵀ ⊗ I_p) vec(Y) = vec(R)`. `r` holds `R`
 /// column-major (`p` rows) and receives `Y`. With a Hurwitz `T` the system is nonsingular
 /// (its eigenvalues are the sums `λ_k + λ_l`, all with negative real part).
-#[inline]
+#[inline(always)]
 fn small_sylvester(
     t: &[f64],
     n: usize,
@@ -193,6 +194,7 @@ pub(crate) fn solve(t: &[f64], n: usize, x: &mut [f64]) -> bool {
 
 /// Solves `Tᵀ X + X T = C` for a symmetric right-hand side `c` (`n x n`, column-major);
 /// `tt` is workspace of `n * n` entries.
+#[inline(always)]
 pub(crate) fn solve_with_rhs(
     t: &[f64],
     n: usize,
@@ -201,6 +203,27 @@ pub(crate) fn solve_with_rhs(
     tt: &mut [f64],
 ) -> bool {
     solve_impl(t, n, x, tt, |i, j| c[j * n + i])
+}
+
+/// [`solve_with_rhs`] with AVX2 and FMA where the CPU has them (same results, see
+/// [`crate::simd`]), for callers that are not compiled for them already.
+pub(crate) fn solve_with_rhs_dispatched(
+    t: &[f64],
+    n: usize,
+    c: &[f64],
+    x: &mut [f64],
+    tt: &mut [f64],
+) -> bool {
+    #[cfg(target_arch = "x86_64")]
+    if crate::simd::has_avx2_fma() {
+        #[target_feature(enable = "avx2,fma")]
+        fn solve_avx2_fma(t: &[f64], n: usize, c: &[f64], x: &mut [f64], tt: &mut [f64]) -> bool {
+            solve_with_rhs(t, n, c, x, tt)
+        }
+        // SAFETY: the CPU executes AVX2 and FMA instructions (checked just above).
+        return unsafe { solve_avx2_fma(t, n, c, x, tt) };
+    }
+    solve_with_rhs(t, n, c, x, tt)
 }
 
 /// Column-block Bartels-Stewart. For block column `l` (columns `j` of `X` from `l0`), the
@@ -244,7 +267,7 @@ fn solve_impl(
             for (m, &f) in t[j * n..j * n + l0].iter().enumerate() {
                 if f != 0.0 {
                     for (ci, xi) in col.iter_mut().zip(&done[m * n..m * n + l0]) {
-                        *ci -= f * xi;
+                        *ci = (-f).mul_add(*xi, *ci);
                     }
                 }
             }
@@ -271,7 +294,7 @@ fn solve_impl(
                     // rows k1..l1 of column j: − T[i, k1..l1]ᵀ y
                     let trow = &tt[i * n + k1..i * n + l1];
                     for (ci, ti) in x[j * n + k1..j * n + l1].iter_mut().zip(trow) {
-                        *ci -= ti * y;
+                        *ci = (-ti).mul_add(y, *ci);
                     }
                 }
             }
@@ -301,7 +324,7 @@ fn solve_impl(
 /// block of `t` at `(l0, l0)`; `r` holds the upper triangle of `R` column-major (`q` rows)
 /// and the result comes back the same way. For `q = 2` the unknowns `(y00, y01, y11)` solve
 /// `[2a00, 2a10, 0; a01, a00 + a11, a10; 0, 2a01, 2a11] y = (r00, r01, r11)`.
-#[inline]
+#[inline(always)]
 fn symmetric_diagonal_block(t: &[f64], n: usize, l0: usize, q: usize, r: &[f64; 4]) -> [f64; 4] {
     if q == 1 {
         let mut y = *r;
@@ -319,7 +342,7 @@ fn symmetric_diagonal_block(t: &[f64], n: usize, l0: usize, q: usize, r: &[f64; 
 }
 
 /// Dot product with four independent accumulators (lets the compiler use SIMD lanes).
-#[inline]
+#[inline(always)]
 pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
     let n = a.len().min(b.len());
     let (a, b) = (&a[..n], &b[..n]);
@@ -327,19 +350,20 @@ pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
     let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
     let (ra, rb) = (ca.remainder(), cb.remainder());
     for (x, y) in ca.zip(cb) {
-        acc[0] += x[0] * y[0];
-        acc[1] += x[1] * y[1];
-        acc[2] += x[2] * y[2];
-        acc[3] += x[3] * y[3];
+        acc[0] = x[0].mul_add(y[0], acc[0]);
+        acc[1] = x[1].mul_add(y[1], acc[1]);
+        acc[2] = x[2].mul_add(y[2], acc[2]);
+        acc[3] = x[3].mul_add(y[3], acc[3]);
     }
     let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
     for (x, y) in ra.iter().zip(rb) {
-        s += x * y;
+        s = x.mul_add(*y, s);
     }
     s
 }
 
 /// Frobenius norm of a dense slice.
+#[inline(always)]
 pub(crate) fn frobenius(a: &[f64]) -> f64 {
     a.iter().map(|v| v * v).sum::<f64>().sqrt()
 }
@@ -347,6 +371,7 @@ pub(crate) fn frobenius(a: &[f64]) -> f64 {
 /// `‖Tᵀ X + X T − C‖_F` for quasi-triangular `t` (entries below the first subdiagonal are
 /// zero), symmetric `x` and `c`. With `P = Tᵀ X`, `X T = (Tᵀ X)ᵀ = Pᵀ` because `X = Xᵀ`, so
 /// the residual is `‖P + Pᵀ − C‖_F` and only `P` is formed (`n³` flops, no allocation).
+#[inline(always)]
 pub(crate) fn residual_with_rhs(t: &[f64], n: usize, x: &[f64], c: &[f64]) -> f64 {
     let mut acc = 0.0;
     for j in 0..n {

@@ -6,6 +6,7 @@
 /// `C = A Bᵀ` (`n x n`, column-major). With `upper_only`, only the tiles on or above the
 /// diagonal are computed and the strict lower triangle is mirrored from the upper one (for a
 /// product known to be symmetric, such as `V X Vᵀ` or `Wᵀ W`).
+#[inline(always)]
 pub(crate) fn gemm_nt(c: &mut [f64], a: &[f64], b: &[f64], n: usize, upper_only: bool) {
     let nn = n * n;
     let (c, a, b) = (&mut c[..nn], &a[..nn], &b[..nn]);
@@ -22,7 +23,7 @@ pub(crate) fn gemm_nt(c: &mut [f64], a: &[f64], b: &[f64], n: usize, upper_only:
                     let bk: &[f64; 4] = b[k * n + j0..k * n + j0 + 4].try_into().expect("4");
                     for (accj, &bkj) in acc.iter_mut().zip(bk) {
                         for (acc_ij, &aik) in accj.iter_mut().zip(ak) {
-                            *acc_ij += aik * bkj;
+                            *acc_ij = aik.mul_add(bkj, *acc_ij);
                         }
                     }
                 }
@@ -34,7 +35,7 @@ pub(crate) fn gemm_nt(c: &mut [f64], a: &[f64], b: &[f64], n: usize, upper_only:
                     for ii in 0..ni {
                         let mut s = 0.0;
                         for k in 0..n {
-                            s += a[k * n + i0 + ii] * b[k * n + j0 + jj];
+                            s = a[k * n + i0 + ii].mul_add(b[k * n + j0 + jj], s);
                         }
                         c[(j0 + jj) * n + i0 + ii] = s;
                     }

@@ -111,6 +111,7 @@ mod layout;
 mod lyapunov;
 mod modes;
 mod schur;
+mod simd;
 mod state_space;
 mod symmetric;
 mod transfer;

@@ -28,6 +28,7 @@ use crate::dense;
 use crate::error::{CouplingError, Result};
 use crate::layout::check_finite;
 use crate::schur;
+use crate::simd;
 use crate::symmetric;
 
 /// Residual bound factor: a solve is accepted when
@@ -110,6 +111,7 @@ pub(crate) fn balance(d: &mut DMatrix<f64>) -> Vec<f64> {
 }
 
 /// [`balance`] on a column-major `n x n` slice; the scale factors go to `s`.
+#[inline(always)]
 pub(crate) fn balance_slice(d: &mut [f64], n: usize, s: &mut [f64]) {
     const RADIX: f64 = 2.0;
     s[..n].fill(1.0);
@@ -187,7 +189,13 @@ pub(crate) fn inspection_matrix_capped(d: &DMatrix<f64>, max_niter: usize) -> Re
     let c = (&c + c.transpose()) * 0.5;
     let mut x = DMatrix::<f64>::zeros(n, n);
     let mut tt = vec![0.0; n * n];
-    bartels_stewart::solve_with_rhs(t.as_slice(), n, c.as_slice(), x.as_mut_slice(), &mut tt);
+    bartels_stewart::solve_with_rhs_dispatched(
+        t.as_slice(),
+        n,
+        c.as_slice(),
+        x.as_mut_slice(),
+        &mut tt,
+    );
     let hp = &u * x * u.transpose();
     let mut h = DMatrix::from_fn(n, n, |i, j| hp[(i, j)] / (s[i] * s[j]));
     let ht = h.transpose();
@@ -373,7 +381,41 @@ impl LyapunovWorkspace {
     /// matrix), each block solves `Tᵀ X + X T = −Uᵀ S² U` by Bartels-Stewart and forms
     /// `H = S⁻¹ U X Uᵀ S⁻¹`. The checks are those of [`inspection_matrix`], the residual
     /// being that of each quasi-triangular equation.
+    ///
+    /// The kernels run with AVX2 and FMA where the CPU has them, with the same results
+    /// (see [`crate::simd`]).
     pub(crate) fn norm_of_submatrix(
+        &mut self,
+        src: &[f64],
+        ld: usize,
+        idx: &[usize],
+        max_iter_per_deflation: usize,
+    ) -> Result<f64> {
+        #[cfg(target_arch = "x86_64")]
+        if simd::has_avx2_fma() {
+            // SAFETY: the CPU executes AVX2 and FMA instructions (checked just above).
+            return unsafe { self.norm_avx2_fma(src, ld, idx, max_iter_per_deflation) };
+        }
+        self.norm_impl(src, ld, idx, max_iter_per_deflation)
+    }
+
+    /// [`LyapunovWorkspace::norm_impl`] compiled with AVX2 and FMA.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn norm_avx2_fma(
+        &mut self,
+        src: &[f64],
+        ld: usize,
+        idx: &[usize],
+        max_iter_per_deflation: usize,
+    ) -> Result<f64> {
+        self.norm_impl(src, ld, idx, max_iter_per_deflation)
+    }
+
+    /// The body of [`LyapunovWorkspace::norm_of_submatrix`], inlined into each instruction
+    /// set's entry point.
+    #[inline(always)]
+    fn norm_impl(
         &mut self,
         src: &[f64],
         ld: usize,
@@ -433,6 +475,7 @@ impl LyapunovWorkspace {
 
     /// Bartels-Stewart and `‖H‖₂` for the component `c` of size `m`, whose Schur form starts
     /// at `off` in the packed buffers and whose scale factors start at `b0`.
+    #[inline(always)]
     fn solve_component(&mut self, off: usize, m: usize, b0: usize, c: usize) -> Result<f64> {
         let mm = m * m;
         let (t, u, s) = (
@@ -535,6 +578,22 @@ mod tests {
         });
         let s = &g - g.transpose();
         s * 3.0 - (g.transpose() * &g + DMatrix::identity(n, n))
+    }
+
+    /// The AVX2/FMA entry point and the baseline build of the same kernels give the same
+    /// bits (`mul_add` is one correctly rounded operation either way). On a CPU without
+    /// AVX2 and FMA both calls take the baseline path.
+    #[test]
+    fn instruction_sets_agree_to_the_bit() {
+        let mut ws = LyapunovWorkspace::new();
+        for n in [1usize, 2, 5, 6, 12, 18, 25] {
+            let d = dense_hurwitz(n);
+            let idx: Vec<usize> = (0..n).collect();
+            let cap = default_iteration_cap(n);
+            let dispatched = ws.norm_of_submatrix(d.as_slice(), n, &idx, cap).unwrap();
+            let baseline = ws.norm_impl(d.as_slice(), n, &idx, cap).unwrap();
+            assert_eq!(dispatched.to_bits(), baseline.to_bits(), "n = {n}");
+        }
     }
 
     #[test]

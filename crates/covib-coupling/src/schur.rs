@@ -8,13 +8,13 @@
 #![allow(clippy::needless_range_loop)]
 
 /// `x` with the sign of `y` (Fortran `SIGN`).
-#[inline]
+#[inline(always)]
 fn sign(x: f64, y: f64) -> f64 {
     if y >= 0.0 { x.abs() } else { -x.abs() }
 }
 
 /// `sqrt(a² + b² + c²)`, without the cost of `hypot` unless over- or underflow threatens.
-#[inline]
+#[inline(always)]
 fn norm3(a: f64, b: f64, c: f64) -> f64 {
     let m = a.abs().max(b.abs()).max(c.abs());
     if m > 1e-150 && m < 1e150 {
@@ -27,7 +27,7 @@ fn norm3(a: f64, b: f64, c: f64) -> f64 {
 /// `sqrt(α² + ‖x‖²)`, the norm of a Householder column `(α, x)`: the plain sum of squares,
 /// unless it over- or underflows, then a scaled sum (as LAPACK's `dnrm2`). Returns the
 /// norm and whether `x` is zero.
-#[inline]
+#[inline(always)]
 pub(crate) fn column_norm(alpha: f64, x: &[f64]) -> (f64, bool) {
     let xx: f64 = x.iter().map(|v| v * v).sum();
     if xx == 0.0 && x.iter().all(|v| *v == 0.0) {
@@ -48,6 +48,7 @@ pub(crate) fn column_norm(alpha: f64, x: &[f64]) -> (f64, bool) {
 /// Reduces the `n x n` column-major `a` in place to upper Hessenberg form by Householder
 /// similarity transforms (entries below the subdiagonal are set to zero). `v` needs `n`
 /// entries, `w` needs `n` entries.
+#[inline(always)]
 pub(crate) fn hessenberg(
     a: &mut [f64],
     n: usize,
@@ -84,7 +85,7 @@ pub(crate) fn hessenberg(
             let c = &mut a[j * n + k + 1..j * n + n];
             let s = tau * crate::bartels_stewart::dot(c, v);
             for (ci, vi) in c.iter_mut().zip(v.iter()) {
-                *ci -= s * vi;
+                *ci = (-s).mul_add(*vi, *ci);
             }
         }
         // right: A[.., k+1..] -= tau (A[.., k+1..] v) vᵀ
@@ -93,14 +94,14 @@ pub(crate) fn hessenberg(
         for (jj, vj) in v.iter().enumerate() {
             let c = &a[(k + 1 + jj) * n..(k + 2 + jj) * n];
             for (wi, ci) in w.iter_mut().zip(c) {
-                *wi += ci * vj;
+                *wi = ci.mul_add(*vj, *wi);
             }
         }
         for (jj, vj) in v.iter().enumerate() {
             let f = tau * vj;
             let c = &mut a[(k + 1 + jj) * n..(k + 2 + jj) * n];
             for (ci, wi) in c.iter_mut().zip(w.iter()) {
-                *ci -= f * wi;
+                *ci = (-f).mul_add(*wi, *ci);
             }
         }
         if let Some(q) = q.as_deref_mut() {
@@ -109,14 +110,14 @@ pub(crate) fn hessenberg(
             for (jj, vj) in v.iter().enumerate() {
                 let c = &q[(k + 1 + jj) * n..(k + 2 + jj) * n];
                 for (wi, ci) in w.iter_mut().zip(c) {
-                    *wi += ci * vj;
+                    *wi = ci.mul_add(*vj, *wi);
                 }
             }
             for (jj, vj) in v.iter().enumerate() {
                 let f = tau * vj;
                 let c = &mut q[(k + 1 + jj) * n..(k + 2 + jj) * n];
                 for (ci, wi) in c.iter_mut().zip(w.iter()) {
-                    *ci -= f * wi;
+                    *ci = (-f).mul_add(*wi, *ci);
                 }
             }
         }
@@ -127,6 +128,7 @@ pub(crate) fn hessenberg(
 /// to real Schur form (quasi-upper-triangular, exact zeros below; 2x2 blocks not standardized).
 /// `max_iter` caps the iterations spent on each deflation (LAPACK uses `30·max(10, n)`).
 /// Returns `false` if the cap is reached.
+#[inline(always)]
 pub(crate) fn hqr(h: &mut [f64], n: usize, max_iter: usize, mut z: Option<&mut [f64]>) -> bool {
     if n == 0 {
         return true;
@@ -323,10 +325,10 @@ pub(crate) fn hqr(h: &mut [f64], n: usize, max_iter: usize, mut z: Option<&mut [
                     let t3 = t1 * v3;
                     for col in h[idx(0, k)..idx(0, i2 + 1)].chunks_exact_mut(n) {
                         let c = &mut col[k..k + 3];
-                        let sum = c[0] + v2 * c[1] + v3 * c[2];
-                        c[0] -= sum * t1;
-                        c[1] -= sum * t2;
-                        c[2] -= sum * t3;
+                        let sum = v3.mul_add(c[2], v2.mul_add(c[1], c[0]));
+                        c[0] = (-sum).mul_add(t1, c[0]);
+                        c[1] = (-sum).mul_add(t2, c[1]);
+                        c[2] = (-sum).mul_add(t3, c[2]);
                     }
                     let jmax = (k + 3).min(i);
                     let (ck, rest) = h.split_at_mut(idx(0, k + 1));
@@ -338,10 +340,10 @@ pub(crate) fn hqr(h: &mut [f64], n: usize, max_iter: usize, mut z: Option<&mut [
                     for ((a0, a1), a2) in
                         ck.iter_mut().zip(ck1.iter_mut()).zip(ck2.iter_mut()).rev()
                     {
-                        let sum = *a0 + v2 * *a1 + v3 * *a2;
-                        *a0 -= sum * t1;
-                        *a1 -= sum * t2;
-                        *a2 -= sum * t3;
+                        let sum = v3.mul_add(*a2, v2.mul_add(*a1, *a0));
+                        *a0 = (-sum).mul_add(t1, *a0);
+                        *a1 = (-sum).mul_add(t2, *a1);
+                        *a2 = (-sum).mul_add(t3, *a2);
                     }
                     if let Some(z) = z.as_deref_mut() {
                         // Z ← Z (I - τ v vᵀ) on columns k..k+2, all rows
@@ -351,28 +353,28 @@ pub(crate) fn hqr(h: &mut [f64], n: usize, max_iter: usize, mut z: Option<&mut [
                         for ((a0, a1), a2) in
                             zk.iter_mut().zip(zk1.iter_mut()).zip(zk2[..n].iter_mut())
                         {
-                            let sum = *a0 + v2 * *a1 + v3 * *a2;
-                            *a0 -= sum * t1;
-                            *a1 -= sum * t2;
-                            *a2 -= sum * t3;
+                            let sum = v3.mul_add(*a2, v2.mul_add(*a1, *a0));
+                            *a0 = (-sum).mul_add(t1, *a0);
+                            *a1 = (-sum).mul_add(t2, *a1);
+                            *a2 = (-sum).mul_add(t3, *a2);
                         }
                     }
                 } else if nr == 2 {
                     for j in k..=i2 {
-                        let sum = h[idx(k, j)] + v2 * h[idx(k + 1, j)];
-                        h[idx(k, j)] -= sum * t1;
-                        h[idx(k + 1, j)] -= sum * t2;
+                        let sum = v2.mul_add(h[idx(k + 1, j)], h[idx(k, j)]);
+                        h[idx(k, j)] = (-sum).mul_add(t1, h[idx(k, j)]);
+                        h[idx(k + 1, j)] = (-sum).mul_add(t2, h[idx(k + 1, j)]);
                     }
                     for j in i1..=i {
-                        let sum = h[idx(j, k)] + v2 * h[idx(j, k + 1)];
-                        h[idx(j, k)] -= sum * t1;
-                        h[idx(j, k + 1)] -= sum * t2;
+                        let sum = v2.mul_add(h[idx(j, k + 1)], h[idx(j, k)]);
+                        h[idx(j, k)] = (-sum).mul_add(t1, h[idx(j, k)]);
+                        h[idx(j, k + 1)] = (-sum).mul_add(t2, h[idx(j, k + 1)]);
                     }
                     if let Some(z) = z.as_deref_mut() {
                         for j in 0..n {
-                            let sum = z[idx(j, k)] + v2 * z[idx(j, k + 1)];
-                            z[idx(j, k)] -= sum * t1;
-                            z[idx(j, k + 1)] -= sum * t2;
+                            let sum = v2.mul_add(z[idx(j, k + 1)], z[idx(j, k)]);
+                            z[idx(j, k)] = (-sum).mul_add(t1, z[idx(j, k)]);
+                            z[idx(j, k + 1)] = (-sum).mul_add(t2, z[idx(j, k + 1)]);
                         }
                     }
                 }

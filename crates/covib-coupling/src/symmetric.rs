@@ -6,6 +6,7 @@
 
 /// Largest eigenvalue of the symmetric `n x n` column-major `a` (destroyed). `v`, `p`, `d`,
 /// `e` need `n` entries each. No allocation. Accurate to a few ulps of `‖a‖₂`.
+#[inline(always)]
 pub(crate) fn max_eigenvalue(
     a: &mut [f64],
     n: usize,
@@ -42,7 +43,7 @@ pub(crate) fn max_eigenvalue(
         for (jj, vj) in v.iter().enumerate() {
             let c = &a[(k + 1 + jj) * n + k + 1..(k + 1 + jj) * n + n];
             for (pi, ci) in p.iter_mut().zip(c) {
-                *pi += ci * vj;
+                *pi = ci.mul_add(*vj, *pi);
             }
         }
         for pi in p.iter_mut() {
@@ -51,14 +52,14 @@ pub(crate) fn max_eigenvalue(
         // w = p - (tau/2)(pᵀv) v, stored in p
         let alpha2 = -0.5 * tau * p.iter().zip(v.iter()).map(|(x, y)| x * y).sum::<f64>();
         for (pi, vi) in p.iter_mut().zip(v.iter()) {
-            *pi += alpha2 * vi;
+            *pi = alpha2.mul_add(*vi, *pi);
         }
         // A22 -= v wᵀ + w vᵀ
         for jj in 0..m {
             let (vj, wj) = (v[jj], p[jj]);
             let c = &mut a[(k + 1 + jj) * n + k + 1..(k + 1 + jj) * n + n];
             for ((ci, vi), wi) in c.iter_mut().zip(v.iter()).zip(p.iter()) {
-                *ci -= vi * wj + wi * vj;
+                *ci = (-vi).mul_add(wj, (-wi).mul_add(vj, *ci));
             }
         }
     }
@@ -148,6 +149,7 @@ pub(crate) fn max_eigenvalue(
 /// `λ_max` (quadratically near it). `f'/f = Σ q_i'/q_i` from the `LDLᵀ` pivots
 /// `q_i = d_i - x - e_{i-1}²/q_{i-1}` and their derivatives. Returns `None` if an iterate
 /// leaves the bracket `(lo, x0]` or 30 steps do not converge; the caller then bisects.
+#[inline(always)]
 fn newton_from_above(d: &[f64], e: &[f64], x0: f64, lo: f64, pivmin: f64, tol: f64) -> Option<f64> {
     let n = d.len();
     let mut x = x0;
