@@ -192,38 +192,16 @@ pub(crate) fn solve(t: &[f64], n: usize, x: &mut [f64]) -> bool {
     solve_impl(t, n, x, &mut tt, |i, j| if i == j { -1.0 } else { 0.0 })
 }
 
-/// Solves `Tᵀ X + X T = C` for a symmetric right-hand side `c` (`n x n`, column-major);
-/// `tt` is workspace of `n * n` entries.
-#[inline(always)]
-pub(crate) fn solve_with_rhs(
-    t: &[f64],
-    n: usize,
-    c: &[f64],
-    x: &mut [f64],
-    tt: &mut [f64],
-) -> bool {
-    solve_impl(t, n, x, tt, |i, j| c[j * n + i])
+crate::simd::dispatch! {
+    /// Solves `Tᵀ X + X T = C` for a symmetric right-hand side `c` (`n x n`, column-major);
+    /// `tt` is workspace of `n * n` entries.
+    pub(crate) fn solve_with_rhs(t: &[f64], n: usize, c: &[f64], x: &mut [f64], tt: &mut [f64]) -> bool = solve_with_rhs_impl;
 }
 
-/// [`solve_with_rhs`] with AVX2 and FMA where the CPU has them (same results, see
-/// [`crate::simd`]), for callers that are not compiled for them already.
-pub(crate) fn solve_with_rhs_dispatched(
-    t: &[f64],
-    n: usize,
-    c: &[f64],
-    x: &mut [f64],
-    tt: &mut [f64],
-) -> bool {
-    #[cfg(target_arch = "x86_64")]
-    if crate::simd::has_avx2_fma() {
-        #[target_feature(enable = "avx2,fma")]
-        fn solve_avx2_fma(t: &[f64], n: usize, c: &[f64], x: &mut [f64], tt: &mut [f64]) -> bool {
-            solve_with_rhs(t, n, c, x, tt)
-        }
-        // SAFETY: the CPU executes AVX2 and FMA instructions (checked just above).
-        return unsafe { solve_avx2_fma(t, n, c, x, tt) };
-    }
-    solve_with_rhs(t, n, c, x, tt)
+/// The body of [`solve_with_rhs`].
+#[inline(always)]
+fn solve_with_rhs_impl(t: &[f64], n: usize, c: &[f64], x: &mut [f64], tt: &mut [f64]) -> bool {
+    solve_impl(t, n, x, tt, |i, j| c[j * n + i])
 }
 
 /// Column-block Bartels-Stewart. For block column `l` (columns `j` of `X` from `l0`), the
@@ -368,11 +346,16 @@ pub(crate) fn frobenius(a: &[f64]) -> f64 {
     a.iter().map(|v| v * v).sum::<f64>().sqrt()
 }
 
-/// `‖Tᵀ X + X T − C‖_F` for quasi-triangular `t` (entries below the first subdiagonal are
-/// zero), symmetric `x` and `c`. With `P = Tᵀ X`, `X T = (Tᵀ X)ᵀ = Pᵀ` because `X = Xᵀ`, so
-/// the residual is `‖P + Pᵀ − C‖_F` and only `P` is formed (`n³` flops, no allocation).
+crate::simd::dispatch! {
+    /// `‖Tᵀ X + X T − C‖_F` for quasi-triangular `t` (entries below the first subdiagonal are
+    /// zero), symmetric `x` and `c`. With `P = Tᵀ X`, `X T = (Tᵀ X)ᵀ = Pᵀ` because `X = Xᵀ`, so
+    /// the residual is `‖P + Pᵀ − C‖_F` and only `P` is formed (`n³` flops, no allocation).
+    pub(crate) fn residual_with_rhs(t: &[f64], n: usize, x: &[f64], c: &[f64]) -> f64 = residual_with_rhs_impl;
+}
+
+/// The body of [`residual_with_rhs`].
 #[inline(always)]
-pub(crate) fn residual_with_rhs(t: &[f64], n: usize, x: &[f64], c: &[f64]) -> f64 {
+fn residual_with_rhs_impl(t: &[f64], n: usize, x: &[f64], c: &[f64]) -> f64 {
     let mut acc = 0.0;
     for j in 0..n {
         for i in 0..=j {

@@ -3,11 +3,16 @@
 //! summed over `k` in ascending order whatever the tile, so the result does not depend on
 //! where a tile boundary falls.
 
-/// `C = A Bᵀ` (`n x n`, column-major). With `upper_only`, only the tiles on or above the
-/// diagonal are computed and the strict lower triangle is mirrored from the upper one (for a
-/// product known to be symmetric, such as `V X Vᵀ` or `Wᵀ W`).
+crate::simd::dispatch! {
+    /// `C = A Bᵀ` (`n x n`, column-major). With `upper_only`, only the tiles on or above the
+    /// diagonal are computed and the strict lower triangle is mirrored from the upper one (for a
+    /// product known to be symmetric, such as `V X Vᵀ` or `Wᵀ W`).
+    pub(crate) fn gemm_nt(c: &mut [f64], a: &[f64], b: &[f64], n: usize, upper_only: bool) = gemm_nt_impl;
+}
+
+/// The body of [`gemm_nt`].
 #[inline(always)]
-pub(crate) fn gemm_nt(c: &mut [f64], a: &[f64], b: &[f64], n: usize, upper_only: bool) {
+fn gemm_nt_impl(c: &mut [f64], a: &[f64], b: &[f64], n: usize, upper_only: bool) {
     let nn = n * n;
     let (c, a, b) = (&mut c[..nn], &a[..nn], &b[..nn]);
     let mut j0 = 0;

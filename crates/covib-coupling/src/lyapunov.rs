@@ -28,7 +28,6 @@ use crate::dense;
 use crate::error::{CouplingError, Result};
 use crate::layout::check_finite;
 use crate::schur;
-use crate::simd;
 use crate::symmetric;
 
 /// Residual bound factor: a solve is accepted when
@@ -110,9 +109,14 @@ pub(crate) fn balance(d: &mut DMatrix<f64>) -> Vec<f64> {
     s
 }
 
-/// [`balance`] on a column-major `n x n` slice; the scale factors go to `s`.
+crate::simd::dispatch! {
+    /// [`balance`] on a column-major `n x n` slice; the scale factors go to `s`.
+    pub(crate) fn balance_slice(d: &mut [f64], n: usize, s: &mut [f64]) = balance_slice_impl;
+}
+
+/// The body of [`balance_slice`].
 #[inline(always)]
-pub(crate) fn balance_slice(d: &mut [f64], n: usize, s: &mut [f64]) {
+fn balance_slice_impl(d: &mut [f64], n: usize, s: &mut [f64]) {
     const RADIX: f64 = 2.0;
     s[..n].fill(1.0);
     for _ in 0..100 {
@@ -189,13 +193,7 @@ pub(crate) fn inspection_matrix_capped(d: &DMatrix<f64>, max_niter: usize) -> Re
     let c = (&c + c.transpose()) * 0.5;
     let mut x = DMatrix::<f64>::zeros(n, n);
     let mut tt = vec![0.0; n * n];
-    bartels_stewart::solve_with_rhs_dispatched(
-        t.as_slice(),
-        n,
-        c.as_slice(),
-        x.as_mut_slice(),
-        &mut tt,
-    );
+    bartels_stewart::solve_with_rhs(t.as_slice(), n, c.as_slice(), x.as_mut_slice(), &mut tt);
     let hp = &u * x * u.transpose();
     let mut h = DMatrix::from_fn(n, n, |i, j| hp[(i, j)] / (s[i] * s[j]));
     let ht = h.transpose();
@@ -391,37 +389,6 @@ impl LyapunovWorkspace {
         idx: &[usize],
         max_iter_per_deflation: usize,
     ) -> Result<f64> {
-        #[cfg(target_arch = "x86_64")]
-        if simd::has_avx2_fma() {
-            // SAFETY: the CPU executes AVX2 and FMA instructions (checked just above).
-            return unsafe { self.norm_avx2_fma(src, ld, idx, max_iter_per_deflation) };
-        }
-        self.norm_impl(src, ld, idx, max_iter_per_deflation)
-    }
-
-    /// [`LyapunovWorkspace::norm_impl`] compiled with AVX2 and FMA.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2,fma")]
-    fn norm_avx2_fma(
-        &mut self,
-        src: &[f64],
-        ld: usize,
-        idx: &[usize],
-        max_iter_per_deflation: usize,
-    ) -> Result<f64> {
-        self.norm_impl(src, ld, idx, max_iter_per_deflation)
-    }
-
-    /// The body of [`LyapunovWorkspace::norm_of_submatrix`], inlined into each instruction
-    /// set's entry point.
-    #[inline(always)]
-    fn norm_impl(
-        &mut self,
-        src: &[f64],
-        ld: usize,
-        idx: &[usize],
-        max_iter_per_deflation: usize,
-    ) -> Result<f64> {
         let n = idx.len();
         if n == 0 {
             return Err(CouplingError::NotSquare { rows: 0, cols: 0 });
@@ -475,7 +442,6 @@ impl LyapunovWorkspace {
 
     /// Bartels-Stewart and `‖H‖₂` for the component `c` of size `m`, whose Schur form starts
     /// at `off` in the packed buffers and whose scale factors start at `b0`.
-    #[inline(always)]
     fn solve_component(&mut self, off: usize, m: usize, b0: usize, c: usize) -> Result<f64> {
         let mm = m * m;
         let (t, u, s) = (
@@ -591,7 +557,10 @@ mod tests {
             let idx: Vec<usize> = (0..n).collect();
             let cap = default_iteration_cap(n);
             let dispatched = ws.norm_of_submatrix(d.as_slice(), n, &idx, cap).unwrap();
-            let baseline = ws.norm_impl(d.as_slice(), n, &idx, cap).unwrap();
+            crate::simd::FORCE_BASELINE.with(|f| f.set(true));
+            let baseline = ws.norm_of_submatrix(d.as_slice(), n, &idx, cap);
+            crate::simd::FORCE_BASELINE.with(|f| f.set(false));
+            let baseline = baseline.unwrap();
             assert_eq!(dispatched.to_bits(), baseline.to_bits(), "n = {n}");
         }
     }

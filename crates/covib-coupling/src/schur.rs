@@ -45,11 +45,16 @@ pub(crate) fn column_norm(alpha: f64, x: &[f64]) -> (f64, bool) {
     (scale * sum.sqrt(), false)
 }
 
-/// Reduces the `n x n` column-major `a` in place to upper Hessenberg form by Householder
-/// similarity transforms (entries below the subdiagonal are set to zero). `v` needs `n`
-/// entries, `w` needs `n` entries.
+crate::simd::dispatch! {
+    /// Reduces the `n x n` column-major `a` in place to upper Hessenberg form by Householder
+    /// similarity transforms (entries below the subdiagonal are set to zero). `v` needs `n`
+    /// entries, `w` needs `n` entries.
+    pub(crate) fn hessenberg(a: &mut [f64], n: usize, v: &mut [f64], w: &mut [f64], q: Option<&mut [f64]>) = hessenberg_impl;
+}
+
+/// The body of [`hessenberg`].
 #[inline(always)]
-pub(crate) fn hessenberg(
+fn hessenberg_impl(
     a: &mut [f64],
     n: usize,
     v: &mut [f64],
@@ -124,12 +129,17 @@ pub(crate) fn hessenberg(
     }
 }
 
-/// Francis double-shift QR on the upper Hessenberg `h` (`n x n`, column-major), in place,
-/// to real Schur form (quasi-upper-triangular, exact zeros below; 2x2 blocks not standardized).
-/// `max_iter` caps the iterations spent on each deflation (LAPACK uses `30·max(10, n)`).
-/// Returns `false` if the cap is reached.
+crate::simd::dispatch! {
+    /// Francis double-shift QR on the upper Hessenberg `h` (`n x n`, column-major), in place,
+    /// to real Schur form (quasi-upper-triangular, exact zeros below; 2x2 blocks not standardized).
+    /// `max_iter` caps the iterations spent on each deflation (LAPACK uses `30·max(10, n)`).
+    /// Returns `false` if the cap is reached.
+    pub(crate) fn hqr(h: &mut [f64], n: usize, max_iter: usize, z: Option<&mut [f64]>) -> bool = hqr_impl;
+}
+
+/// The body of [`hqr`].
 #[inline(always)]
-pub(crate) fn hqr(h: &mut [f64], n: usize, max_iter: usize, mut z: Option<&mut [f64]>) -> bool {
+fn hqr_impl(h: &mut [f64], n: usize, max_iter: usize, mut z: Option<&mut [f64]>) -> bool {
     if n == 0 {
         return true;
     }

@@ -2,17 +2,26 @@
 //!
 //! The kernels of the fast path ([`crate::schur`], [`crate::bartels_stewart`],
 //! [`crate::dense`], [`crate::symmetric`]) write every multiply-add as `f64::mul_add`, a
-//! fused operation with one rounding, and are inlined into each caller. An entry point
-//! compiles them twice: once for the target's baseline and once with AVX2 and FMA enabled,
-//! and [`has_avx2_fma`] picks the second on CPUs that have them (x86-64 since 2013).
-//! Both compile the same operations in the same order, so the results are the same to the
-//! bit: on a CPU without FMA, `mul_add` is the C library's correctly rounded `fma`, only
-//! slower (about ten times, for the fast path). Elsewhere (aarch64, ...) `mul_add` is a
-//! native instruction.
+//! fused operation with one rounding. Each kernel is compiled twice, once for the target's
+//! baseline and once with AVX2 and FMA enabled, and [`has_avx2_fma`] picks the second on
+//! CPUs that have them (x86-64 since 2013). Both compile the same operations in the same
+//! order, so the results are the same to the bit: on a CPU without FMA, `mul_add` is the C
+//! library's correctly rounded `fma`, only slower (about ten times, for the fast path).
+//! Elsewhere (aarch64, ...) `mul_add` is a native instruction and there is one build.
+
+#[cfg(test)]
+thread_local! {
+    /// Test hook: when set, this thread runs the baseline build of every kernel.
+    pub(crate) static FORCE_BASELINE: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
 
 /// Whether the CPU executes AVX2 and FMA instructions (x86-64 only; `false` elsewhere).
 #[inline]
 pub(crate) fn has_avx2_fma() -> bool {
+    #[cfg(test)]
+    if FORCE_BASELINE.with(|f| f.get()) {
+        return false;
+    }
     #[cfg(target_arch = "x86_64")]
     {
         std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
@@ -22,3 +31,27 @@ pub(crate) fn has_avx2_fma() -> bool {
         false
     }
 }
+
+/// Defines `$name` as a dispatcher over the `#[inline(always)]` kernel `$body`: the
+/// AVX2/FMA build where [`has_avx2_fma`] says so, the baseline build otherwise. Each build
+/// is a function of its own (one per kernel keeps the optimizer's inlining decisions
+/// local; a single build of the whole pipeline measured slower).
+macro_rules! dispatch {
+    ($(#[$m:meta])* $vis:vis fn $name:ident($($arg:ident: $ty:ty),* $(,)?) $(-> $ret:ty)? = $body:ident;) => {
+        $(#[$m])*
+        $vis fn $name($($arg: $ty),*) $(-> $ret)? {
+            #[cfg(target_arch = "x86_64")]
+            if crate::simd::has_avx2_fma() {
+                #[target_feature(enable = "avx2,fma")]
+                #[inline(never)]
+                fn avx2_fma($($arg: $ty),*) $(-> $ret)? {
+                    $body($($arg),*)
+                }
+                // SAFETY: the CPU executes AVX2 and FMA instructions (checked just above).
+                return unsafe { avx2_fma($($arg),*) };
+            }
+            $body($($arg),*)
+        }
+    };
+}
+pub(crate) use dispatch;

@@ -4,10 +4,15 @@
 // Index loops mirror the textbook (LAPACK) formulation of these kernels.
 #![allow(clippy::needless_range_loop)]
 
-/// Largest eigenvalue of the symmetric `n x n` column-major `a` (destroyed). `v`, `p`, `d`,
-/// `e` need `n` entries each. No allocation. Accurate to a few ulps of `‖a‖₂`.
+crate::simd::dispatch! {
+    /// Largest eigenvalue of the symmetric `n x n` column-major `a` (destroyed). `v`, `p`, `d`,
+    /// `e` need `n` entries each. No allocation. Accurate to a few ulps of `‖a‖₂`.
+    pub(crate) fn max_eigenvalue(a: &mut [f64], n: usize, v: &mut [f64], p: &mut [f64], d: &mut [f64], e: &mut [f64]) -> f64 = max_eigenvalue_impl;
+}
+
+/// The body of [`max_eigenvalue`].
 #[inline(always)]
-pub(crate) fn max_eigenvalue(
+fn max_eigenvalue_impl(
     a: &mut [f64],
     n: usize,
     v: &mut [f64],
