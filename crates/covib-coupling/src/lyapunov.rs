@@ -339,9 +339,8 @@ impl LyapunovWorkspace {
         parent.clear();
         parent.extend(0..n);
         for (jj, &j) in idx.iter().enumerate() {
-            let col = &src[j * ld..];
-            for (ii, &i) in idx.iter().enumerate() {
-                if ii != jj && col[i] != 0.0 {
+            for (ii, &i) in idx.iter().enumerate().skip(jj + 1) {
+                if src[j * ld + i] != 0.0 || src[i * ld + j] != 0.0 {
                     let (a, b) = (find(parent, ii), find(parent, jj));
                     // the smaller position becomes the root: roots are first members
                     if a != b {
