@@ -12,7 +12,7 @@ crate::simd::dispatch! {
 
 /// The body of [`gemm_nt`].
 #[inline(always)]
-fn gemm_nt_impl(c: &mut [f64], a: &[f64], b: &[f64], n: usize, upper_only: bool) {
+pub(crate) fn gemm_nt_impl(c: &mut [f64], a: &[f64], b: &[f64], n: usize, upper_only: bool) {
     let nn = n * n;
     let (c, a, b) = (&mut c[..nn], &a[..nn], &b[..nn]);
     let mut j0 = 0;

@@ -285,6 +285,8 @@ pub struct LyapunovWorkspace {
     bounds: Vec<usize>,
     /// `‖T‖_F` of each balanced component.
     t_norm: Vec<f64>,
+    /// `Tᵀ X` for the residual.
+    p: Vec<f64>,
     idx: Vec<usize>,
 }
 
@@ -311,6 +313,7 @@ impl LyapunovWorkspace {
                 &mut self.x,
                 &mut self.wm,
                 &mut self.g,
+                &mut self.p,
             ] {
                 b.resize(n * n, 0.0);
             }
@@ -461,7 +464,8 @@ impl LyapunovWorkspace {
         let x = &mut self.x[..mm];
         // Wᵀ is no longer needed: its storage holds Tᵀ during the solve
         bartels_stewart::solve_with_rhs(t, m, g, x, wm);
-        let residual = bartels_stewart::residual_with_rhs(t, m, x, g);
+        // wm holds Tᵀ after the solve; the product Tᵀ X goes to p
+        let residual = bartels_stewart::residual_tiled(wm, m, x, g, &mut self.p[..mm]);
         let bound = RESIDUAL_FACTOR
             * m as f64
             * f64::EPSILON
@@ -634,6 +638,22 @@ mod tests {
             bartels_stewart::frobenius(&x),
         );
         assert!(ok <= bound && bad > bound, "{ok:e} {bad:e} {bound:e}");
+        // the tiled residual of the fast path agrees with the dot-product form
+        let mut tt = vec![0.0; n * n];
+        let mut p = vec![0.0; n * n];
+        for j in 0..n {
+            for i in 0..n {
+                tt[i * n + j] = t[j * n + i];
+            }
+        }
+        let bad_tiled = bartels_stewart::residual_tiled(&tt, n, &x, &minus_i, &mut p);
+        x[0] /= 1.0 + 1e-6;
+        let ok_tiled = bartels_stewart::residual_tiled(&tt, n, &x, &minus_i, &mut p);
+        assert!(
+            (bad_tiled - bad).abs() <= 1e-9 * bad,
+            "{bad_tiled:e} vs {bad:e}"
+        );
+        assert!(ok_tiled <= bound && bad_tiled > bound);
     }
 
     #[test]
