@@ -7,8 +7,10 @@
 //! rest. The Lyapunov solution of a block-diagonal matrix is block diagonal, hence
 //! `‖H(D_coupled − A_i)‖₂ = max(‖H(D_Si)‖₂, ‖H(D_rest)‖₂)` with `D_rest` the principal
 //! submatrix of `D_coupled` without the states of `S_i`. Each `‖H‖₂` comes from the crate's
-//! own small-matrix Schur kernel (after balancing) and Bartels-Stewart; see
-//! [`crate::LyapunovWorkspace`].
+//! own small-matrix Schur kernel (after balancing) and Bartels-Stewart, applied to each
+//! exactly decoupled subsystem of the matrix on its own (the same argument once more: a
+//! vehicle symmetric left to right has its roll motions decoupled from bounce and pitch);
+//! see [`crate::LyapunovWorkspace`].
 
 // Index loops mirror the textbook (LAPACK) formulation of these kernels.
 #![allow(clippy::needless_range_loop)]
