@@ -93,10 +93,14 @@ fn max_eigenvalue_impl(
     let tol = 2.0 * f64::EPSILON * norm;
     lo -= tol;
     hi += tol;
-    // Multisection with four points per pass: four independent Sturm sequences run
+    // Laguerre's method from the upper end converges in a few steps (see below); should it
+    // not, multisection with four points per pass: four independent Sturm sequences run
     // interleaved (the divisions pipeline), and each pass shrinks the bracket five-fold.
-    // A few passes, then Newton from the upper end (see below), then multisection again
-    // should Newton not have converged.
+    // A few passes, then Newton from the upper end, then multisection again should Newton
+    // not have converged.
+    if let Some(x) = laguerre_from_above(&d[..n], &e[..n], hi, lo, pivmin, tol) {
+        return x;
+    }
     let mut passes = 0;
     let mut newton_done = false;
     while passes < 100 {
@@ -147,6 +151,72 @@ fn max_eigenvalue_impl(
         hi = new_hi;
     }
     0.5 * (lo + hi)
+}
+
+/// Laguerre's method on `f(x) = det(T - xI)` from `x0 > λ_max`: for a polynomial with only
+/// real roots the iterates decrease monotonically to the largest root, cubically near a
+/// simple one, and the first step from far above already lands near it (Laguerre is exact
+/// for `(x - a)ⁿ`). With `G = f'/f` and `K = G² − f''/f`,
+/// `x ← x − n / (G + sign(G)·√((n−1)(nK − G²)))`. Both sums come from the `LDLᵀ` pivots
+/// `q_i = d_i − x − e_{i−1}²/q_{i−1}`: `G = Σ q_i'/q_i`, `K = Σ ((q_i'/q_i)² − q_i''/q_i)`,
+/// with `q_i' = −1 + r q_{i−1}'/q_{i−1}` and `q_i'' = (r/q_{i−1}) (q_{i−1}'' − 2 q_{i−1}'²/q_{i−1})`,
+/// `r = e_{i−1}²/q_{i−1}`. Returns `None` if an iterate leaves the bracket `(lo, x0]` or
+/// 12 steps do not converge (a multiple largest eigenvalue slows Laguerre down to linear
+/// convergence); the caller then bisects.
+#[inline(always)]
+fn laguerre_from_above(
+    d: &[f64],
+    e: &[f64],
+    x0: f64,
+    lo: f64,
+    pivmin: f64,
+    tol: f64,
+) -> Option<f64> {
+    let n = d.len();
+    let nf = n as f64;
+    let mut x = x0;
+    for _ in 0..12 {
+        let mut q = d[0] - x;
+        if q.abs() < pivmin {
+            q = -pivmin;
+        }
+        let (mut dq, mut ddq) = (-1.0_f64, 0.0_f64);
+        let mut inv = 1.0 / q;
+        let mut g = dq * inv;
+        let mut k = g * g;
+        for i in 1..n {
+            let r = e[i - 1] * e[i - 1] * inv;
+            let ddq_next = r * inv * (-2.0 * dq * dq).mul_add(inv, ddq);
+            let dq_next = (r * dq).mul_add(inv, -1.0);
+            q = d[i] - x - r;
+            if q.abs() < pivmin {
+                q = -pivmin;
+            }
+            dq = dq_next;
+            ddq = ddq_next;
+            inv = 1.0 / q;
+            let gi = dq * inv;
+            g += gi;
+            k += gi.mul_add(gi, -(ddq * inv));
+        }
+        let disc = (nf - 1.0) * nf.mul_add(k, -(g * g));
+        if !g.is_finite() || !disc.is_finite() || g == 0.0 {
+            return None;
+        }
+        let root = disc.max(0.0).sqrt();
+        let denom = if g > 0.0 { g + root } else { g - root };
+        let step = nf / denom;
+        let next = x - step;
+        if !(next > lo && next <= x) {
+            // converged to round-off (the step changed sign) or left the bracket
+            return if step.abs() <= tol { Some(x) } else { None };
+        }
+        if step.abs() <= 0.5 * tol {
+            return Some(next);
+        }
+        x = next;
+    }
+    None
 }
 
 /// Newton's method on `f(x) = det(T - xI)` from `x0 > λ_max`: `f` has only real roots and
