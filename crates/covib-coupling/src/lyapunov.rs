@@ -17,7 +17,7 @@
 //!   same reordering, so `‖H‖₂` is the largest block norm), then for each block the crate's
 //!   own small-matrix Schur kernel
 //!   ([`crate::schur`], `U` accumulated), residual checked on the quasi-triangular
-//!   equation, `‖H‖₂` by tridiagonalization, multisection and Newton; no allocation once
+//!   equation, `‖H‖₂` by tridiagonalization and Laguerre's method; no allocation once
 //!   the workspace has grown.
 
 use nalgebra::{DMatrix, Schur, SymmetricEigen};

@@ -1,5 +1,6 @@
 //! Largest eigenvalue of a dense symmetric matrix: Householder tridiagonalization, then
-//! Sturm-sequence bisection. Used for `‖H‖₂ = λ_max(H)` of the SPD inspection matrix.
+//! Laguerre's method from the Gershgorin bound, with Sturm-sequence multisection and Newton
+//! as the fallback. Used for `‖H‖₂ = λ_max(H)` of the SPD inspection matrix.
 
 // Index loops mirror the textbook (LAPACK) formulation of these kernels.
 #![allow(clippy::needless_range_loop)]
@@ -98,7 +99,7 @@ fn max_eigenvalue_impl(
     // interleaved (the divisions pipeline), and each pass shrinks the bracket five-fold.
     // A few passes, then Newton from the upper end, then multisection again should Newton
     // not have converged.
-    if let Some(x) = laguerre_from_above(&d[..n], &e[..n], hi, lo, pivmin, tol) {
+    if let Some(x) = descend_from_above(&d[..n], &e[..n], hi, lo, pivmin, tol, true, 12) {
         return x;
     }
     let mut passes = 0;
@@ -109,7 +110,7 @@ fn max_eigenvalue_impl(
         }
         if passes == 3 && !newton_done {
             newton_done = true;
-            if let Some(x) = newton_from_above(&d[..n], &e[..n], hi, lo, pivmin, tol) {
+            if let Some(x) = descend_from_above(&d[..n], &e[..n], hi, lo, pivmin, tol, false, 30) {
                 return x;
             }
         }
@@ -153,29 +154,33 @@ fn max_eigenvalue_impl(
     0.5 * (lo + hi)
 }
 
-/// Laguerre's method on `f(x) = det(T - xI)` from `x0 > λ_max`: for a polynomial with only
-/// real roots the iterates decrease monotonically to the largest root, cubically near a
-/// simple one, and the first step from far above already lands near it (Laguerre is exact
-/// for `(x - a)ⁿ`). With `G = f'/f` and `K = G² − f''/f`,
-/// `x ← x − n / (G + sign(G)·√((n−1)(nK − G²)))`. Both sums come from the `LDLᵀ` pivots
-/// `q_i = d_i − x − e_{i−1}²/q_{i−1}`: `G = Σ q_i'/q_i`, `K = Σ ((q_i'/q_i)² − q_i''/q_i)`,
-/// with `q_i' = −1 + r q_{i−1}'/q_{i−1}` and `q_i'' = (r/q_{i−1}) (q_{i−1}'' − 2 q_{i−1}'²/q_{i−1})`,
-/// `r = e_{i−1}²/q_{i−1}`. Returns `None` if an iterate leaves the bracket `(lo, x0]` or
-/// 12 steps do not converge (a multiple largest eigenvalue slows Laguerre down to linear
-/// convergence); the caller then bisects.
+/// Descent from `x0 > λ_max` to the largest root of `f(x) = det(T − xI)`, by Laguerre's
+/// method (`laguerre`) or Newton's. `f` has only real roots, so from above both decrease
+/// monotonically to the largest one: Newton quadratically near a simple root, Laguerre
+/// cubically, and its first step from far above already lands near the root (it is exact
+/// for `(x − a)ⁿ`). With `G = f'/f` and `K = G² − f''/f`, Newton steps by `1/G` and
+/// Laguerre by `n / (G + sign(G)·√((n−1)(nK − G²)))`. Both sums come from the `LDLᵀ`
+/// pivots `q_i = d_i − x − r`, `r = e_{i−1}²/q_{i−1}`: `G = Σ q_i'/q_i` and
+/// `K = Σ ((q_i'/q_i)² − q_i''/q_i)`, with `q_i' = −1 + r q_{i−1}'/q_{i−1}` and
+/// `q_i'' = (r/q_{i−1}) (q_{i−1}'' − 2 q_{i−1}'²/q_{i−1})`. Returns `None` if an iterate
+/// leaves the bracket `(lo, x0]` or `max_steps` steps do not converge (a multiple largest
+/// eigenvalue slows both to linear convergence); the caller then bisects.
 #[inline(always)]
-fn laguerre_from_above(
+#[allow(clippy::too_many_arguments)]
+fn descend_from_above(
     d: &[f64],
     e: &[f64],
     x0: f64,
     lo: f64,
     pivmin: f64,
     tol: f64,
+    laguerre: bool,
+    max_steps: usize,
 ) -> Option<f64> {
     let n = d.len();
     let nf = n as f64;
     let mut x = x0;
-    for _ in 0..12 {
+    for _ in 0..max_steps {
         let mut q = d[0] - x;
         if q.abs() < pivmin {
             q = -pivmin;
@@ -186,71 +191,34 @@ fn laguerre_from_above(
         let mut k = g * g;
         for i in 1..n {
             let r = e[i - 1] * e[i - 1] * inv;
-            let ddq_next = r * inv * (-2.0 * dq * dq).mul_add(inv, ddq);
-            let dq_next = (r * dq).mul_add(inv, -1.0);
+            if laguerre {
+                ddq = r * inv * (-2.0 * dq * dq).mul_add(inv, ddq);
+            }
+            dq = (r * dq).mul_add(inv, -1.0);
             q = d[i] - x - r;
             if q.abs() < pivmin {
                 q = -pivmin;
             }
-            dq = dq_next;
-            ddq = ddq_next;
             inv = 1.0 / q;
             let gi = dq * inv;
             g += gi;
-            k += gi.mul_add(gi, -(ddq * inv));
-        }
-        let disc = (nf - 1.0) * nf.mul_add(k, -(g * g));
-        if !g.is_finite() || !disc.is_finite() || g == 0.0 {
-            return None;
-        }
-        let root = disc.max(0.0).sqrt();
-        let denom = if g > 0.0 { g + root } else { g - root };
-        let step = nf / denom;
-        let next = x - step;
-        if !(next > lo && next <= x) {
-            // converged to round-off (the step changed sign) or left the bracket
-            return if step.abs() <= tol { Some(x) } else { None };
-        }
-        if step.abs() <= 0.5 * tol {
-            return Some(next);
-        }
-        x = next;
-    }
-    None
-}
-
-/// Newton's method on `f(x) = det(T - xI)` from `x0 > λ_max`: `f` has only real roots and
-/// is convex or concave beyond the largest one, so the iterates decrease monotonically to
-/// `λ_max` (quadratically near it). `f'/f = Σ q_i'/q_i` from the `LDLᵀ` pivots
-/// `q_i = d_i - x - e_{i-1}²/q_{i-1}` and their derivatives. Returns `None` if an iterate
-/// leaves the bracket `(lo, x0]` or 30 steps do not converge; the caller then bisects.
-#[inline(always)]
-fn newton_from_above(d: &[f64], e: &[f64], x0: f64, lo: f64, pivmin: f64, tol: f64) -> Option<f64> {
-    let n = d.len();
-    let mut x = x0;
-    for _ in 0..30 {
-        let mut q = d[0] - x;
-        if q.abs() < pivmin {
-            q = -pivmin;
-        }
-        let mut dq = -1.0;
-        let mut inv = 1.0 / q;
-        let mut g = dq * inv;
-        for i in 1..n {
-            let e2 = e[i - 1] * e[i - 1];
-            let r = e2 * inv;
-            q = d[i] - x - r;
-            if q.abs() < pivmin {
-                q = -pivmin;
+            if laguerre {
+                k += gi.mul_add(gi, -(ddq * inv));
             }
-            dq = -1.0 + r * dq * inv;
-            inv = 1.0 / q;
-            g += dq * inv;
         }
         if !g.is_finite() || g == 0.0 {
             return None;
         }
-        let step = 1.0 / g;
+        let step = if laguerre {
+            let disc = (nf - 1.0) * nf.mul_add(k, -(g * g));
+            if !disc.is_finite() {
+                return None;
+            }
+            let root = disc.max(0.0).sqrt();
+            nf / if g > 0.0 { g + root } else { g - root }
+        } else {
+            1.0 / g
+        };
         let next = x - step;
         if !(next > lo && next <= x) {
             // converged to round-off (the step changed sign) or left the bracket
