@@ -15,8 +15,10 @@ thread_local! {
     pub(crate) static FORCE_BASELINE: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
 }
 
-/// Whether the CPU executes AVX2 and FMA instructions (x86-64 only; `false` elsewhere).
+/// Whether the CPU executes AVX2 and FMA instructions (x86-64 only; `false` elsewhere,
+/// where the dispatchers do not ask).
 #[inline]
+#[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
 pub(crate) fn has_avx2_fma() -> bool {
     #[cfg(test)]
     if FORCE_BASELINE.with(|f| f.get()) {
