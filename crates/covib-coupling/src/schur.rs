@@ -24,6 +24,17 @@ fn norm3(a: f64, b: f64, c: f64) -> f64 {
     }
 }
 
+/// Applies the 3-element reflector `I − τ v vᵀ`, `v = (1, v2, v3)`, to `(a0, a1, a2)`, with
+/// `(t1, t2, t3) = τ v`: the update of one row or column in the double-shift sweep.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn reflect3(a0: &mut f64, a1: &mut f64, a2: &mut f64, v2: f64, v3: f64, t1: f64, t2: f64, t3: f64) {
+    let sum = v3.mul_add(*a2, v2.mul_add(*a1, *a0));
+    *a0 = (-sum).mul_add(t1, *a0);
+    *a1 = (-sum).mul_add(t2, *a1);
+    *a2 = (-sum).mul_add(t3, *a2);
+}
+
 /// `sqrt(α² + ‖x‖²)`, the norm of a Householder column `(α, x)`: the plain sum of squares,
 /// unless it over- or underflows, then a scaled sum (as LAPACK's `dnrm2`). Returns the
 /// norm and whether `x` is zero.
@@ -335,10 +346,8 @@ fn hqr_impl(h: &mut [f64], n: usize, max_iter: usize, mut z: Option<&mut [f64]>)
                     let t3 = t1 * v3;
                     for col in h[idx(0, k)..idx(0, i2 + 1)].chunks_exact_mut(n) {
                         let c = &mut col[k..k + 3];
-                        let sum = v3.mul_add(c[2], v2.mul_add(c[1], c[0]));
-                        c[0] = (-sum).mul_add(t1, c[0]);
-                        c[1] = (-sum).mul_add(t2, c[1]);
-                        c[2] = (-sum).mul_add(t3, c[2]);
+                        let [c0, c1, c2] = c else { unreachable!() };
+                        reflect3(c0, c1, c2, v2, v3, t1, t2, t3);
                     }
                     let jmax = (k + 3).min(i);
                     let (ck, rest) = h.split_at_mut(idx(0, k + 1));
@@ -350,10 +359,7 @@ fn hqr_impl(h: &mut [f64], n: usize, max_iter: usize, mut z: Option<&mut [f64]>)
                     for ((a0, a1), a2) in
                         ck.iter_mut().zip(ck1.iter_mut()).zip(ck2.iter_mut()).rev()
                     {
-                        let sum = v3.mul_add(*a2, v2.mul_add(*a1, *a0));
-                        *a0 = (-sum).mul_add(t1, *a0);
-                        *a1 = (-sum).mul_add(t2, *a1);
-                        *a2 = (-sum).mul_add(t3, *a2);
+                        reflect3(a0, a1, a2, v2, v3, t1, t2, t3);
                     }
                     if let Some(z) = z.as_deref_mut() {
                         // Z ← Z (I - τ v vᵀ) on columns k..k+2, all rows
@@ -363,10 +369,7 @@ fn hqr_impl(h: &mut [f64], n: usize, max_iter: usize, mut z: Option<&mut [f64]>)
                         for ((a0, a1), a2) in
                             zk.iter_mut().zip(zk1.iter_mut()).zip(zk2[..n].iter_mut())
                         {
-                            let sum = v3.mul_add(*a2, v2.mul_add(*a1, *a0));
-                            *a0 = (-sum).mul_add(t1, *a0);
-                            *a1 = (-sum).mul_add(t2, *a1);
-                            *a2 = (-sum).mul_add(t3, *a2);
+                            reflect3(a0, a1, a2, v2, v3, t1, t2, t3);
                         }
                     }
                 } else if nr == 2 {
