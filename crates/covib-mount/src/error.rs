@@ -127,7 +127,24 @@ pub enum Error {
         /// The point given.
         value: [f64; 3],
     },
-    /// Both ends of a mount are the same body, or both are the ground.
+    /// A lever end lists no body.
+    #[error("mount `{mount}` has a lever end with no bodies; a lever needs at least one body")]
+    EmptyLever {
+        /// The mount's name.
+        mount: String,
+    },
+    /// A lever weight is NaN or infinite.
+    #[error("lever weight of body `{body}` in mount `{mount}` must be finite, got {value}")]
+    InvalidLeverWeight {
+        /// The mount's name.
+        mount: String,
+        /// The body whose weight is wrong.
+        body: String,
+        /// The weight given.
+        value: f64,
+    },
+    /// Both ends of a mount are the same body, or both are the ground, or a body appears
+    /// twice among the parts of its ends.
     #[error("mount `{mount}` must join two distinct ends, but both ends are {end}")]
     SameEnds {
         /// The mount's name.

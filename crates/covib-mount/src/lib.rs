@@ -118,7 +118,7 @@ pub use assembly::{Assembly, BodyBlock};
 pub use body::Body;
 pub use dof::{Dof, DofSet};
 pub use error::{Error, Result};
-pub use mount::{End, Mount};
+pub use mount::{End, LeverPart, Mount};
 pub use orientation::Orientation;
 pub use system::System;
 pub use transform::{

@@ -6,7 +6,7 @@ use nalgebra::{Matrix3, Vector3};
 
 use crate::{Error, Orientation, Result};
 
-/// One end of a mount: the fixed ground, or a point on a body.
+/// One end of a mount: the fixed ground, a point on a body, or a lever over several bodies.
 #[derive(Debug, Clone, PartialEq)]
 pub enum End {
     /// The fixed ground (its displacement is zero, `E_b q_b = 0`).
@@ -18,6 +18,25 @@ pub enum End {
         /// The attachment point relative to the body's CoG (m).
         point: Vector3<f64>,
     },
+    /// A massless lever whose end moves with the weighted sum `Σ_j w_j E_j q_j` of one point
+    /// on each of several bodies (each `E_j` at that body's point). The truck's balance beam
+    /// is a lever over the middle and rear axles with weights `½, ½`. With weights summing to
+    /// one, a common rigid motion of the bodies moves the lever end rigidly too.
+    Lever {
+        /// The bodies, with their weights and points.
+        parts: Vec<LeverPart>,
+    },
+}
+
+/// One body of a [`End::Lever`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct LeverPart {
+    /// The body's name.
+    pub name: String,
+    /// The weight `w_j` of this body's point in the lever end's motion.
+    pub weight: f64,
+    /// The point relative to the body's CoG (m).
+    pub point: Vector3<f64>,
 }
 
 impl End {
@@ -34,12 +53,41 @@ impl End {
         }
     }
 
-    /// The body's name, or `None` for the ground.
+    /// A lever over `(body, weight, point relative to that body's CoG)` triples.
+    pub fn lever<S: Into<String>, P: Into<Vector3<f64>>>(
+        parts: impl IntoIterator<Item = (S, f64, P)>,
+    ) -> End {
+        End::Lever {
+            parts: parts
+                .into_iter()
+                .map(|(name, weight, point)| LeverPart {
+                    name: name.into(),
+                    weight,
+                    point: point.into(),
+                })
+                .collect(),
+        }
+    }
+
+    /// The body's name for a single-body end, or `None` for the ground and for a lever.
     pub fn body_name(&self) -> Option<&str> {
         match self {
-            End::Ground => None,
             End::Body { name, .. } => Some(name),
+            End::Ground | End::Lever { .. } => None,
         }
+    }
+
+    /// Every `(body, weight, point)` this end moves with: none for the ground, one with
+    /// weight 1 for a body, the parts of a lever.
+    pub fn parts(&self) -> impl Iterator<Item = (&str, f64, &Vector3<f64>)> {
+        let (single, lever): (Option<(&str, f64, &Vector3<f64>)>, &[LeverPart]) = match self {
+            End::Ground => (None, &[]),
+            End::Body { name, point } => (Some((name.as_str(), 1.0, point)), &[]),
+            End::Lever { parts } => (None, parts.as_slice()),
+        };
+        single
+            .into_iter()
+            .chain(lever.iter().map(|p| (p.name.as_str(), p.weight, &p.point)))
     }
 }
 
@@ -48,6 +96,10 @@ impl fmt::Display for End {
         match self {
             End::Ground => f.write_str("the ground"),
             End::Body { name, .. } => write!(f, "body `{name}`"),
+            End::Lever { parts } => {
+                let names: Vec<String> = parts.iter().map(|p| format!("`{}`", p.name)).collect();
+                write!(f, "a lever over {}", names.join(", "))
+            }
         }
     }
 }
@@ -113,26 +165,47 @@ impl Mount {
             }
         }
         for end in [&first, &second] {
-            if let End::Body { name: body, point } = end
-                && !point.iter().all(|v| v.is_finite())
-            {
-                return Err(Error::NonFinitePoint {
-                    mount: name,
-                    body: body.clone(),
-                    value: (*point).into(),
-                });
+            if let End::Lever { parts } = end {
+                if parts.is_empty() {
+                    return Err(Error::EmptyLever { mount: name });
+                }
+                for p in parts {
+                    if !p.weight.is_finite() {
+                        return Err(Error::InvalidLeverWeight {
+                            mount: name,
+                            body: p.name.clone(),
+                            value: p.weight,
+                        });
+                    }
+                }
+            }
+            for (body, _, point) in end.parts() {
+                if !point.iter().all(|v| v.is_finite()) {
+                    return Err(Error::NonFinitePoint {
+                        mount: name,
+                        body: body.to_owned(),
+                        value: (*point).into(),
+                    });
+                }
             }
         }
-        let same = match (&first, &second) {
-            (End::Ground, End::Ground) => true,
-            (End::Body { name: a, .. }, End::Body { name: b, .. }) => a == b,
-            _ => false,
-        };
-        if same {
+        if matches!((&first, &second), (End::Ground, End::Ground)) {
             return Err(Error::SameEnds {
                 mount: name,
                 end: first.to_string(),
             });
+        }
+        // A body may appear once among all the parts of both ends.
+        let names: Vec<&str> = first.parts().chain(second.parts()).map(|p| p.0).collect();
+        for (i, a) in names.iter().enumerate() {
+            if names[i + 1..].contains(a) {
+                let end = if first.body_name() == Some(*a) && second.body_name() == Some(*a) {
+                    first.to_string()
+                } else {
+                    format!("body `{a}` (it appears more than once)")
+                };
+                return Err(Error::SameEnds { mount: name, end });
+            }
         }
         Ok(Mount {
             k_global: orientation.to_global(&stiffness),

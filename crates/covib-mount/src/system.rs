@@ -2,7 +2,7 @@
 
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
-use crate::{Assembly, Body, BodyBlock, End, Error, Mount, Result, displacement_transform_full};
+use crate::{Assembly, Body, BodyBlock, Error, Mount, Result, displacement_transform_full};
 
 /// A set of rigid bodies joined to each other and to the ground by mounts (paper §2.1).
 ///
@@ -12,8 +12,17 @@ use crate::{Assembly, Body, BodyBlock, End, Error, Mount, Result, displacement_t
 pub struct System {
     bodies: Vec<Body>,
     mounts: Vec<Mount>,
-    /// For each mount, the body index of each end (`None` = ground).
-    links: Vec<[Option<usize>; 2]>,
+    /// For each mount, every body it moves with: `(body index, signed weight, point)`, the
+    /// first end's parts with `+w`, the second end's with `−w` (eq 7: `Δ = E_s q_s − E_b q_b`).
+    links: Vec<Vec<Link>>,
+}
+
+/// One body a mount moves with: its index, the signed weight `±w` and the point.
+#[derive(Debug, Clone, Copy)]
+struct Link {
+    body: usize,
+    sign: f64,
+    point: Vector3<f64>,
 }
 
 /// One mount end ready for assembly: the coordinate offset of its body, the number `n` of
@@ -87,11 +96,15 @@ impl System {
                 name: mount.name().to_owned(),
             });
         }
-        let mut link = [None, None];
-        for (slot, end) in link.iter_mut().zip([mount.first(), mount.second()]) {
-            if let Some(name) = end.body_name() {
+        let mut link = Vec::new();
+        for (end, sign) in [(mount.first(), 1.0), (mount.second(), -1.0)] {
+            for (name, weight, point) in end.parts() {
                 match self.body_index(name) {
-                    Some(i) => *slot = Some(i),
+                    Some(i) => link.push(Link {
+                        body: i,
+                        sign: sign * weight,
+                        point: *point,
+                    }),
                     None => {
                         let known: Vec<&str> = self.bodies.iter().map(Body::name).collect();
                         return Err(Error::UnknownBody {
@@ -191,17 +204,15 @@ impl System {
                 }
             }
         }
+        let mut sides: Vec<(Side, f64)> = Vec::with_capacity(4);
         for (mount, link) in self.mounts.iter().zip(&self.links) {
-            let side = |slot: Option<usize>, end: &End| -> Option<Side> {
-                let (i, End::Body { point, .. }) = (slot?, end) else {
-                    return None;
-                };
-                Some(Side::new(blocks[i].offset, self.bodies[i].dofs(), point))
-            };
-            let s = side(link[0], mount.first());
-            let b = side(link[1], mount.second());
-            add_mount(&mut k, mount.global_stiffness(), s.as_ref(), b.as_ref());
-            add_mount(&mut c, mount.global_damping(), s.as_ref(), b.as_ref());
+            sides.clear();
+            sides.extend(link.iter().map(|l| {
+                let side = Side::new(blocks[l.body].offset, self.bodies[l.body].dofs(), &l.point);
+                (side, l.sign)
+            }));
+            add_mount(&mut k, mount.global_stiffness(), &sides);
+            add_mount(&mut c, mount.global_damping(), &sides);
         }
         Ok(Assembly {
             bodies: blocks,
@@ -212,36 +223,40 @@ impl System {
     }
 }
 
-/// Adds one mount's contribution `G` (global 3x3 stiffness or damping) to `out`.
-fn add_mount(out: &mut DMatrix<f64>, g: &Matrix3<f64>, s: Option<&Side>, b: Option<&Side>) {
+/// Adds one mount's contribution `G` (global 3x3 stiffness or damping) to `out`: for every
+/// pair of the bodies it moves with, `σ_p σ_r E_pᵀ G E_r` to block `(p, r)`, with `σ = +w` on
+/// the first end and `−w` on the second (eq 7). For two plain ends this is `E_sᵀ G E_s`,
+/// `E_bᵀ G E_b` on the diagonal and `−E_sᵀ G E_b` off it (eq 15 moved to the left-hand side).
+fn add_mount(out: &mut DMatrix<f64>, g: &Matrix3<f64>, sides: &[(Side, f64)]) {
     if g.iter().all(|&v| v == 0.0) {
         return;
     }
-    let ge_s = s.map(|s| s.ge(g));
-    let ge_b = b.map(|b| b.ge(g));
-    // Diagonal blocks E_rᵀ G E_r: the upper triangle is computed and mirrored, so `out`
-    // stays exactly symmetric.
-    for (side, ge) in [(s, &ge_s), (b, &ge_b)] {
-        if let (Some(side), Some(ge)) = (side, ge) {
-            for i in 0..side.n {
-                for j in i..side.n {
-                    let v = side.et_w(ge, i, j);
-                    out[(side.offset + i, side.offset + j)] += v;
-                    if i != j {
-                        out[(side.offset + j, side.offset + i)] += v;
-                    }
+    // Diagonal blocks: the upper triangle is computed and mirrored, so `out` stays exactly
+    // symmetric.
+    for (side, sign) in sides {
+        let ge = side.ge(g);
+        let f = sign * sign;
+        for i in 0..side.n {
+            for j in i..side.n {
+                let v = f * side.et_w(&ge, i, j);
+                out[(side.offset + i, side.offset + j)] += v;
+                if i != j {
+                    out[(side.offset + j, side.offset + i)] += v;
                 }
             }
         }
     }
-    // Off-diagonal blocks: (s, b) gets −E_sᵀ G E_b and (b, s) its transpose (eq 15 moved to
-    // the left-hand side).
-    if let (Some(s), Some(b), Some(ge_b)) = (s, b, &ge_b) {
-        for i in 0..s.n {
-            for j in 0..b.n {
-                let v = s.et_w(ge_b, i, j);
-                out[(s.offset + i, b.offset + j)] -= v;
-                out[(b.offset + j, s.offset + i)] -= v;
+    // Off-diagonal blocks (p, r) and their transposes (r, p).
+    for (a, (p, sp)) in sides.iter().enumerate() {
+        for (r, sr) in &sides[a + 1..] {
+            let ge_r = r.ge(g);
+            let f = sp * sr;
+            for i in 0..p.n {
+                for j in 0..r.n {
+                    let v = f * p.et_w(&ge_r, i, j);
+                    out[(p.offset + i, r.offset + j)] += v;
+                    out[(r.offset + j, p.offset + i)] += v;
+                }
             }
         }
     }

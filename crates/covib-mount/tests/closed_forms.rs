@@ -309,3 +309,48 @@ fn static_deflection_of_series_springs() {
     assert_relative_eq!(q[0], 0.05, max_relative = 1e-14);
     assert_relative_eq!(q[1], 0.25, max_relative = 1e-14);
 }
+
+#[test]
+fn balance_beam_lever_by_hand() {
+    // A chassis (z, α, β) on a vertical spring k at (−1, 0.8) from its CoG to a massless
+    // balance beam whose pivot moves with the mean of two axles (z, α) at that point. With
+    // the rows written out by hand, Δ = g·q, g = (1, 0.8, 1 | −½, −½·0.8 | −½, −½·0.8)
+    // (chassis z, α, β | axle 1 z, α | axle 2 z, α), so K = k gᵀg and C = c gᵀg.
+    let (k, c, x, y) = (1.5e6, 2.4e4, -1.0, 0.8);
+    let mut sys = System::new();
+    sys.add_body(Body::with_principal_inertia("chassis", 3500.0, [800.0, 2e4, 0.0], &ZAB).unwrap())
+        .unwrap();
+    for name in ["axle1", "axle2"] {
+        let b = Body::with_principal_inertia(name, 900.0, [370.0, 0.0, 0.0], &[Dof::Z, Dof::Alpha])
+            .unwrap();
+        sys.add_body(b).unwrap();
+    }
+    // The axles' CoGs are 0.6 m ahead of and behind the pivot: their own points differ in x
+    // only, which (z, α) bodies do not see.
+    let lever = End::lever([
+        ("axle1", 0.5, [0.6, y, 0.0]),
+        ("axle2", 0.5, [-0.6, y, 0.0]),
+    ]);
+    sys.add_mount(Mount::vertical("beam", End::body("chassis", [x, y, 0.0]), lever, k, c).unwrap())
+        .unwrap();
+    let asm = sys.assemble().unwrap();
+    let g = nalgebra::DVector::from_vec(vec![1.0, y, -x, -0.5, -0.5 * y, -0.5, -0.5 * y]);
+    let expect_k = &g * g.transpose() * k;
+    let expect_c = &g * g.transpose() * c;
+    assert_relative_eq!(asm.k, expect_k, epsilon = 1e-9 * k);
+    assert_relative_eq!(asm.c, expect_c, epsilon = 1e-9 * c);
+    assert_eq!(asm.k, asm.k.transpose());
+}
+
+#[test]
+fn lever_errors_name_the_mount() {
+    let empty = End::Lever { parts: vec![] };
+    let e = Mount::vertical("m", End::body("a", [0.0; 3]), empty, 1.0, 0.0).unwrap_err();
+    assert!(e.to_string().contains("lever end with no bodies"), "{e}");
+    let bad = End::lever([("b", f64::NAN, [0.0; 3])]);
+    let e = Mount::vertical("m", End::body("a", [0.0; 3]), bad, 1.0, 0.0).unwrap_err();
+    assert!(e.to_string().contains("lever weight of body `b`"), "{e}");
+    let twice = End::lever([("a", 0.5, [0.0; 3]), ("b", 0.5, [0.0; 3])]);
+    let e = Mount::vertical("m", End::body("a", [0.0; 3]), twice, 1.0, 0.0).unwrap_err();
+    assert!(e.to_string().contains("appears more than once"), "{e}");
+}
