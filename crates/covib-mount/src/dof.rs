@@ -83,6 +83,13 @@ impl DofSet {
         Ok(DofSet { bits })
     }
 
+    /// The set with `dof` added.
+    pub fn with(self, dof: Dof) -> DofSet {
+        DofSet {
+            bits: self.bits | (1 << dof.index()),
+        }
+    }
+
     /// Whether the set holds `dof`.
     pub fn contains(self, dof: Dof) -> bool {
         self.bits & (1 << dof.index()) != 0

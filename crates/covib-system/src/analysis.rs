@@ -1,0 +1,194 @@
+//! Everything every system gets: normal modes with their energy distribution, damped modes,
+//! the static state under gravity, and with a `[coupling]` section γ, λ and the modes of
+//! `D_coupled`.
+
+use covib_coupling::{Analyzer, Coefficients, CouplingError, Mode, StateSpace};
+use nalgebra::DMatrix;
+
+use crate::build::Evaluated;
+use crate::error::AnalysisError;
+use crate::model::SystemModel;
+use crate::modes::{NormalMode, damped_modes, normal_modes};
+use crate::problem::Problems;
+use crate::read::dof_name;
+use crate::statics::{Static, static_deflection};
+
+/// A system could not be built or analysed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SystemError {
+    /// The file, or the parameter values, break a rule (every problem, with its place).
+    #[error(transparent)]
+    Problems(#[from] Problems),
+    /// An analysis failed (a free mode, a singular matrix, a coupling error).
+    #[error(transparent)]
+    Analysis(#[from] AnalysisError),
+}
+
+impl From<CouplingError> for SystemError {
+    fn from(e: CouplingError) -> Self {
+        SystemError::Analysis(AnalysisError::Coupling(e))
+    }
+}
+
+/// The coupling analysis of the `[coupling]` set (MODEL.md §2).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CouplingAnalysis {
+    /// The subsystems' names, in file order (coupling `i` = base with subsystem `i`).
+    pub names: Vec<String>,
+    /// Their labels (`gamma_LABEL`, `lambda_LABEL`).
+    pub labels: Vec<String>,
+    /// `γ_i = ‖A_i‖_F / ‖D_coupled‖_F` (eq 26).
+    pub gamma: Vec<f64>,
+    /// `λ_i = ‖H(D_coupled)‖₂ / ‖H(D_coupled − A_i)‖₂` (eq 28), or why it does not exist
+    /// (`D_coupled` or some `D_coupled − A_i` is not asymptotically stable).
+    pub lambda: Result<Vec<f64>, CouplingError>,
+    /// The modes of `D_coupled`, by frequency.
+    pub modes: Vec<Mode>,
+    /// The coordinates of the coupling set (`body.dof`), the order of the mode shapes.
+    pub coordinates: Vec<String>,
+    /// The coupling set's mass matrix (for energy shares of the mode shapes).
+    pub mass: DMatrix<f64>,
+}
+
+/// The whole analysis of a system at some parameter values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Analysis {
+    /// The whole system's coordinates (`body.dof`, file order).
+    pub coordinates: Vec<String>,
+    /// The undamped normal modes of the whole system, ascending.
+    pub normal_modes: Vec<NormalMode>,
+    /// The damped modes of the whole system, by frequency.
+    pub damped_modes: Vec<Mode>,
+    /// The static state under gravity.
+    pub statics: Static,
+    /// γ, λ and the modes of `D_coupled`, with a `[coupling]` section.
+    pub coupling: Option<CouplingAnalysis>,
+}
+
+impl SystemModel {
+    /// The coordinates of bodies `bodies` (in that order) as `body.dof` labels.
+    pub fn coordinate_labels(&self, bodies: &[usize]) -> Vec<String> {
+        bodies
+            .iter()
+            .flat_map(|&b| {
+                let body = &self.bodies[b];
+                body.dofs
+                    .iter()
+                    .map(move |&d| format!("{}.{}", body.name, dof_name(d)))
+            })
+            .collect()
+    }
+
+    /// Every output of SYSTEM.md "Outputs" at `values`.
+    ///
+    /// # Errors
+    /// A broken rule at these values ([`SystemError::Problems`]), a free mode, a coupling
+    /// error other than a missing λ (a coupling set that is not stable is not an error: its
+    /// `lambda` holds the reason).
+    pub fn analyze(&self, values: &[f64]) -> Result<Analysis, SystemError> {
+        let ev = self.evaluate(values)?;
+        self.analyze_evaluated(&ev)
+    }
+
+    /// As [`SystemModel::analyze`], for an evaluated system.
+    ///
+    /// # Errors
+    /// As [`SystemModel::analyze`].
+    pub fn analyze_evaluated(&self, ev: &Evaluated) -> Result<Analysis, SystemError> {
+        let all: Vec<usize> = (0..self.bodies.len()).collect();
+        let coordinates = self.coordinate_labels(&all);
+        let asm = self
+            .mount_system(ev)?
+            .assemble()
+            .map_err(|e| AnalysisError::Assembly(e.to_string()))?;
+        let normal_modes = normal_modes(&asm.m, &asm.k, &coordinates)?;
+        let damped_modes = damped_modes(&asm.m, &asm.c, &asm.k)?;
+        let statics = static_deflection(self, ev, &asm.k)?;
+        let coupling = self.coupling_analysis(ev)?;
+        Ok(Analysis {
+            coordinates,
+            normal_modes,
+            damped_modes,
+            statics,
+            coupling,
+        })
+    }
+
+    /// The coupling analysis by the reference path (`covib-coupling`'s [`StateSpace`]).
+    ///
+    /// # Errors
+    /// As [`SystemModel::analyze`].
+    pub fn coupling_analysis(&self, ev: &Evaluated) -> Result<Option<CouplingAnalysis>, SystemError> {
+        let Some(c) = &self.coupling else {
+            return Ok(None);
+        };
+        let Some(asm) = self.coupling_assembly(ev)? else {
+            return Ok(None);
+        };
+        let names: Vec<&str> = c.subsystems.iter().map(|s| s.name.as_str()).collect();
+        let ss = StateSpace::new(&asm, &c.base_name, &names)?;
+        let gamma = ss.coupling_coefficients();
+        let lambda = ss.attenuation_coefficients();
+        if let Err(e) = &lambda
+            && !matches!(e, CouplingError::NotHurwitz { .. })
+        {
+            return Err(e.clone().into());
+        }
+        let modes = ss.modes()?;
+        Ok(Some(CouplingAnalysis {
+            names: names.iter().map(|s| s.to_string()).collect(),
+            labels: c.subsystems.iter().map(|s| s.label.clone()).collect(),
+            gamma,
+            lambda,
+            modes,
+            coordinates: self.coordinate_labels(&c.bodies()),
+            mass: asm.m,
+        }))
+    }
+}
+
+/// The fast path for studies: γ and λ of the coupling set with reusable workspaces
+/// (`covib-coupling`'s [`Analyzer`]).
+#[derive(Debug, Clone, Default)]
+pub struct CouplingRunner {
+    analyzer: Analyzer,
+    out: Coefficients,
+}
+
+impl CouplingRunner {
+    /// A new workspace.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// γ and λ of every subsystem of `model` at `values` (in subsystem order).
+    ///
+    /// # Errors
+    /// A broken rule at these values, a model without `[coupling]`, or a coupling error
+    /// (including a coupling set that is not stable: a study needs λ).
+    pub fn coefficients(&mut self, model: &SystemModel, values: &[f64]) -> Result<&Coefficients, SystemError> {
+        let ev = model.evaluate(values)?;
+        self.coefficients_evaluated(model, &ev)
+    }
+
+    /// As [`CouplingRunner::coefficients`], for an evaluated system.
+    ///
+    /// # Errors
+    /// As [`CouplingRunner::coefficients`].
+    pub fn coefficients_evaluated(
+        &mut self,
+        model: &SystemModel,
+        ev: &Evaluated,
+    ) -> Result<&Coefficients, SystemError> {
+        let Some(c) = &model.coupling else {
+            return Err(AnalysisError::NoCoupling.into());
+        };
+        let asm = model
+            .coupling_assembly(ev)?
+            .ok_or(AnalysisError::NoCoupling)?;
+        let names: Vec<&str> = c.subsystems.iter().map(|s| s.name.as_str()).collect();
+        self.analyzer
+            .analyze_into(&asm, &c.base_name, &names, &mut self.out)?;
+        Ok(&self.out)
+    }
+}

@@ -1,0 +1,122 @@
+//! What is wrong with a file: every problem at once, each with its place.
+
+use std::fmt;
+
+use crate::tree::Position;
+
+/// One problem of a system file or a configuration file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Problem {
+    /// Line and column in the file, where the format gives them (TOML always; JSON for
+    /// syntax errors).
+    pub at: Option<Position>,
+    /// The entry it concerns, e.g. ``mount `cab_front_left` `` or `parameters`.
+    pub entry: String,
+    /// What is wrong and what is allowed, e.g. ``unknown key `stifness`; did you mean
+    /// `stiffness`?``.
+    pub message: String,
+}
+
+impl fmt::Display for Problem {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.entry.is_empty() {
+            f.write_str(&self.message)
+        } else {
+            write!(f, "{}: {}", self.entry, self.message)
+        }
+    }
+}
+
+/// Every problem of one file, sorted by position (then in the order found).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub struct Problems {
+    /// The file's name as the user gave it (or a description, e.g. `the embedded truck`).
+    pub origin: String,
+    /// The problems.
+    pub list: Vec<Problem>,
+}
+
+impl Problems {
+    pub(crate) fn new(origin: &str, mut list: Vec<Problem>) -> Problems {
+        // A stable sort keeps the order found among problems without a position.
+        list.sort_by_key(|p| p.at.map_or((usize::MAX, usize::MAX), |a| (a.line, a.column)));
+        Problems {
+            origin: origin.to_string(),
+            list,
+        }
+    }
+}
+
+impl fmt::Display for Problems {
+    /// One line per problem: `FILE:LINE:COL: entry: message`.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for (i, p) in self.list.iter().enumerate() {
+            if i > 0 {
+                writeln!(f)?;
+            }
+            match p.at {
+                Some(at) => write!(f, "{}:{at}: {p}", self.origin)?,
+                None => write!(f, "{}: {p}", self.origin)?,
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The closest of `candidates` to `name` (normalized Levenshtein similarity above 0.3, on
+/// lower case), for "did you mean" hints.
+pub fn closest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    let lower = name.to_ascii_lowercase();
+    candidates
+        .into_iter()
+        .map(|c| (c, strsim::normalized_levenshtein(&lower, &c.to_ascii_lowercase())))
+        .filter(|&(_, score)| score > 0.3)
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|(c, _)| c)
+}
+
+/// `"; did you mean `x`?"` or nothing.
+pub(crate) fn hint(suggestion: Option<&str>) -> String {
+    suggestion.map_or(String::new(), |s| format!("; did you mean `{s}`?"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn problems_print_one_line_each_sorted_by_position() {
+        let at = |line, column| Some(Position { line, column });
+        let p = Problems::new(
+            "bus.toml",
+            vec![
+                Problem {
+                    at: at(9, 1),
+                    entry: "mount `m`".into(),
+                    message: "b".into(),
+                },
+                Problem {
+                    at: None,
+                    entry: String::new(),
+                    message: "c".into(),
+                },
+                Problem {
+                    at: at(3, 5),
+                    entry: "body `x`".into(),
+                    message: "a".into(),
+                },
+            ],
+        );
+        assert_eq!(
+            p.to_string(),
+            "bus.toml:3:5: body `x`: a\nbus.toml:9:1: mount `m`: b\nbus.toml: c"
+        );
+    }
+
+    #[test]
+    fn closest_suggests_a_near_name_only() {
+        assert_eq!(closest("stifness", ["stiffness", "damping"]), Some("stiffness"));
+        assert_eq!(closest("K_CAB1", ["k_cab1", "k_cab2x"]), Some("k_cab1"));
+        assert_eq!(closest("zzzzzz", ["stiffness", "at"]), None);
+    }
+}
