@@ -137,6 +137,16 @@ impl Parameter {
         }
     }
 
+    /// The lower bound of the study range (the value itself without bounds).
+    pub fn lower(&self) -> f64 {
+        self.bounds.map_or(self.value, |b| b[0])
+    }
+
+    /// The upper bound of the study range (the value itself without bounds).
+    pub fn upper(&self) -> f64 {
+        self.bounds.map_or(self.value, |b| b[1])
+    }
+
     /// A warning if `value` lies outside the bounds, else `None`.
     pub fn bounds_warning(&self, value: f64) -> Option<String> {
         let [lo, hi] = self.bounds?;

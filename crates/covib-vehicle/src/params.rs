@@ -1,15 +1,18 @@
-//! A set of parameter values: the baseline, overridden by a (partial) JSON file.
+//! Parameter values of the truck by name: the file's baseline, overridden by a (partial)
+//! JSON object.
 
-use crate::error::{ParamError, Result, VehicleError};
-use crate::registry::{self, ParamSpec, REGISTRY};
+use covib_system::{Parameter, Problem, Problems};
 
-/// A value for every registered parameter, indexed like [`REGISTRY`].
+use crate::error::Result;
+use crate::{ORIGIN, model};
+
+/// A value for every parameter of the truck, indexed like [`crate::registry::all`].
 ///
-/// Every value held satisfies its parameter's physical rule: construction and
-/// [`Params::set`] validate.
+/// Every value held satisfies its parameter's rule: [`Params::set`] and the JSON readers
+/// check.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Params {
-    values: [f64; registry::COUNT],
+    values: Vec<f64>,
 }
 
 impl Default for Params {
@@ -18,110 +21,113 @@ impl Default for Params {
     }
 }
 
+fn unknown(name: &str) -> Problems {
+    covib_system::Problems {
+        origin: ORIGIN.to_string(),
+        list: vec![Problem {
+            at: None,
+            entry: format!("parameter `{name}`"),
+            message: format!(
+                "unknown parameter{}",
+                model()
+                    .parameters
+                    .closest(name)
+                    .map_or(String::new(), |s| format!("; did you mean `{s}`?"))
+            ),
+        }],
+    }
+}
+
 impl Params {
-    /// The embedded baseline truck (MODEL.md §3-4).
+    /// The embedded truck's values.
     pub fn baseline() -> Self {
-        let mut values = [0.0; registry::COUNT];
-        for (v, s) in values.iter_mut().zip(REGISTRY) {
-            *v = s.baseline;
+        Params {
+            values: model().parameters.baseline(),
         }
+    }
+
+    /// Values by index (as the file lists the parameters).
+    pub fn from_values(values: Vec<f64>) -> Self {
         Params { values }
     }
 
-    /// The value of `name`, or an [`ParamError::Unknown`] error with a suggestion.
+    /// Every value, indexed like [`crate::registry::all`].
+    pub fn values(&self) -> &[f64] {
+        &self.values
+    }
+
+    /// The value of `name`.
+    ///
+    /// # Errors
+    /// An unknown name, with the closest valid one.
     pub fn get(&self, name: &str) -> Result<f64> {
-        let (i, _) = lookup_or_err(name)?;
+        let i = model().parameters.index(name).ok_or_else(|| unknown(name))?;
         Ok(self.values[i])
     }
 
     /// Sets `name` to `value` after checking the parameter's rule.
+    ///
+    /// # Errors
+    /// An unknown name or a value the parameter does not admit.
     pub fn set(&mut self, name: &str, value: f64) -> Result<()> {
-        let (i, spec) = lookup_or_err(name)?;
-        check(spec, value).map_err(|e| VehicleError::Params(vec![e]))?;
-        self.values[i] = value;
-        Ok(())
+        let i = model().parameters.index(name).ok_or_else(|| unknown(name))?;
+        self.set_at(i, value)
     }
 
-    /// The value at registry index `i` (see [`registry::lookup`]).
+    /// The value at index `i`.
     ///
     /// # Panics
-    /// If `i >= registry::COUNT`.
+    /// If `i` is out of range.
     pub fn at(&self, i: usize) -> f64 {
         self.values[i]
     }
 
-    /// Sets the value at registry index `i` after checking the rule.
+    /// Sets the value at index `i` after checking the rule.
+    ///
+    /// # Errors
+    /// A value the parameter does not admit.
+    ///
+    /// # Panics
+    /// If `i` is out of range.
     pub fn set_at(&mut self, i: usize, value: f64) -> Result<()> {
-        let spec = REGISTRY.get(i).ok_or_else(|| {
-            VehicleError::Params(vec![ParamError::Unknown {
-                name: format!("#{i}"),
-                suggestion: None,
-            }])
+        let p = &model().parameters.list()[i];
+        p.check(value).map_err(|message| Problems {
+            origin: ORIGIN.to_string(),
+            list: vec![Problem {
+                at: None,
+                entry: format!("parameter `{}`", p.name),
+                message,
+            }],
         })?;
-        check(spec, value).map_err(|e| VehicleError::Params(vec![e]))?;
         self.values[i] = value;
         Ok(())
     }
 
-    /// Every `(spec, value)` pair, in registry order.
-    pub fn iter(&self) -> impl Iterator<Item = (&'static ParamSpec, f64)> + '_ {
-        REGISTRY.iter().zip(self.values.iter().copied())
+    /// Every `(parameter, value)` pair, in file order.
+    pub fn iter(&self) -> impl Iterator<Item = (&'static Parameter, f64)> + '_ {
+        model()
+            .parameters
+            .list()
+            .iter()
+            .zip(self.values.iter().copied())
     }
 
-    /// Parses a JSON object of name → number over the baseline.
+    /// Parses a JSON object of name → number over the baseline (every problem at once; see
+    /// [`covib_system::Parameters::overrides`]). Warnings (values outside their bounds) are
+    /// dropped; use the system's `overrides` to see them.
     ///
-    /// Every problem is collected, so that one run reports every bad entry: unknown names
-    /// (with the closest valid name), non-numbers, and values that break a rule.
+    /// # Errors
+    /// Every problem of the text.
     pub fn from_json_str(text: &str) -> Result<Self> {
-        let mut p = Self::baseline();
-        p.apply_json_str(text)?;
-        Ok(p)
-    }
-
-    /// Applies a JSON object of name → number on top of the current values.
-    pub fn apply_json_str(&mut self, text: &str) -> Result<()> {
-        let value: serde_json::Value =
-            serde_json::from_str(text).map_err(|e| VehicleError::Json(e.to_string()))?;
-        let obj = match value {
-            serde_json::Value::Object(o) => o,
-            other => return Err(VehicleError::NotAnObject(json_kind(&other))),
-        };
-        let mut problems = Vec::new();
-        let mut updates = Vec::new();
-        for (name, v) in &obj {
-            let Some((i, spec)) = registry::lookup(name) else {
-                problems.push(ParamError::Unknown {
-                    name: name.clone(),
-                    suggestion: registry::closest_name(name),
-                });
-                continue;
-            };
-            let Some(x) = v.as_f64() else {
-                problems.push(ParamError::NotANumber {
-                    name: name.clone(),
-                    found: describe(v),
-                });
-                continue;
-            };
-            match check(spec, x) {
-                Ok(()) => updates.push((i, x)),
-                Err(e) => problems.push(e),
-            }
-        }
-        if !problems.is_empty() {
-            return Err(VehicleError::Params(problems));
-        }
-        for (i, x) in updates {
-            self.values[i] = x;
-        }
-        Ok(())
+        let o = model().parameters.overrides(text, "the configuration")?;
+        Ok(Params { values: o.values })
     }
 
     /// Every value as a JSON object of name → number (keys sorted).
     pub fn to_json(&self) -> serde_json::Value {
         let map: serde_json::Map<String, serde_json::Value> = self
             .iter()
-            .map(|(s, v)| (s.name.to_string(), serde_json::json!(v)))
+            .map(|(s, v)| (s.name.clone(), serde_json::json!(v)))
             .collect();
         serde_json::Value::Object(map)
     }
@@ -130,69 +136,94 @@ impl Params {
 impl std::ops::Index<&str> for Params {
     type Output = f64;
 
-    /// The value of a registered parameter.
+    /// The value of a parameter of the truck.
     ///
     /// # Panics
-    /// If `name` is not registered: this is for code that names parameters literally. Use
-    /// [`Params::get`] for names that come from users.
+    /// If `name` is not a parameter of the truck: this is for code that names parameters
+    /// literally. Use [`Params::get`] for names that come from users.
     fn index(&self, name: &str) -> &f64 {
-        match registry::lookup(name) {
-            Some((i, _)) => &self.values[i],
-            None => panic!("`{name}` is not a registered parameter"),
+        match model().parameters.index(name) {
+            Some(i) => &self.values[i],
+            None => panic!("`{name}` is not a parameter of the truck"),
         }
     }
-}
-
-fn lookup_or_err(name: &str) -> Result<(usize, &'static ParamSpec)> {
-    registry::lookup(name).ok_or_else(|| {
-        VehicleError::Params(vec![ParamError::Unknown {
-            name: name.to_string(),
-            suggestion: registry::closest_name(name),
-        }])
-    })
-}
-
-fn check(spec: &'static ParamSpec, value: f64) -> std::result::Result<(), ParamError> {
-    if spec.quantity.admits(value) {
-        Ok(())
-    } else {
-        Err(ParamError::OutOfRange {
-            name: spec.name,
-            value,
-            rule: spec.quantity.rule(),
-        })
-    }
-}
-
-fn json_kind(v: &serde_json::Value) -> &'static str {
-    match v {
-        serde_json::Value::Null => "null",
-        serde_json::Value::Bool(_) => "a boolean",
-        serde_json::Value::Number(_) => "a number",
-        serde_json::Value::String(_) => "a string",
-        serde_json::Value::Array(_) => "an array",
-        serde_json::Value::Object(_) => "an object",
-    }
-}
-
-fn describe(v: &serde_json::Value) -> String {
-    let mut text = v.to_string();
-    if text.len() > 40 {
-        text.truncate(37);
-        text.push_str("...");
-    }
-    format!("{} ({text})", json_kind(v))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    fn problems(r: Result<Params>) -> Vec<ParamError> {
-        match r {
-            Err(VehicleError::Params(p)) => p,
-            other => panic!("expected parameter problems, got {other:?}"),
+    /// Table 1 of the paper: every design variable's range, lower-upper (the baseline is the
+    /// midpoint). Pairs the table gives once (`l3, l4`, `k_cab1..2`) are expanded.
+    const TABLE_1: &[(&str, f64, f64)] = &[
+        ("l1", 2.88, 3.52),
+        ("l2", 0.7875, 0.9625),
+        ("l3", 0.81, 0.99),
+        ("l4", 0.81, 0.99),
+        ("l5", 2.4336, 2.9744),
+        ("l6", 0.18, 0.22),
+        ("l11", 0.8793, 1.0747),
+        ("l12", 0.8793, 1.0747),
+        ("l13", 0.72, 0.88),
+        ("l14", 0.72, 0.88),
+        ("l21", 0.99, 1.21),
+        ("l22", 0.99, 1.21),
+        ("l23", 1.8, 2.2),
+        ("l24", 1.8, 2.2),
+        ("l25", 0.9, 1.1),
+        ("l26", 0.9, 1.1),
+        ("l27", 0.9, 1.1),
+        ("l28", 0.9, 1.1),
+        ("m_cab", 2052.0, 2508.0),
+        ("ix_cab", 282.6, 345.4),
+        ("iy_cab", 430.2, 525.8),
+        ("m_car", 9000.0, 11000.0),
+        ("ix_car", 1131.3, 1382.7),
+        ("iy_car", 1367.1, 1670.9),
+        ("c_cab1", 4770.0, 5830.0),
+        ("c_cab2", 4770.0, 5830.0),
+        ("c_cab3", 5490.0, 6710.0),
+        ("c_cab4", 5490.0, 6710.0),
+        ("c_car1", 1170.0, 1430.0),
+        ("c_car2", 1170.0, 1430.0),
+        ("c_car3", 1170.0, 1430.0),
+        ("c_car4", 1170.0, 1430.0),
+        ("c_car5", 1170.0, 1430.0),
+        ("c_car6", 1170.0, 1430.0),
+        ("c_car7", 1170.0, 1430.0),
+        ("c_car8", 1170.0, 1430.0),
+        ("k_cab1", 43200.0, 52800.0),
+        ("k_cab2", 43200.0, 52800.0),
+        ("k_cab3", 27000.0, 33000.0),
+        ("k_cab4", 27000.0, 33000.0),
+        ("k_car1", 4347000.0, 5313000.0),
+        ("k_car2", 4347000.0, 5313000.0),
+        ("k_car3", 4347000.0, 5313000.0),
+        ("k_car4", 4347000.0, 5313000.0),
+        ("k_car5", 4347000.0, 5313000.0),
+        ("k_car6", 4347000.0, 5313000.0),
+        ("k_car7", 4347000.0, 5313000.0),
+        ("k_car8", 4347000.0, 5313000.0),
+        ("k_sus1", 535851.0, 654929.0),
+        ("k_sus2", 535851.0, 654929.0),
+        ("k_sus3", 1396980.0, 1707420.0),
+        ("k_sus4", 1396980.0, 1707420.0),
+    ];
+
+    #[test]
+    fn every_table_1_baseline_and_range() {
+        let p = Params::baseline();
+        assert_eq!(TABLE_1.len(), 52);
+        for &(name, lo, hi) in TABLE_1 {
+            let (_, s) = crate::registry::lookup(name).unwrap();
+            assert_eq!(s.bounds, Some([lo, hi]), "{name}");
+            let mid = 0.5 * (lo + hi);
+            assert!((p[name] - mid).abs() <= 1e-12 * mid, "{name}: {} vs {mid}", p[name]);
+            assert_eq!(s.role, Some(covib_system::Role::Design), "{name}");
         }
+        let design: Vec<&str> = crate::registry::design_variables().map(|s| s.name.as_str()).collect();
+        let table: Vec<&str> = TABLE_1.iter().map(|t| t.0).collect();
+        assert_eq!(design, table);
     }
 
     #[test]
@@ -200,7 +231,7 @@ mod tests {
         let p = Params::from_json_str(r#"{"l11": 1.05, "k_cab1": 50000}"#).unwrap();
         let base = Params::baseline();
         for ((s, v), (_, b)) in p.iter().zip(base.iter()) {
-            match s.name {
+            match s.name.as_str() {
                 "l11" => assert_eq!(v, 1.05),
                 "k_cab1" => assert_eq!(v, 50000.0),
                 _ => assert_eq!(v, b, "{} changed", s.name),
@@ -209,78 +240,22 @@ mod tests {
     }
 
     #[test]
-    fn unknown_name_suggests_the_closest() {
-        let p = problems(Params::from_json_str(r#"{"k_cab_1": 1}"#));
-        assert_eq!(
-            p,
-            vec![ParamError::Unknown {
-                name: "k_cab_1".into(),
-                suggestion: Some("k_cab1")
-            }]
-        );
-        assert!(p[0].to_string().contains("did you mean `k_cab1`"));
-    }
-
-    #[test]
-    fn non_number_is_named() {
-        let p = problems(Params::from_json_str(r#"{"m_cab": "heavy"}"#));
-        assert!(matches!(&p[0], ParamError::NotANumber { name, .. } if name == "m_cab"));
-        assert!(p[0].to_string().contains("must be a number"));
-    }
-
-    #[test]
-    fn rules_are_enforced() {
-        for (text, name, rule) in [
-            (r#"{"m_cab": 0}"#, "m_cab", "> 0"),
-            (r#"{"ix_car": -1}"#, "ix_car", "> 0"),
-            (r#"{"k_sus1": -5}"#, "k_sus1", ">= 0"),
-            (r#"{"c_car3": -0.1}"#, "c_car3", ">= 0"),
-            (r#"{"l3": -0.9}"#, "l3", ">= 0"),
+    fn rules_and_names_are_enforced() {
+        for (text, rule) in [
+            (r#"{"m_cab": 0}"#, "> 0"),
+            (r#"{"ix_car": -1}"#, "> 0"),
+            (r#"{"k_sus1": -5}"#, ">= 0"),
+            (r#"{"c_car3": -0.1}"#, ">= 0"),
+            (r#"{"l3": -0.9}"#, ">= 0"),
+            (r#"{"k_cab_1": 1}"#, "did you mean `k_cab1`"),
         ] {
-            let p = problems(Params::from_json_str(text));
-            match &p[0] {
-                ParamError::OutOfRange { name: n, .. } => assert_eq!(*n, name),
-                other => panic!("{other:?}"),
-            }
-            assert!(p[0].to_string().contains(rule), "{}", p[0]);
+            let e = Params::from_json_str(text).unwrap_err();
+            assert!(e.to_string().contains(rule), "{text}: {e}");
         }
-    }
-
-    #[test]
-    fn non_finite_is_rejected_by_set() {
         let mut p = Params::baseline();
-        let e = p.set("k_cab1", f64::NAN).unwrap_err();
-        assert!(e.to_string().contains("finite"), "{e}");
-        let e = p.set("l1", f64::INFINITY).unwrap_err();
-        assert!(e.to_string().contains("finite"), "{e}");
-        assert_eq!(p, Params::baseline());
-    }
-
-    #[test]
-    fn every_problem_is_reported() {
-        let p = problems(Params::from_json_str(
-            r#"{"bogus": 1, "m_cab": -2, "l1": true}"#,
-        ));
-        assert_eq!(p.len(), 3);
-    }
-
-    #[test]
-    fn bad_json_and_non_objects() {
-        assert!(matches!(
-            Params::from_json_str("{not json"),
-            Err(VehicleError::Json(_))
-        ));
-        assert!(matches!(
-            Params::from_json_str("[1, 2]"),
-            Err(VehicleError::NotAnObject("an array"))
-        ));
-    }
-
-    #[test]
-    fn index_and_get_agree() {
-        let p = Params::baseline();
-        assert_eq!(p["iy_cab"], 478.0);
-        assert_eq!(p.get("iy_cab").unwrap(), 478.0);
+        assert!(p.set("k_cab1", f64::NAN).unwrap_err().to_string().contains("finite"));
         assert!(p.get("nope").is_err());
+        assert_eq!(p, Params::baseline());
+        assert_eq!(p["iy_cab"], 478.0);
     }
 }

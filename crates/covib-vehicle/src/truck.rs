@@ -1,68 +1,30 @@
-//! The chassis-cab-carriage system as a `covib-mount` system (paper §2.4, eqs 31-50).
+//! The truck's coupling-model assembly (chassis, cab, carriage; axles held), from the file.
 
-use covib_mount::{Assembly, Body, Dof, End, Mount, System};
+use covib_mount::Assembly;
 
-use crate::layout::{BodyId, Layout};
-use crate::{Params, Result};
+use crate::{Params, Result, model};
 
-/// The DOFs every body of the coupling model keeps: bounce, roll, pitch (eqs 31-33).
-pub const DOFS: [Dof; 3] = [Dof::Z, Dof::Alpha, Dof::Beta];
+/// The assembled `M, C, K` of the 9-DOF coupling model (eqs 35-37, 42-44, 47-49): the
+/// file's `[coupling]` set with the axles held, so the suspensions act as springs to ground.
+///
+/// # Errors
+/// A value that breaks a rule of the file.
+pub fn assemble(p: &Params) -> Result<Assembly> {
+    let m = model();
+    let ev = m.evaluate(p.values())?;
+    Ok(m
+        .coupling_assembly(&ev)
+        .map_err(covib_system::SystemError::from)?
+        .expect("the truck file has a [coupling] section"))
+}
 
 /// The diagonal of the 9-DOF mass matrix, `diag(m, I_x, I_y)` of chassis, cab and carriage
 /// in state order (eqs 35, 42, 47).
 pub fn mass_diagonal(p: &Params) -> [f64; 9] {
-    [
-        p["m_cha"],
-        p["ix_cha"],
-        p["iy_cha"],
-        p["m_cab"],
-        p["ix_cab"],
-        p["iy_cab"],
-        p["m_car"],
-        p["ix_car"],
-        p["iy_car"],
-    ]
-}
-
-/// The mount-model system of MODEL.md §3: chassis on four ground suspensions, cab on four
-/// mounts, carriage on eight, all vertical.
-pub fn system(p: &Params) -> Result<System> {
-    let layout = Layout::new(p);
-    let mut sys = System::new();
-    let inertia = [
-        ("m_cha", "ix_cha", "iy_cha"),
-        ("m_cab", "ix_cab", "iy_cab"),
-        ("m_car", "ix_car", "iy_car"),
+    let names = [
+        "m_cha", "ix_cha", "iy_cha", "m_cab", "ix_cab", "iy_cab", "m_car", "ix_car", "iy_car",
     ];
-    for ((id, (m, ix, iy)), cog) in BodyId::ALL.into_iter().zip(inertia).zip(layout.cog) {
-        // I_z is not kept (DOFs z, α, β): its value does not enter; 0 is allowed.
-        let body = Body::with_principal_inertia(id.name(), p[m], [p[ix], p[iy], 0.0], &DOFS)?
-            .at([cog[0], cog[1], 0.0])?;
-        sys.add_body(body)?;
-    }
-    for e in &layout.elements {
-        let upper = End::body(e.upper.name(), [e.local[0], e.local[1], 0.0]);
-        let lower = match e.lower {
-            None => End::ground(),
-            Some(b) => {
-                let cog = layout.cog[BodyId::ALL.iter().position(|&x| x == b).unwrap_or(0)];
-                End::body(b.name(), [e.global[0] - cog[0], e.global[1] - cog[1], 0.0])
-            }
-        };
-        sys.add_mount(Mount::vertical(
-            e.name,
-            upper,
-            lower,
-            p[e.stiffness_param],
-            p[e.damping_param],
-        )?)?;
-    }
-    Ok(sys)
-}
-
-/// The assembled `M, C, K` of the 9-DOF coupling model (eqs 35-37, 42-44, 47-49).
-pub fn assemble(p: &Params) -> Result<Assembly> {
-    Ok(system(p)?.assemble()?)
+    names.map(|n| p[n])
 }
 
 #[cfg(test)]
@@ -70,7 +32,7 @@ mod tests {
     use super::*;
     use nalgebra::{DMatrix, RowVector3};
 
-    /// The row `(1, y, -x)` of a vertical element at plan point `(x, y)` (MODEL.md §1).
+    /// The row `(1, y, -x)` of a vertical element at plan point `(x, y)` (docs/MODEL.md §1).
     fn e(x: f64, y: f64) -> RowVector3<f64> {
         RowVector3::new(1.0, y, -x)
     }
@@ -78,7 +40,7 @@ mod tests {
     #[test]
     fn chassis_block_is_paper_eq_37() {
         // K_cha = E_susᵀ K_sus E_sus + E_cha,cabᵀ K_cab E_cha,cab + E_cha,carᵀ K_car E_cha,car,
-        // built here row by row from the paper's eqs 38-40 (MODEL.md numbering).
+        // built here row by row from the paper's eqs 38-40 (docs/MODEL.md numbering).
         let p = Params::baseline();
         let rows: Vec<(RowVector3<f64>, f64)> = vec![
             (e(p["l1"], p["l3"]), p["k_sus1"]),
@@ -115,7 +77,7 @@ mod tests {
     #[test]
     fn cab_coupling_block_is_paper_form() {
         // K_sb for s = cab, b = chassis: Σ E_cabᵀ k E_cha with E_cab rows from eq 45 and
-        // E_cha rows from eq 39; the global block is its negative (MODEL.md §1 sign).
+        // E_cha rows from eq 39; the global block is its negative (docs/MODEL.md §1 sign).
         let p = Params::baseline();
         let mut ksb = DMatrix::zeros(3, 3);
         let pts = [
@@ -140,20 +102,9 @@ mod tests {
     fn mass_matrix_is_eqs_35_42_47() {
         let p = Params::baseline();
         let a = assemble(&p).unwrap();
-        let diag = [
-            p["m_cha"],
-            p["ix_cha"],
-            p["iy_cha"],
-            p["m_cab"],
-            p["ix_cab"],
-            p["iy_cab"],
-            p["m_car"],
-            p["ix_car"],
-            p["iy_car"],
-        ];
         assert_eq!(
             a.m,
-            DMatrix::from_diagonal(&nalgebra::DVector::from_row_slice(&diag))
+            DMatrix::from_diagonal(&nalgebra::DVector::from_row_slice(&mass_diagonal(&p)))
         );
     }
 }

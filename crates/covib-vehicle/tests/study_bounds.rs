@@ -14,7 +14,7 @@ use proptest::prelude::*;
 fn config(u: &[f64]) -> Params {
     let mut p = Params::baseline();
     for (s, u) in registry::study_variables().zip(u) {
-        p.set(s.name, s.lower() + u * (s.upper() - s.lower()))
+        p.set(&s.name, s.lower() + u * (s.upper() - s.lower()))
             .unwrap();
     }
     p

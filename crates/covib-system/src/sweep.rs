@@ -1,0 +1,117 @@
+//! One-at-a-time sweeps: parameters scaled together from `1 − span` to `1 + span` times
+//! their value, γ and λ of every subsystem at each step (the paper's §4.5-4.7, Figs 5-14).
+
+use covib_coupling::Coefficients;
+
+use crate::analysis::{CouplingRunner, SystemError};
+use crate::model::SystemModel;
+use crate::problem::{Problem, Problems, hint};
+
+/// One step of a sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepPoint {
+    /// The factor applied to every swept parameter (1 = unswept).
+    pub factor: f64,
+    /// γ and λ per subsystem at this step.
+    pub coefficients: Coefficients,
+    /// `100 (γ_i / γ_i,0 − 1)` per subsystem: the change from the unswept value, %.
+    pub gamma_change_pct: Vec<f64>,
+}
+
+/// A sweep's result.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sweep {
+    /// The swept parameters.
+    pub names: Vec<String>,
+    /// γ and λ at factor 1.
+    pub reference: Coefficients,
+    /// The steps, from `1 − span` to `1 + span`.
+    pub points: Vec<SweepPoint>,
+}
+
+impl SystemModel {
+    /// Sweeps the parameters `names` together from `(1 − span)` to `(1 + span)` times their
+    /// value in `base`, in `steps` equal steps.
+    ///
+    /// # Errors
+    /// Every bad setting at once: an unknown name (with the closest valid one), a name given
+    /// twice, `span` not in `(0, 1)` (a zero span sweeps nothing; `1 ± span` must stay
+    /// positive), `steps < 2`, no `[coupling]` section; then an analysis error at some step.
+    pub fn sweep(
+        &self,
+        base: &[f64],
+        names: &[&str],
+        span: f64,
+        steps: usize,
+    ) -> Result<Sweep, SystemError> {
+        let mut problems = Vec::new();
+        let mut problem = |message: String| {
+            problems.push(Problem {
+                at: None,
+                entry: String::new(),
+                message,
+            })
+        };
+        if names.is_empty() {
+            problem("a sweep needs at least one parameter name".into());
+        }
+        let mut idx = Vec::with_capacity(names.len());
+        for (k, n) in names.iter().enumerate() {
+            if names[..k].contains(n) {
+                problem(format!("parameter `{n}` is named twice; name each swept parameter once"));
+                continue;
+            }
+            match self.parameters.index(n) {
+                Some(i) => idx.push(i),
+                None => problem(format!(
+                    "unknown parameter `{n}`{}",
+                    hint(self.parameters.closest(n))
+                )),
+            }
+        }
+        if !(span.is_finite() && span > 0.0 && span < 1.0) {
+            problem(format!(
+                "the span must be in (0, 1): above 0 so that something is swept, below 1 so \
+                 that every factor 1 ± span stays positive; got {span}"
+            ));
+        }
+        if steps < 2 {
+            problem(format!(
+                "a sweep needs at least 2 steps (the two ends of the range), got {steps}"
+            ));
+        }
+        if self.coupling.is_none() {
+            problem("the system has no [coupling] section, so there is no γ or λ to sweep".into());
+        }
+        if !problems.is_empty() {
+            return Err(Problems::new("sweep", problems).into());
+        }
+        let mut runner = CouplingRunner::new();
+        let reference = runner.coefficients(self, base)?.clone();
+        let mut values = base.to_vec();
+        let mut points = Vec::with_capacity(steps);
+        for k in 0..steps {
+            let factor = 1.0 - span + 2.0 * span * k as f64 / (steps - 1) as f64;
+            for &i in &idx {
+                values[i] = base[i] * factor;
+            }
+            let c = runner.coefficients(self, &values)?.clone();
+            let gamma_change_pct = c
+                .gamma
+                .iter()
+                .zip(&reference.gamma)
+                .map(|(g, g0)| 100.0 * (g / g0 - 1.0))
+                .collect();
+            points.push(SweepPoint {
+                factor,
+                coefficients: c,
+                gamma_change_pct,
+            });
+        }
+        Ok(Sweep {
+            names: names.iter().map(|s| s.to_string()).collect(),
+            reference,
+            points,
+        })
+    }
+}
