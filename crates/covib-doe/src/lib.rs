@@ -118,8 +118,6 @@ mod mlp;
 mod quadratic;
 mod simd_state;
 mod split;
-#[cfg(feature = "truck")]
-pub mod study;
 mod trainlm;
 
 pub use bpnn::{BpnnConfig, Split, TrainedNet, train_bpnn};

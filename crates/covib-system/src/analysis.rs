@@ -118,7 +118,10 @@ impl SystemModel {
     ///
     /// # Errors
     /// As [`SystemModel::analyze`].
-    pub fn coupling_analysis(&self, ev: &Evaluated) -> Result<Option<CouplingAnalysis>, SystemError> {
+    pub fn coupling_analysis(
+        &self,
+        ev: &Evaluated,
+    ) -> Result<Option<CouplingAnalysis>, SystemError> {
         let Some(c) = &self.coupling else {
             return Ok(None);
         };
@@ -166,7 +169,11 @@ impl CouplingRunner {
     /// # Errors
     /// A broken rule at these values, a model without `[coupling]`, or a coupling error
     /// (including a coupling set that is not stable: a study needs λ).
-    pub fn coefficients(&mut self, model: &SystemModel, values: &[f64]) -> Result<&Coefficients, SystemError> {
+    pub fn coefficients(
+        &mut self,
+        model: &SystemModel,
+        values: &[f64],
+    ) -> Result<&Coefficients, SystemError> {
         let ev = model.evaluate(values)?;
         self.coefficients_evaluated(model, &ev)
     }

@@ -88,8 +88,17 @@ impl Eval<'_> {
         v
     }
 
-    fn vec3(&mut self, entry: &str, f: &[Field; 3], rule: Option<(&str, fn(f64) -> bool)>) -> Vector3<f64> {
-        Vector3::new(self.get(entry, &f[0], rule), self.get(entry, &f[1], rule), self.get(entry, &f[2], rule))
+    fn vec3(
+        &mut self,
+        entry: &str,
+        f: &[Field; 3],
+        rule: Option<(&str, fn(f64) -> bool)>,
+    ) -> Vector3<f64> {
+        Vector3::new(
+            self.get(entry, &f[0], rule),
+            self.get(entry, &f[1], rule),
+            self.get(entry, &f[2], rule),
+        )
     }
 }
 
@@ -108,17 +117,16 @@ impl SystemModel {
     /// # Panics
     /// If `values` is shorter than the parameter list.
     pub fn evaluate(&self, values: &[f64]) -> Result<Evaluated, Problems> {
-        assert!(values.len() >= self.parameters.len(), "one value per parameter");
+        assert!(
+            values.len() >= self.parameters.len(),
+            "one value per parameter"
+        );
         let mut e = Eval {
             model: self,
             values,
             problems: Vec::new(),
         };
-        let bodies = self
-            .bodies
-            .iter()
-            .map(|b| body_values(&mut e, b))
-            .collect();
+        let bodies = self.bodies.iter().map(|b| body_values(&mut e, b)).collect();
         let mounts = self
             .mounts
             .iter()
@@ -135,7 +143,9 @@ impl SystemModel {
                         .unwrap_or_else(|_| Orientation::identity())
                 };
                 let weights = [&m.from, &m.to].map(|end| match end {
-                    EndDef::Lever(parts) => parts.iter().map(|(_, f)| e.get(&entry, f, None)).collect(),
+                    EndDef::Lever(parts) => {
+                        parts.iter().map(|(_, f)| e.get(&entry, f, None)).collect()
+                    }
                     _ => Vec::new(),
                 });
                 MountValues {
@@ -185,7 +195,8 @@ impl SystemModel {
         for &b in keep {
             let def = &self.bodies[b];
             let v = &ev.bodies[b];
-            let body = Body::new(def.name.clone(), v.mass, v.inertia, &def.dofs).and_then(|body| body.at(v.cg));
+            let body = Body::new(def.name.clone(), v.mass, v.inertia, &def.dofs)
+                .and_then(|body| body.at(v.cg));
             match body.and_then(|body| sys.add_body(body)) {
                 Ok(_) => {}
                 Err(err) => problems.push(Problem {
@@ -202,11 +213,15 @@ impl SystemModel {
             let end = |e: &EndDef, weights: &[f64]| -> End {
                 let parts: Vec<(&str, f64, Vector3<f64>)> = match e {
                     EndDef::Ground => Vec::new(),
-                    EndDef::Body(b) => vec![(self.bodies[*b].name.as_str(), 1.0, v.at - ev.bodies[*b].cg)],
+                    EndDef::Body(b) => {
+                        vec![(self.bodies[*b].name.as_str(), 1.0, v.at - ev.bodies[*b].cg)]
+                    }
                     EndDef::Lever(parts) => parts
                         .iter()
                         .zip(weights)
-                        .map(|((b, _), &w)| (self.bodies[*b].name.as_str(), w, v.at - ev.bodies[*b].cg))
+                        .map(|((b, _), &w)| {
+                            (self.bodies[*b].name.as_str(), w, v.at - ev.bodies[*b].cg)
+                        })
                         .collect(),
                 };
                 let kept: Vec<_> = parts
@@ -227,8 +242,15 @@ impl SystemModel {
             if first == End::Ground && second == End::Ground {
                 continue;
             }
-            let mount = Mount::new(m.name.clone(), first, second, v.orientation.clone(), v.stiffness, v.damping)
-                .and_then(|mount| sys.add_mount(mount));
+            let mount = Mount::new(
+                m.name.clone(),
+                first,
+                second,
+                v.orientation.clone(),
+                v.stiffness,
+                v.damping,
+            )
+            .and_then(|mount| sys.add_mount(mount));
             if let Err(err) = mount {
                 problems.push(Problem {
                     at: m.at_entry,
@@ -265,8 +287,11 @@ impl SystemModel {
                 }],
             )
         })?;
-        let groups = std::iter::once((c.base_name.as_str(), c.base.len()))
-            .chain(c.subsystems.iter().map(|s| (s.name.as_str(), s.bodies.len())));
+        let groups = std::iter::once((c.base_name.as_str(), c.base.len())).chain(
+            c.subsystems
+                .iter()
+                .map(|s| (s.name.as_str(), s.bodies.len())),
+        );
         let mut blocks = Vec::with_capacity(c.subsystems.len() + 1);
         let mut next = 0;
         for (name, count) in groups {
@@ -305,7 +330,9 @@ fn body_values(e: &mut Eval<'_>, b: &BodyDef) -> BodyValues {
 
 /// `covib-mount`'s messages name the body; the entry already does.
 fn strip_subject(message: &str, name: &str) -> String {
-    message.replace(&format!(" of body `{name}`"), "").replace(&format!("body `{name}` "), "")
+    message
+        .replace(&format!(" of body `{name}`"), "")
+        .replace(&format!("body `{name}` "), "")
 }
 
 impl SystemModel {

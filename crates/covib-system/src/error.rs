@@ -24,9 +24,7 @@ pub enum AnalysisError {
     #[error("the system cannot be assembled: {0}")]
     Assembly(String),
     /// A coupling analysis was asked of a system without a `[coupling]` section.
-    #[error(
-        "the system has no [coupling] section: name a base and its subsystems to get γ and λ"
-    )]
+    #[error("the system has no [coupling] section: name a base and its subsystems to get γ and λ")]
     NoCoupling,
     /// The coupling algebra failed.
     #[error(transparent)]

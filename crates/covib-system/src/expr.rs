@@ -433,16 +433,12 @@ mod tests {
 
     fn compile(text: &str) -> Result<Expr, ExprError> {
         let names = ["l5", "l11", "b_tandem", "k"];
-        Expr::compile(
-            text,
-            &|n| names.iter().position(|x| *x == n),
-            &|n| {
-                names
-                    .iter()
-                    .find(|x| strsim::levenshtein(x, n) <= 2)
-                    .map(|s| s.to_string())
-            },
-        )
+        Expr::compile(text, &|n| names.iter().position(|x| *x == n), &|n| {
+            names
+                .iter()
+                .find(|x| strsim::levenshtein(x, n) <= 2)
+                .map(|s| s.to_string())
+        })
     }
 
     #[test]
@@ -456,7 +452,10 @@ mod tests {
         assert_eq!(compile("1.5e3 * b_tandem").unwrap().eval(&v), 750.0);
         assert_eq!(compile("sqrt(k * 10)").unwrap().eval(&v), 10.0);
         assert_eq!(compile("deg(180)").unwrap().eval(&v), std::f64::consts::PI);
-        assert_eq!(compile("cos(deg(60))").unwrap().eval(&v), 60f64.to_radians().cos());
+        assert_eq!(
+            compile("cos(deg(60))").unwrap().eval(&v),
+            60f64.to_radians().cos()
+        );
         assert_eq!(compile(" sin( 0 ) + tan(0) ").unwrap().eval(&v), 0.0);
     }
 

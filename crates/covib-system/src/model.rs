@@ -189,7 +189,12 @@ impl SystemModel {
         }
         for m in &self.mounts {
             let e = format!("mount `{}`", m.name);
-            for f in m.at.iter().chain(&m.stiffness).chain(&m.damping).chain(&m.euler_deg) {
+            for f in
+                m.at.iter()
+                    .chain(&m.stiffness)
+                    .chain(&m.damping)
+                    .chain(&m.euler_deg)
+            {
                 out.push((e.clone(), f));
             }
             for end in [&m.from, &m.to] {

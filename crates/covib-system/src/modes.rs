@@ -41,12 +41,21 @@ pub struct NormalMode {
 /// # Errors
 /// [`AnalysisError::FreeMode`] naming the coordinates the zero-frequency mode moves (those
 /// with more than 1 % of its kinetic energy); [`AnalysisError::MassNotPositiveDefinite`].
-pub fn normal_modes(m: &DMatrix<f64>, k: &DMatrix<f64>, labels: &[String]) -> Result<Vec<NormalMode>> {
+pub fn normal_modes(
+    m: &DMatrix<f64>,
+    k: &DMatrix<f64>,
+    labels: &[String],
+) -> Result<Vec<NormalMode>> {
     let n = m.nrows();
-    let chol = m.clone().cholesky().ok_or(AnalysisError::MassNotPositiveDefinite)?;
+    let chol = m
+        .clone()
+        .cholesky()
+        .ok_or(AnalysisError::MassNotPositiveDefinite)?;
     let l = chol.l();
     // A = L⁻¹ K L⁻ᵀ, symmetrized against round-off.
-    let y = l.solve_lower_triangular(k).ok_or(AnalysisError::MassNotPositiveDefinite)?;
+    let y = l
+        .solve_lower_triangular(k)
+        .ok_or(AnalysisError::MassNotPositiveDefinite)?;
     let a = l
         .solve_lower_triangular(&y.transpose())
         .ok_or(AnalysisError::MassNotPositiveDefinite)?;
@@ -60,8 +69,14 @@ pub fn normal_modes(m: &DMatrix<f64>, k: &DMatrix<f64>, labels: &[String]) -> Re
     for &i in &order {
         let w2 = eig.eigenvalues[i];
         let v = eig.eigenvectors.column(i).into_owned();
-        let mut phi = lt.solve_upper_triangular(&v).ok_or(AnalysisError::MassNotPositiveDefinite)?;
-        let big = phi.iter().copied().max_by(|a, b| a.abs().total_cmp(&b.abs())).unwrap_or(1.0);
+        let mut phi = lt
+            .solve_upper_triangular(&v)
+            .ok_or(AnalysisError::MassNotPositiveDefinite)?;
+        let big = phi
+            .iter()
+            .copied()
+            .max_by(|a, b| a.abs().total_cmp(&b.abs()))
+            .unwrap_or(1.0);
         if big < 0.0 {
             phi = -phi;
         }
@@ -120,7 +135,10 @@ pub fn damped_modes(m: &DMatrix<f64>, c: &DMatrix<f64>, k: &DMatrix<f64>) -> Res
 }
 
 /// The kinetic-energy shares `Re(φ̄_k (M φ)_k) / Re(φᴴ M φ)` of a complex mode shape (sum 1).
-pub fn complex_energy_shares(m: &DMatrix<f64>, shape: &DVector<num_complex::Complex64>) -> Vec<f64> {
+pub fn complex_energy_shares(
+    m: &DMatrix<f64>,
+    shape: &DVector<num_complex::Complex64>,
+) -> Vec<f64> {
     let n = shape.len();
     let mut mphi = vec![num_complex::Complex64::new(0.0, 0.0); n];
     for (i, out) in mphi.iter_mut().enumerate() {

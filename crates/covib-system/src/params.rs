@@ -236,7 +236,9 @@ impl Parameters {
 
     /// The indices of the study parameters (`study = true`), in file order.
     pub fn study(&self) -> Vec<usize> {
-        (0..self.list.len()).filter(|&i| self.list[i].study).collect()
+        (0..self.list.len())
+            .filter(|&i| self.list[i].study)
+            .collect()
     }
 
     /// The values with `text` (a JSON object name → number) applied over the baseline.
@@ -368,8 +370,16 @@ mod tests {
         let o = params().overrides(r#"{"m_cab": 50000}"#, "c.json").unwrap();
         assert_eq!(o.values[1], 50000.0);
         assert_eq!(o.warnings.len(), 1);
-        assert!(o.warnings[0].contains("outside its bounds"), "{}", o.warnings[0]);
-        assert!(o.warnings[0].contains("19.94 times the upper bound"), "{}", o.warnings[0]);
+        assert!(
+            o.warnings[0].contains("outside its bounds"),
+            "{}",
+            o.warnings[0]
+        );
+        assert!(
+            o.warnings[0].contains("19.94 times the upper bound"),
+            "{}",
+            o.warnings[0]
+        );
     }
 
     #[test]

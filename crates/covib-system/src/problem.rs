@@ -39,7 +39,9 @@ pub struct Problems {
 impl Problems {
     pub(crate) fn new(origin: &str, mut list: Vec<Problem>) -> Problems {
         // A stable sort keeps the order found among problems without a position.
-        list.sort_by_key(|p| p.at.map_or((usize::MAX, usize::MAX), |a| (a.line, a.column)));
+        list.sort_by_key(|p| {
+            p.at.map_or((usize::MAX, usize::MAX), |a| (a.line, a.column))
+        });
         Problems {
             origin: origin.to_string(),
             list,
@@ -69,7 +71,12 @@ pub fn closest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) ->
     let lower = name.to_ascii_lowercase();
     candidates
         .into_iter()
-        .map(|c| (c, strsim::normalized_levenshtein(&lower, &c.to_ascii_lowercase())))
+        .map(|c| {
+            (
+                c,
+                strsim::normalized_levenshtein(&lower, &c.to_ascii_lowercase()),
+            )
+        })
         .filter(|&(_, score)| score > 0.3)
         .max_by(|a, b| a.1.total_cmp(&b.1))
         .map(|(c, _)| c)
@@ -115,7 +122,10 @@ mod tests {
 
     #[test]
     fn closest_suggests_a_near_name_only() {
-        assert_eq!(closest("stifness", ["stiffness", "damping"]), Some("stiffness"));
+        assert_eq!(
+            closest("stifness", ["stiffness", "damping"]),
+            Some("stiffness")
+        );
         assert_eq!(closest("K_CAB1", ["k_cab1", "k_cab2x"]), Some("k_cab1"));
         assert_eq!(closest("zzzzzz", ["stiffness", "at"]), None);
     }

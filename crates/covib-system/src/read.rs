@@ -5,8 +5,8 @@ use covib_mount::Dof;
 
 use crate::expr::Expr;
 use crate::model::{
-    BodyDef, CouplingDef, EndDef, Field, InertiaDef, MountDef, PointDef, SubsystemDef,
-    SystemModel, WheelTrack,
+    BodyDef, CouplingDef, EndDef, Field, InertiaDef, MountDef, PointDef, SubsystemDef, SystemModel,
+    WheelTrack,
 };
 use crate::params::{Parameter, Parameters, Quantity, Role};
 use crate::problem::{Problem, Problems, closest, hint};
@@ -60,7 +60,11 @@ pub fn read(source: &str, format: Format, origin: &str) -> Result<SystemModel, P
                 entry: String::new(),
                 message: format!(
                     "not valid {}: {}",
-                    if format == Format::Toml { "TOML" } else { "JSON" },
+                    if format == Format::Toml {
+                        "TOML"
+                    } else {
+                        "JSON"
+                    },
                     e.message
                 ),
             }],
@@ -75,10 +79,19 @@ pub fn read(source: &str, format: Format, origin: &str) -> Result<SystemModel, P
     if r.problems.is_empty()
         && let Some(model) = model
     {
-        Ok(SystemModel {
+        let model = SystemModel {
             origin: origin.to_string(),
             ..model
-        })
+        };
+        // The rules on values (positive masses, definite inertias, non-negative rates,
+        // finite expressions) at the file's own parameter values.
+        let checked = model
+            .evaluate(&model.parameters.baseline())
+            .and_then(|ev| model.mount_system(&ev));
+        match checked {
+            Ok(_) => Ok(model),
+            Err(p) => Err(p),
+        }
     } else {
         Err(Problems::new(origin, r.problems))
     }
@@ -98,8 +111,22 @@ struct Table<'n> {
 
 impl<'n> Table<'n> {
     fn get(&self, key: &str) -> Option<&'n Node> {
-        self.entries.iter().find(|(k, _)| k.name == key).map(|(_, v)| v)
+        self.entries
+            .iter()
+            .find(|(k, _)| k.name == key)
+            .map(|(_, v)| v)
     }
+}
+
+/// `kind `name`` if the table has a string `name`, else `kind[i]`.
+fn label(node: &Node, kind: &str, i: usize) -> String {
+    if let Value::Table(entries) = &node.value
+        && let Some((_, n)) = entries.iter().find(|(k, _)| k.name == "name")
+        && let Value::Str(s) = &n.value
+    {
+        return format!("{kind} `{s}`");
+    }
+    format!("{kind}[{i}]")
 }
 
 fn valid_name(s: &str) -> bool {
@@ -144,13 +171,21 @@ impl Reader<'_> {
     fn entries<'n>(&mut self, node: &'n Node, entry: &str) -> Option<Table<'n>> {
         let Value::Table(entries) = &node.value else {
             let at = self.pos(&node.span);
-            self.problem(at, entry, format!("must be a table, got {}", node.value.kind()));
+            self.problem(
+                at,
+                entry,
+                format!("must be a table, got {}", node.value.kind()),
+            );
             return None;
         };
         for (i, (k, _)) in entries.iter().enumerate() {
             if entries[..i].iter().any(|(o, _)| o.name == k.name) {
                 let at = self.pos(&k.span);
-                self.problem(at, entry, format!("key `{}` is given more than once", k.name));
+                self.problem(
+                    at,
+                    entry,
+                    format!("key `{}` is given more than once", k.name),
+                );
             }
         }
         Some(Table {
@@ -172,7 +207,11 @@ impl Reader<'_> {
             Value::Str(s) => Some(s.clone()),
             v => {
                 let at = self.pos(&node.span);
-                self.problem(at, entry, format!("`{key}` must be a string, got {}", v.kind()));
+                self.problem(
+                    at,
+                    entry,
+                    format!("`{key}` must be a string, got {}", v.kind()),
+                );
                 None
             }
         }
@@ -198,7 +237,11 @@ impl Reader<'_> {
             Value::Number(v) => Some(v),
             ref v => {
                 let at = self.pos(&node.span);
-                self.problem(at, entry, format!("`{key}` must be a number, got {}", v.kind()));
+                self.problem(
+                    at,
+                    entry,
+                    format!("`{key}` must be a number, got {}", v.kind()),
+                );
                 None
             }
         }
@@ -209,7 +252,11 @@ impl Reader<'_> {
             Value::Bool(v) => Some(v),
             ref v => {
                 let at = self.pos(&node.span);
-                self.problem(at, entry, format!("`{key}` must be true or false, got {}", v.kind()));
+                self.problem(
+                    at,
+                    entry,
+                    format!("`{key}` must be true or false, got {}", v.kind()),
+                );
                 None
             }
         }
@@ -258,7 +305,10 @@ impl Reader<'_> {
             self.problem(
                 at,
                 entry,
-                format!("`{key}` must be an array of 3 numbers, got {}", node.value.kind()),
+                format!(
+                    "`{key}` must be an array of 3 numbers, got {}",
+                    node.value.kind()
+                ),
             );
             return None;
         };
@@ -329,14 +379,20 @@ impl Reader<'_> {
         })
     }
 
-    fn unique<'a>(&mut self, kind: &str, items: impl Iterator<Item = (&'a String, Option<Position>)>) {
+    fn unique<'a>(
+        &mut self,
+        kind: &str,
+        items: impl Iterator<Item = (&'a String, Option<Position>)>,
+    ) {
         let items: Vec<_> = items.collect();
         for (i, (name, at)) in items.iter().enumerate() {
             if items[..i].iter().any(|(o, _)| o == name) {
                 self.problem(
                     *at,
                     &format!("{kind} `{name}`"),
-                    format!("a {kind} of this name is already defined; {kind} names must be unique"),
+                    format!(
+                        "a {kind} of this name is already defined; {kind} names must be unique"
+                    ),
                 );
             }
         }
@@ -376,7 +432,11 @@ impl Reader<'_> {
             let entry = format!("parameter `{}`", key.name);
             let at = self.pos(&key.span);
             if !valid_name(&key.name) {
-                self.problem(at, &entry, "a name must be letters, digits and `_` only".into());
+                self.problem(
+                    at,
+                    &entry,
+                    "a name must be letters, digits and `_` only".into(),
+                );
                 continue;
             }
             if key.name == "ground" {
@@ -445,7 +505,11 @@ impl Reader<'_> {
                 p.unit = q.default_unit().to_string();
             }
             if p.study && p.bounds.is_none() {
-                self.problem(t.at, entry, "`study = true` needs `bounds = [lower, upper]`".into());
+                self.problem(
+                    t.at,
+                    entry,
+                    "`study = true` needs `bounds = [lower, upper]`".into(),
+                );
             }
         }
         if let Err(rule) = p.check(p.value) {
@@ -457,7 +521,10 @@ impl Reader<'_> {
             self.problem(
                 at,
                 entry,
-                format!("`value` {} lies outside its own bounds [{lo}, {hi}]", p.value),
+                format!(
+                    "`value` {} lies outside its own bounds [{lo}, {hi}]",
+                    p.value
+                ),
             );
         }
         Some(p)
@@ -515,11 +582,15 @@ impl Reader<'_> {
     }
 
     fn body(&mut self, node: &Node, i: usize) -> Option<BodyDef> {
-        let t = self.table(node, &format!("body[{i}]"), &BODY_KEYS)?;
+        let t = self.table(node, &label(node, "body", i), &BODY_KEYS)?;
         let name = self.name(&t, &format!("body[{i}]"))?;
         let entry = format!("body `{name}`");
         if name == "ground" {
-            self.problem(t.at, &entry, "`ground` is reserved for the fixed ground".into());
+            self.problem(
+                t.at,
+                &entry,
+                "`ground` is reserved for the fixed ground".into(),
+            );
         }
         let mass = self
             .require(&t, "mass", &entry)
@@ -696,7 +767,10 @@ impl Reader<'_> {
                         Some((body?, weight?))
                     })
                     .collect();
-                parts.into_iter().collect::<Option<Vec<_>>>().map(EndDef::Lever)
+                parts
+                    .into_iter()
+                    .collect::<Option<Vec<_>>>()
+                    .map(EndDef::Lever)
             }
             v => {
                 let at = self.pos(&node.span);
@@ -715,7 +789,7 @@ impl Reader<'_> {
     }
 
     fn mount(&mut self, node: &Node, i: usize, names: &[String]) -> Option<MountDef> {
-        let t = self.table(node, &format!("mount[{i}]"), &MOUNT_KEYS)?;
+        let t = self.table(node, &label(node, "mount", i), &MOUNT_KEYS)?;
         let name = self.name(&t, &format!("mount[{i}]"))?;
         let entry = format!("mount `{name}`");
         let from = self
@@ -791,7 +865,7 @@ impl Reader<'_> {
     }
 
     fn point(&mut self, node: &Node, i: usize, names: &[String]) -> Option<PointDef> {
-        let t = self.table(node, &format!("point[{i}]"), &POINT_KEYS)?;
+        let t = self.table(node, &label(node, "point", i), &POINT_KEYS)?;
         let name = self.name(&t, &format!("point[{i}]"))?;
         let entry = format!("point `{name}`");
         let body = self
@@ -835,10 +909,17 @@ impl Reader<'_> {
         let subs_node = self.require(&t, "subsystems", entry);
         let (base_node, subs_node) = (base_node?, subs_node?);
         let (base, base_name) = match &base_node.value {
-            Value::Str(s) => (vec![self.body_ref(base_node, entry, "base", names)?], s.clone()),
+            Value::Str(s) => (
+                vec![self.body_ref(base_node, entry, "base", names)?],
+                s.clone(),
+            ),
             Value::Array(_) => {
                 let b = self.body_list(base_node, "coupling, `base`", names)?;
-                let n = b.iter().map(|&i| names[i].as_str()).collect::<Vec<_>>().join("+");
+                let n = b
+                    .iter()
+                    .map(|&i| names[i].as_str())
+                    .collect::<Vec<_>>()
+                    .join("+");
                 (b, n)
             }
             v => {
@@ -846,7 +927,10 @@ impl Reader<'_> {
                 self.problem(
                     at,
                     entry,
-                    format!("`base` must be a body name or a list of them, got {}", v.kind()),
+                    format!(
+                        "`base` must be a body name or a list of them, got {}",
+                        v.kind()
+                    ),
                 );
                 return None;
             }
@@ -854,7 +938,11 @@ impl Reader<'_> {
         let entries = self.entries(subs_node, "coupling, `subsystems`")?.entries;
         if entries.is_empty() {
             let at = self.pos(&subs_node.span);
-            self.problem(at, entry, "`subsystems` must name at least one subsystem".into());
+            self.problem(
+                at,
+                entry,
+                "`subsystems` must name at least one subsystem".into(),
+            );
             return None;
         }
         let mut subsystems = Vec::new();
@@ -862,7 +950,11 @@ impl Reader<'_> {
             let sub_entry = format!("coupling subsystem `{}`", key.name);
             let at = self.pos(&key.span);
             if !valid_name(&key.name) {
-                self.problem(at, &sub_entry, "a name must be letters, digits and `_` only".into());
+                self.problem(
+                    at,
+                    &sub_entry,
+                    "a name must be letters, digits and `_` only".into(),
+                );
                 continue;
             }
             let (bodies, label) = match &value.value {
@@ -888,7 +980,11 @@ impl Reader<'_> {
                 continue;
             };
             if !valid_name(&label) {
-                self.problem(at, &sub_entry, format!("label `{label}` must be letters, digits and `_`"));
+                self.problem(
+                    at,
+                    &sub_entry,
+                    format!("label `{label}` must be letters, digits and `_`"),
+                );
                 continue;
             }
             subsystems.push(SubsystemDef {
@@ -898,7 +994,8 @@ impl Reader<'_> {
             });
         }
         // A body in two places of the coupling set.
-        let mut seen: Vec<(usize, String)> = base.iter().map(|&b| (b, "the base".to_string())).collect();
+        let mut seen: Vec<(usize, String)> =
+            base.iter().map(|&b| (b, "the base".to_string())).collect();
         for s in &subsystems {
             for &b in &s.bodies {
                 if let Some((_, other)) = seen.iter().find(|(x, _)| *x == b) {
@@ -920,7 +1017,10 @@ impl Reader<'_> {
                 self.problem(
                     at,
                     entry,
-                    format!("label `{}` is used by two subsystems; labels must be unique", s.label),
+                    format!(
+                        "label `{}` is used by two subsystems; labels must be unique",
+                        s.label
+                    ),
                 );
             }
         }

@@ -60,10 +60,14 @@ pub fn static_deflection(model: &SystemModel, ev: &Evaluated, k: &DMatrix<f64>) 
             f[o + i] = -v.mass * GRAVITY;
         }
     }
-    let q = k.clone().cholesky().map(|c| c.solve(&f)).ok_or_else(|| AnalysisError::FreeMode {
-        coordinates: vec!["(the stiffness matrix is singular)".into()],
-        omega_squared: 0.0,
-    })?;
+    let q = k
+        .clone()
+        .cholesky()
+        .map(|c| c.solve(&f))
+        .ok_or_else(|| AnalysisError::FreeMode {
+            coordinates: vec!["(the stiffness matrix is singular)".into()],
+            omega_squared: 0.0,
+        })?;
     let mut mounts = Vec::with_capacity(model.mounts.len());
     for (i, mv) in ev.mounts.iter().enumerate() {
         let mut delta = Vector3::zeros();

@@ -58,7 +58,9 @@ impl SystemModel {
         let mut idx = Vec::with_capacity(names.len());
         for (k, n) in names.iter().enumerate() {
             if names[..k].contains(n) {
-                problem(format!("parameter `{n}` is named twice; name each swept parameter once"));
+                problem(format!(
+                    "parameter `{n}` is named twice; name each swept parameter once"
+                ));
                 continue;
             }
             match self.parameters.index(n) {

@@ -4,7 +4,10 @@
 //! its line and column. JSON is read by `serde_json` into the same tree through a visitor
 //! that keeps every key of an object (so that a key given twice is caught, where
 //! `serde_json::Value` would silently keep the last); `serde_json` gives positions for
-//! syntax errors only, so JSON entries are named by their path instead.
+//! syntax errors only, so JSON entries are named by their path instead. `serde_json` reads
+//! numbers with its `float_roundtrip` feature (set in the workspace), so that a JSON file
+//! gives exactly the numbers of its TOML twin (a property test caught the default
+//! parser rounding the last bit).
 
 use std::fmt;
 use std::ops::Range;
@@ -228,7 +231,13 @@ impl<'de> serde::de::Visitor<'de> for JsonVisitor {
     fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<JsonNode, A::Error> {
         let mut entries = Vec::new();
         while let Some((k, JsonNode(v))) = map.next_entry::<String, JsonNode>()? {
-            entries.push((Key { name: k, span: None }, v));
+            entries.push((
+                Key {
+                    name: k,
+                    span: None,
+                },
+                v,
+            ));
         }
         Ok(plain(Value::Table(entries)))
     }
@@ -279,9 +288,16 @@ mod tests {
             };
             Node { value, span: None }
         }
-        let t = parse("z = 1\na = [1.5, \"x + 1\", true]\n[b]\nc = -2\n", Format::Toml).unwrap();
-        let j = parse(r#"{"z": 1, "a": [1.5, "x + 1", true], "b": {"c": -2}}"#, Format::Json)
-            .unwrap();
+        let t = parse(
+            "z = 1\na = [1.5, \"x + 1\", true]\n[b]\nc = -2\n",
+            Format::Toml,
+        )
+        .unwrap();
+        let j = parse(
+            r#"{"z": 1, "a": [1.5, "x + 1", true], "b": {"c": -2}}"#,
+            Format::Json,
+        )
+        .unwrap();
         assert_eq!(strip(&t), j);
     }
 

@@ -168,6 +168,9 @@ mod tests {
             }
         }
         let e = analyze(&p).unwrap_err();
-        assert!(e.to_string().contains("Hurwitz") || e.to_string().contains("stable"), "{e}");
+        assert!(
+            e.to_string().contains("Hurwitz") || e.to_string().contains("stable"),
+            "{e}"
+        );
     }
 }

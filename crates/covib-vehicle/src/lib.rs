@@ -103,8 +103,10 @@ pub const ORIGIN: &str = "examples/systems/truck.toml";
 /// with a broken file).
 pub fn model() -> &'static SystemModel {
     static MODEL: OnceLock<SystemModel> = OnceLock::new();
-    MODEL.get_or_init(|| match covib_system::read(TRUCK_TOML, Format::Toml, ORIGIN) {
-        Ok(m) => m,
-        Err(e) => panic!("the embedded truck does not read:\n{e}"),
-    })
+    MODEL.get_or_init(
+        || match covib_system::read(TRUCK_TOML, Format::Toml, ORIGIN) {
+            Ok(m) => m,
+            Err(e) => panic!("the embedded truck does not read:\n{e}"),
+        },
+    )
 }

@@ -61,7 +61,10 @@ impl Params {
     /// # Errors
     /// An unknown name, with the closest valid one.
     pub fn get(&self, name: &str) -> Result<f64> {
-        let i = model().parameters.index(name).ok_or_else(|| unknown(name))?;
+        let i = model()
+            .parameters
+            .index(name)
+            .ok_or_else(|| unknown(name))?;
         Ok(self.values[i])
     }
 
@@ -70,7 +73,10 @@ impl Params {
     /// # Errors
     /// An unknown name or a value the parameter does not admit.
     pub fn set(&mut self, name: &str, value: f64) -> Result<()> {
-        let i = model().parameters.index(name).ok_or_else(|| unknown(name))?;
+        let i = model()
+            .parameters
+            .index(name)
+            .ok_or_else(|| unknown(name))?;
         self.set_at(i, value)
     }
 
@@ -218,10 +224,16 @@ mod tests {
             let (_, s) = crate::registry::lookup(name).unwrap();
             assert_eq!(s.bounds, Some([lo, hi]), "{name}");
             let mid = 0.5 * (lo + hi);
-            assert!((p[name] - mid).abs() <= 1e-12 * mid, "{name}: {} vs {mid}", p[name]);
+            assert!(
+                (p[name] - mid).abs() <= 1e-12 * mid,
+                "{name}: {} vs {mid}",
+                p[name]
+            );
             assert_eq!(s.role, Some(covib_system::Role::Design), "{name}");
         }
-        let design: Vec<&str> = crate::registry::design_variables().map(|s| s.name.as_str()).collect();
+        let design: Vec<&str> = crate::registry::design_variables()
+            .map(|s| s.name.as_str())
+            .collect();
         let table: Vec<&str> = TABLE_1.iter().map(|t| t.0).collect();
         assert_eq!(design, table);
     }
@@ -253,7 +265,12 @@ mod tests {
             assert!(e.to_string().contains(rule), "{text}: {e}");
         }
         let mut p = Params::baseline();
-        assert!(p.set("k_cab1", f64::NAN).unwrap_err().to_string().contains("finite"));
+        assert!(
+            p.set("k_cab1", f64::NAN)
+                .unwrap_err()
+                .to_string()
+                .contains("finite")
+        );
         assert!(p.get("nope").is_err());
         assert_eq!(p, Params::baseline());
         assert_eq!(p["iy_cab"], 478.0);

@@ -12,8 +12,7 @@ use crate::{Params, Result, model};
 pub fn assemble(p: &Params) -> Result<Assembly> {
     let m = model();
     let ev = m.evaluate(p.values())?;
-    Ok(m
-        .coupling_assembly(&ev)
+    Ok(m.coupling_assembly(&ev)
         .map_err(covib_system::SystemError::from)?
         .expect("the truck file has a [coupling] section"))
 }

@@ -1,0 +1,241 @@
+//! Latin hypercube samples of `γ` and `λ`.
+
+use rayon::prelude::*;
+
+use covib_doe::latin_hypercube;
+use covib_system::{CouplingRunner, SystemModel};
+
+use crate::error::{Result, StudyError};
+use crate::space::StudySpace;
+
+/// Settings of a study. The same settings give the same numbers on every machine and for
+/// any number of threads.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StudyConfig {
+    /// Number of Latin hypercube samples (the paper: 10 000).
+    pub samples: usize,
+    /// Seed of everything random: the design, the hold-out and the network.
+    pub seed: u64,
+}
+
+/// The sampled designs and their responses.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StudySamples {
+    /// The study variables' names, in column order.
+    pub variables: Vec<String>,
+    /// The response names, in column order: every `gamma_LABEL`, then every `lambda_LABEL`.
+    pub responses: Vec<String>,
+    /// The designs, row-major `n × variables.len()`, in original units.
+    pub x: Vec<f64>,
+    /// The responses, row-major `n × responses.len()`.
+    pub y: Vec<f64>,
+    /// The study space.
+    pub space: StudySpace,
+}
+
+impl StudySamples {
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.y.len() / self.responses.len().max(1)
+    }
+
+    /// Whether there are no samples.
+    pub fn is_empty(&self) -> bool {
+        self.y.is_empty()
+    }
+
+    /// Number of subsystems (half the responses).
+    pub fn subsystems(&self) -> usize {
+        self.responses.len() / 2
+    }
+
+    /// Response `k` (column order) of every sample.
+    pub fn response(&self, k: usize) -> Vec<f64> {
+        let r = self.responses.len();
+        self.y.iter().skip(k).step_by(r).copied().collect()
+    }
+
+    /// `samples.csv`: every study variable, then the responses; shortest round-trip float
+    /// formatting, so the file is the same byte for byte for the same settings.
+    pub fn to_csv(&self) -> String {
+        use std::fmt::Write;
+        let d = self.variables.len();
+        let r = self.responses.len();
+        let mut s = String::with_capacity(self.len() * (d + r) * 20);
+        let header: Vec<&str> = self
+            .variables
+            .iter()
+            .chain(&self.responses)
+            .map(String::as_str)
+            .collect();
+        s.push_str(&header.join(","));
+        s.push('\n');
+        for (xrow, yrow) in self.x.chunks(d.max(1)).zip(self.y.chunks(r.max(1))) {
+            for (j, v) in xrow.iter().chain(yrow).enumerate() {
+                if j > 0 {
+                    s.push(',');
+                }
+                let _ = write!(s, "{v}");
+            }
+            s.push('\n');
+        }
+        s
+    }
+}
+
+/// Draws the Latin hypercube (seeded) over the study space of `model` and computes every
+/// subsystem's `γ` and `λ` at every sample, in parallel, with the other parameters at
+/// `base`.
+///
+/// `progress(k)` is called with the number of samples finished so far, from any thread, in
+/// no particular order; results do not depend on the number of threads (each sample is
+/// computed alone and results are collected in sample order).
+///
+/// # Errors
+/// No study space, a zero sample count, or an analysis error at some sample (named by its
+/// index).
+pub fn sample(
+    model: &SystemModel,
+    base: &[f64],
+    config: &StudyConfig,
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<StudySamples> {
+    let space = StudySpace::of(model)?;
+    let d = space.dim();
+    let design = latin_hypercube(config.samples, d, config.seed)?;
+    let x = design.map_to(&space.bounds)?;
+    let nr = 2 * space.labels.len();
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let rows: Vec<Result<Vec<f64>>> =
+        x.par_chunks(d)
+            .enumerate()
+            .map_init(
+                || (CouplingRunner::new(), base.to_vec()),
+                |(runner, values), (i, row)| {
+                    for (&k, &v) in space.index.iter().zip(row) {
+                        values[k] = v;
+                    }
+                    let c = runner.coefficients(model, values).map_err(|source| {
+                        StudyError::Sample {
+                            index: i,
+                            row: i + 1,
+                            source,
+                        }
+                    })?;
+                    let mut out = Vec::with_capacity(nr);
+                    out.extend(&c.gamma);
+                    out.extend(&c.lambda);
+                    let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                    if n.is_multiple_of(64) || n == config.samples {
+                        progress(n);
+                    }
+                    Ok(out)
+                },
+            )
+            .collect();
+    let mut y = Vec::with_capacity(rows.len() * nr);
+    for r in rows {
+        y.extend(r?);
+    }
+    Ok(StudySamples {
+        variables: space.names.clone(),
+        responses: space.responses(),
+        x,
+        y,
+        space,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn truck() -> &'static SystemModel {
+        covib_vehicle::model()
+    }
+
+    fn run_with_threads(threads: usize, config: &StudyConfig) -> StudySamples {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| sample(truck(), &truck().parameters.baseline(), config, &|_| {}).unwrap())
+    }
+
+    #[test]
+    fn samples_are_the_same_for_any_thread_count() {
+        let config = StudyConfig {
+            samples: 97,
+            seed: 7,
+        };
+        let one = run_with_threads(1, &config);
+        let two = run_with_threads(2, &config);
+        assert_eq!(one.to_csv(), two.to_csv());
+        assert_eq!(one.len(), 97);
+        assert_eq!(one.variables.len(), 55);
+    }
+
+    #[test]
+    fn samples_stay_in_bounds_and_match_a_direct_analysis() {
+        let s = run_with_threads(
+            2,
+            &StudyConfig {
+                samples: 20,
+                seed: 3,
+            },
+        );
+        let d = s.variables.len();
+        let list = truck().parameters.list();
+        for i in [0, 11, 19] {
+            let mut p = truck().parameters.baseline();
+            for (&k, &x) in s.space.index.iter().zip(&s.x[i * d..(i + 1) * d]) {
+                assert!(
+                    x >= list[k].lower() && x <= list[k].upper(),
+                    "{} = {x}",
+                    list[k].name
+                );
+                p[k] = x;
+            }
+            // The reference path (nalgebra's Schur form) against the study's fast path.
+            let ev = truck().evaluate(&p).unwrap();
+            let c = truck().coupling_analysis(&ev).unwrap().unwrap();
+            let lambda = c.lambda.unwrap();
+            let want = [c.gamma[0], c.gamma[1], lambda[0], lambda[1]];
+            for (a, b) in want.iter().zip(&s.y[i * 4..i * 4 + 4]) {
+                assert!((a - b).abs() <= 1e-9 * a.abs(), "{a} vs {b}");
+            }
+        }
+    }
+
+    #[test]
+    fn csv_has_a_header_and_one_row_per_sample() {
+        let s = run_with_threads(
+            1,
+            &StudyConfig {
+                samples: 5,
+                seed: 1,
+            },
+        );
+        let csv = s.to_csv();
+        let lines: Vec<&str> = csv.lines().collect();
+        assert_eq!(lines.len(), 6);
+        assert!(lines[0].starts_with("l1,l2,"));
+        assert!(lines[0].ends_with(",gamma_cab,gamma_car,lambda_cab,lambda_car"));
+        assert_eq!(lines[1].split(',').count(), 59);
+    }
+
+    #[test]
+    fn zero_samples_is_an_error() {
+        let e = sample(
+            truck(),
+            &truck().parameters.baseline(),
+            &StudyConfig {
+                samples: 0,
+                seed: 1,
+            },
+            &|_| {},
+        )
+        .unwrap_err();
+        assert!(matches!(e, StudyError::Doe(_)), "{e}");
+    }
+}

@@ -1,0 +1,123 @@
+//! Every shipped example reads, builds and gets every output; each against what can be
+//! checked independently of the code under test.
+
+use covib_system::{Format, GRAVITY, SystemModel, read};
+
+fn example(name: &str) -> SystemModel {
+    let path = format!(
+        "{}/../../examples/systems/{name}",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let text = std::fs::read_to_string(&path).unwrap();
+    read(&text, Format::Toml, name).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Sum of the vertical mount forces on the ground must carry the total weight: the static
+/// state is in equilibrium (Newton's first law on the whole system).
+fn ground_reaction_balances_the_weight(m: &SystemModel) {
+    let values = m.parameters.baseline();
+    let ev = m.evaluate(&values).unwrap();
+    let a = m.analyze_evaluated(&ev).unwrap();
+    let mut reaction = 0.0;
+    for (i, (def, load)) in m.mounts.iter().zip(&a.statics.mounts).enumerate() {
+        if def.to == covib_system::EndDef::Ground {
+            // The force along global z: T (K_M Δ_local), its z row.
+            let t = ev.mounts[i].orientation.matrix();
+            let f = t * nalgebra::Vector3::from(load.force_n);
+            reaction += f.z;
+        }
+    }
+    let weight: f64 = ev
+        .bodies
+        .iter()
+        .zip(&m.bodies)
+        .filter(|(_, d)| d.dofs.contains(&covib_mount::Dof::Z))
+        .map(|(b, _)| b.mass * GRAVITY)
+        .sum();
+    // The springs to ground are compressed: their force is −weight in total.
+    assert!(
+        (reaction + weight).abs() <= 1e-9 * weight,
+        "{reaction} vs {weight}"
+    );
+    for mode in &a.normal_modes {
+        let sum: f64 = mode.energy_pct.iter().sum();
+        assert!((sum - 100.0).abs() < 1e-9);
+        assert!(mode.frequency_hz > 0.0);
+    }
+}
+
+#[test]
+fn every_example_reads_and_balances() {
+    for name in [
+        "truck.toml",
+        "powertrain.toml",
+        "two_stage.toml",
+        "bus.toml",
+    ] {
+        let m = example(name);
+        ground_reaction_balances_the_weight(&m);
+        let a = m.analyze(&m.parameters.baseline()).unwrap();
+        let c = a.coupling.expect("every example has a [coupling] section");
+        assert!(
+            c.gamma.iter().all(|g| *g > 0.0 && *g < 1.0),
+            "{name}: {:?}",
+            c.gamma
+        );
+        let lambda = c.lambda.expect("every example is stable");
+        assert!(lambda.iter().all(|l| l.is_finite() && *l > 0.0), "{name}");
+    }
+}
+
+#[test]
+fn powertrain_is_twelve_dofs_with_coupled_modes() {
+    let m = example("powertrain.toml");
+    let a = m.analyze(&m.parameters.baseline()).unwrap();
+    assert_eq!(a.coordinates.len(), 12);
+    assert_eq!(a.normal_modes.len(), 12);
+    // Passenger-car powertrain modes lie between about 5 and 20 Hz; the subframe's on its
+    // stiff bushings well above.
+    let pt: Vec<f64> = a
+        .normal_modes
+        .iter()
+        .filter(|md| md.energy_pct[..6].iter().sum::<f64>() > 50.0)
+        .map(|md| md.frequency_hz)
+        .collect();
+    assert_eq!(pt.len(), 6, "{pt:?}");
+    assert!(pt.iter().all(|f| (3.0..25.0).contains(f)), "{pt:?}");
+    // Inclined mounts and products of inertia couple the DOFs: no powertrain mode is a pure
+    // single DOF.
+    for md in a.normal_modes.iter().take(6) {
+        let max = md.energy_pct.iter().copied().fold(0.0, f64::max);
+        assert!(max < 99.9, "{:?}", md.energy_pct);
+    }
+}
+
+#[test]
+fn two_stage_bounce_frequencies_bracket_the_single_stage_ones() {
+    // Two masses in series vertically (m1 on k1 on m2 on k2 to ground): the coupled bounce
+    // frequencies straddle the uncoupled ones sqrt(k1/m1) and sqrt(k2/(m1+m2)) (a two-DOF
+    // chain: the lower falls below the lower, the upper rises above the upper).
+    let m = example("two_stage.toml");
+    let p = &m.parameters;
+    let v = |n: &str| p.get(n).unwrap().value;
+    let (m1, m2) = (v("m_mach"), v("m_frame"));
+    let (k1, k2) = (4.0 * v("k_up_v"), 4.0 * v("k_lo_v"));
+    let a = m.analyze(&p.baseline()).unwrap();
+    let z1 = a.coordinates.iter().position(|c| c == "machine.z").unwrap();
+    let z2 = a.coordinates.iter().position(|c| c == "frame.z").unwrap();
+    let bounce: Vec<f64> = a
+        .normal_modes
+        .iter()
+        .filter(|md| md.energy_pct[z1] + md.energy_pct[z2] > 90.0)
+        .map(|md| md.frequency_hz)
+        .collect();
+    assert_eq!(bounce.len(), 2, "{bounce:?}");
+    // Exact for the vertical chain (the layout is symmetric, so bounce decouples).
+    let (a2, b2, c2) = (m1 * m2, -(m1 * (k1 + k2) + m2 * k1), k1 * k2);
+    let disc = (b2 * b2 - 4.0 * a2 * c2).sqrt();
+    let f = |w2: f64| w2.sqrt() / std::f64::consts::TAU;
+    let want = [f((-b2 - disc) / (2.0 * a2)), f((-b2 + disc) / (2.0 * a2))];
+    for (g, w) in bounce.iter().zip(want) {
+        assert!((g - w).abs() < 1e-9 * w, "{g} vs {w}");
+    }
+}
