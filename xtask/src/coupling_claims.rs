@@ -22,11 +22,11 @@ pub fn rows(s: &Sweeps) -> Result<Vec<Row>> {
     for f in s.figures.iter().filter(|f| (5..=8).contains(&f.figure)) {
         for c in &f.curves {
             for p in &c.sweep.points {
-                min_ratio = min_ratio.min(p.coefficients.gamma_car / p.coefficients.gamma_cab);
+                min_ratio = min_ratio.min(p.coefficients.gamma[1] / p.coefficients.gamma[0]);
             }
         }
     }
-    let g0 = s.figures[0].curves[0].sweep.reference;
+    let g0 = &s.figures[0].curves[0].sweep.reference;
     rows.push(Row::from_parts(
         "C1",
         "5-8",
@@ -34,8 +34,8 @@ pub fn rows(s: &Sweeps) -> Result<Vec<Row>> {
         &[Part::holds(
             format!(
                 "baseline γ_cab = {}, γ_car = {}; smallest γ_car/γ_cab over Figs 5-8 = {}",
-                crate::numfmt::sig(g0.gamma_cab, 4),
-                crate::numfmt::sig(g0.gamma_car, 4),
+                crate::numfmt::sig(g0.gamma[0], 4),
+                crate::numfmt::sig(g0.gamma[1], 4),
                 crate::numfmt::sig(min_ratio, 3)
             ),
             min_ratio >= 10.0,

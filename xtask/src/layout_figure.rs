@@ -1,11 +1,13 @@
 //! Paper Figs 2-3 as one plan view (`fig02_03.svg`): the bodies, their CoGs and every
-//! mount and suspension at its position, drawn from the parameters through
-//! [`covib_vehicle::Layout`]. The paper's Figs 2 (side view) and 3 (plan view) show the
+//! mount and suspension at its position, drawn from the truck's system file (the bodies of
+//! its `[coupling]` set and every mount they carry). The paper's Figs 2 (side view) and 3
+//! (plan view) show the
 //! same layout; since every element is vertical and the model is planar in `(x, y)`, one
 //! plan view carries all of its geometry.
 
 use anyhow::{Result, anyhow};
-use covib_vehicle::{BodyId, Layout, Params};
+use covib_system::{EndDef, SystemModel};
+use covib_vehicle::Params;
 use plotters::prelude::*;
 
 use crate::csv::{Cell, Csv};
@@ -17,6 +19,73 @@ const LEGEND_H: u32 = 56;
 const MARGIN: u32 = 10;
 const X_AREA: u32 = 42;
 const Y_AREA: u32 = 60;
+
+/// The three bodies of the coupling set, in its order: chassis, cab, carriage.
+const CHASSIS: usize = 0;
+const CAB: usize = 1;
+const CARRIAGE: usize = 2;
+
+/// A mount of the coupling set in plan: its name, the body it carries (index in the set),
+/// what supports it, and its position globally and relative to that body's CoG.
+struct Element {
+    name: String,
+    upper: usize,
+    support: String,
+    global: [f64; 2],
+    local: [f64; 2],
+}
+
+/// The coupling set in plan: its bodies, their CoGs, and every mount they carry.
+pub struct Layout {
+    names: Vec<String>,
+    cog: Vec<[f64; 2]>,
+    elements: Vec<Element>,
+}
+
+/// The plan layout of `model`'s coupling set at `values`. A mount to a held body (the
+/// truck's suspensions to the axles) is supported by the ground there, as in the coupling
+/// analysis.
+///
+/// # Errors
+/// A value that breaks a rule of the file, or a file without `[coupling]`.
+pub fn layout(model: &SystemModel, values: &[f64]) -> Result<Layout> {
+    let set = model
+        .coupling
+        .as_ref()
+        .ok_or_else(|| anyhow!("the system has no [coupling] section"))?
+        .bodies();
+    let ev = model.evaluate(values)?;
+    let cog = set
+        .iter()
+        .map(|&b| [ev.bodies[b].cg.x, ev.bodies[b].cg.y])
+        .collect();
+    let mut elements = Vec::new();
+    for (m, mv) in model.mounts.iter().zip(&ev.mounts) {
+        let EndDef::Body(upper) = m.from else {
+            continue;
+        };
+        let Some(k) = set.iter().position(|&b| b == upper) else {
+            continue;
+        };
+        let support = match &m.to {
+            EndDef::Body(b) if set.contains(b) => model.bodies[*b].name.clone(),
+            _ => "ground".to_string(),
+        };
+        let cg = ev.bodies[upper].cg;
+        elements.push(Element {
+            name: m.name.clone(),
+            upper: k,
+            support,
+            global: [mv.at.x, mv.at.y],
+            local: [mv.at.x - cg.x, mv.at.y - cg.y],
+        });
+    }
+    Ok(Layout {
+        names: set.iter().map(|&b| model.bodies[b].name.clone()).collect(),
+        cog,
+        elements,
+    })
+}
 
 fn err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
     anyhow!("plotting failed: {e:?}")
@@ -34,11 +103,11 @@ pub fn csv(layout: &Layout) -> String {
         "local_x_m",
         "local_y_m",
     ]);
-    for (b, xy) in BodyId::ALL.iter().zip(layout.cog) {
-        let item = format!("{}_cog", b.name());
+    for (b, xy) in layout.names.iter().zip(&layout.cog) {
+        let item = format!("{b}_cog");
         c.row(&[
             Cell::Text(&item),
-            Cell::Text(b.name()),
+            Cell::Text(b),
             Cell::Text(""),
             Cell::Num(xy[0]),
             Cell::Num(xy[1]),
@@ -48,9 +117,9 @@ pub fn csv(layout: &Layout) -> String {
     }
     for e in &layout.elements {
         c.row(&[
-            Cell::Text(e.name),
-            Cell::Text(e.upper.name()),
-            Cell::Text(e.lower.map_or("ground", |b| b.name())),
+            Cell::Text(&e.name),
+            Cell::Text(&layout.names[e.upper]),
+            Cell::Text(&e.support),
             Cell::Num(e.global[0]),
             Cell::Num(e.global[1]),
             Cell::Num(e.local[0]),
@@ -84,18 +153,13 @@ fn short(name: &str) -> String {
 
 /// `fig02_03.svg`.
 pub fn svg(params: &Params) -> Result<String> {
-    let layout = Layout::new(params);
-    let of = |b: BodyId| layout.elements.iter().filter(move |e| e.upper == b);
+    let layout = layout(covib_vehicle::model(), params.values())?;
+    let of = |b: usize| layout.elements.iter().filter(move |e| e.upper == b);
     let all = layout.elements.iter().map(|e| e.global);
-    let chassis = bbox(all.chain(layout.cog), 0.3);
-    let cab = bbox(
-        of(BodyId::Cab).map(|e| e.global).chain([layout.cog[1]]),
-        0.2,
-    );
+    let chassis = bbox(all.chain(layout.cog.iter().copied()), 0.3);
+    let cab = bbox(of(CAB).map(|e| e.global).chain([layout.cog[CAB]]), 0.2);
     let car = bbox(
-        of(BodyId::Carriage)
-            .map(|e| e.global)
-            .chain([layout.cog[2]]),
+        of(CARRIAGE).map(|e| e.global).chain([layout.cog[CARRIAGE]]),
         0.15,
     );
     // Equal scale on both axes: the y range follows from the plot area's aspect.
@@ -159,9 +223,9 @@ pub fn svg(params: &Params) -> Result<String> {
         for e in &layout.elements {
             let p = (e.global[0], e.global[1]);
             let (col, m) = match e.upper {
-                BodyId::Chassis => (BLACK, Marker::Square),
-                BodyId::Cab => (PALETTE[0], Marker::Triangle),
-                BodyId::Carriage => (PALETTE[3], Marker::Circle),
+                CHASSIS => (BLACK, Marker::Square),
+                CAB => (PALETTE[0], Marker::Triangle),
+                _ => (PALETTE[3], Marker::Circle),
             };
             match m {
                 Marker::Square => c
@@ -181,9 +245,9 @@ pub fn svg(params: &Params) -> Result<String> {
             }
             // Labels outside the body, above for the left side and below for the right.
             let dy = if e.global[1] > 0.0 { -22 } else { 8 };
-            c.draw_series(
-                [EmptyElement::at(p) + Text::new(short(e.name), (-8, dy), small.clone())],
-            )
+            c.draw_series([
+                EmptyElement::at(p) + Text::new(short(&e.name), (-8, dy), small.clone())
+            ])
             .map_err(err)?;
         }
         let names = ["chassis CoG", "cab CoG", "carriage CoG"];

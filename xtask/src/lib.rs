@@ -115,7 +115,7 @@ fn generate(settings: &Settings) -> Result<Outputs> {
     let mut files: Vec<(String, String)> = Vec::new();
     files.push(("table1.csv".into(), table1::csv()));
     files.push(("table1.md".into(), table1::markdown(GENERATED)));
-    let layout = covib_vehicle::Layout::new(&base);
+    let layout = layout_figure::layout(covib_vehicle::model(), base.values())?;
     files.push(("fig02_03.csv".into(), layout_figure::csv(&layout)));
     files.push(("fig02_03.svg".into(), layout_figure::svg(&base)?));
 
@@ -138,7 +138,7 @@ fn generate(settings: &Settings) -> Result<Outputs> {
         study
             .car_contributions
             .iter()
-            .filter(|(n, _)| names.contains(n))
+            .filter(|(n, _)| names.contains(&n.as_str()))
             .map(|(_, c)| c)
             .sum()
     };

@@ -2,14 +2,13 @@
 //! `γ` and `λ` per sample, the quadratic regression and its contributions (Table 2), and
 //! the 2-10-2 network from `(γ_cab, γ_car)` to `(λ_cab, λ_car)` (Fig 15, rows N1-N4).
 //!
-//! Built from `covib_doe` (LHS, quadratic regression, BPNN) and
-//! `covib_vehicle::TruckAnalyzer`, following MODEL.md §5.
+//! Built from `covib_study` on the truck's file (the same as `covib study`), following
+//! docs/MODEL.md §5.
 
 use anyhow::{Result, anyhow};
 use covib_doe::TrainedNet;
-use covib_doe::study::{self as doe_study, StudyConfig};
+use covib_study::{self as doe_study, StudyConfig};
 use covib_vehicle::TruckCoefficients;
-use covib_vehicle::registry::ParamSpec;
 
 use crate::Settings;
 use crate::csv::{Cell, Csv};
@@ -27,19 +26,19 @@ pub struct StudyOut {
     /// What was run, for the report.
     pub summary: String,
     /// Our contribution of each study variable to `γ_car`, %.
-    pub car_contributions: Vec<(&'static str, f64)>,
+    pub car_contributions: Vec<(String, f64)>,
 }
 
 /// The samples' coefficients, with the study variables.
 struct Samples {
-    vars: Vec<&'static ParamSpec>,
+    vars: Vec<String>,
     y: Vec<TruckCoefficients>,
 }
 
 impl Samples {
     fn new(s: &doe_study::StudySamples) -> Samples {
         let y =
-            s.y.chunks_exact(doe_study::RESPONSES.len())
+            s.y.chunks_exact(s.responses.len())
                 .map(|r| TruckCoefficients {
                     gamma_cab: r[0],
                     gamma_car: r[1],
@@ -109,10 +108,10 @@ fn pair_key(name: &str) -> String {
 
 /// Contributions ranked with each left/right pair as one rank, valued by the sum of the
 /// two: `(key, sum, larger of the pair)`, best first.
-fn merged_ranking(vars: &[&ParamSpec], c: &[f64]) -> Vec<(String, f64, f64)> {
+fn merged_ranking(vars: &[String], c: &[f64]) -> Vec<(String, f64, f64)> {
     let mut out: Vec<(String, f64, f64)> = Vec::new();
     for (v, &ci) in vars.iter().zip(c) {
-        let k = pair_key(v.name);
+        let k = pair_key(v);
         match out.iter_mut().find(|o| o.0 == k) {
             Some(o) => {
                 o.1 += ci;
@@ -132,15 +131,16 @@ struct Fit {
 }
 
 fn fits(c: &doe_study::ContributionStudy) -> (Fit, Fit) {
-    let one =
-        |q: &covib_doe::QuadraticSurface, f: &dyn Fn(&doe_study::ContributionRow) -> f64| Fit {
-            contributions: c.rows.iter().map(f).collect(),
-            r2: q.r_squared(),
-            held_r2: q.held_out().map_or(f64::NAN, |h| h.r_squared),
-        };
+    let one = |q: &covib_doe::QuadraticSurface,
+               h: &covib_doe::QuadraticSurface,
+               f: &dyn Fn(&doe_study::ContributionRow) -> f64| Fit {
+        contributions: c.rows.iter().map(f).collect(),
+        r2: q.r_squared(),
+        held_r2: h.held_out().map_or(f64::NAN, |h| h.r_squared),
+    };
     (
-        one(&c.surface_cab, &|r| r.cab),
-        one(&c.surface_car, &|r| r.car),
+        one(&c.surfaces[0], &c.holdout[0], &|r| r.pct[0]),
+        one(&c.surfaces[1], &c.holdout[1], &|r| r.pct[1]),
     )
 }
 
@@ -233,7 +233,7 @@ fn table2(sm: &Samples, cab: &Fit, car: &Fit) -> (String, String, Vec<Row>, Pair
     let rk_car = covib_doe::ranks(&car.contributions);
     for (i, v) in sm.vars.iter().enumerate() {
         all.row(&[
-            Cell::Text(v.name),
+            Cell::Text(v),
             Cell::Text(&sig_num(cab.contributions[i], 6)),
             Cell::Text(&sig_num(car.contributions[i], 6)),
             Cell::Num(rk_cab[i] as f64),
@@ -309,9 +309,12 @@ fn surface(sm: &Samples, net: &TrainedNet) -> Result<Surface> {
     })
 }
 
-/// Runs the study through `covib_doe::study`, as `covib study` does.
+/// Runs the study through `covib_study` on the truck's file, as `covib study` does.
 pub fn run(s: &Settings) -> Result<StudyOut> {
+    let truck = covib_vehicle::model();
     let raw = doe_study::sample(
+        truck,
+        &truck.parameters.baseline(),
         &StudyConfig {
             samples: s.samples,
             seed: s.seed,
@@ -341,14 +344,14 @@ pub fn run(s: &Settings) -> Result<StudyOut> {
         sm.vars
             .iter()
             .zip(&f.contributions)
-            .filter(|(v, _)| v.name.ends_with("_cha"))
+            .filter(|(v, _)| v.ends_with("_cha"))
             .map(|(_, c)| c)
             .sum()
     });
     let lc = minmax(sm.y.iter().map(|c| c.lambda_cab));
     let lr = minmax(sm.y.iter().map(|c| c.lambda_car));
     let summary = format!(
-        "The design study (`covib_doe::study`, the same as `covib study`): {n} Latin \
+        "The design study (`covib_study`, the same as `covib study`): {n} Latin \
          hypercube samples (plain LHS, ChaCha8 seed {seed}) over \
          the 55 study variables within ±10 % of baseline; per sample γ and λ of the cab and \
          the carriage. Quadratic regression (1596 terms, 20 % of the samples held out, seed \
@@ -386,7 +389,7 @@ pub fn run(s: &Settings) -> Result<StudyOut> {
     let car_contributions = sm
         .vars
         .iter()
-        .map(|v| v.name)
+        .cloned()
         .zip(car.contributions.iter().copied())
         .collect();
     Ok(StudyOut {

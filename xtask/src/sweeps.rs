@@ -2,7 +2,8 @@
 //! ([`covib_vehicle::FIGURE_GROUPS`]), as percentage changes of `γ_cab` and `γ_car`.
 
 use anyhow::{Context, Result};
-use covib_vehicle::{FIGURE_GROUPS, Params, Sweep, sweep};
+use covib_system::Sweep;
+use covib_vehicle::{FIGURE_GROUPS, Params};
 use rayon::prelude::*;
 
 use crate::csv::{Cell, Csv};
@@ -27,13 +28,13 @@ impl CurveResult {
     /// baseline value (the paper's "for a 20 % variation").
     pub fn cab_span(&self) -> f64 {
         let p = &self.sweep.points;
-        p[p.len() - 1].gamma_cab_change_pct - p[0].gamma_cab_change_pct
+        p[p.len() - 1].gamma_change_pct[0] - p[0].gamma_change_pct[0]
     }
 
     /// Change of `γ_car` over the whole sweep, in percent of its baseline value.
     pub fn car_span(&self) -> f64 {
         let p = &self.sweep.points;
-        p[p.len() - 1].gamma_car_change_pct - p[0].gamma_car_change_pct
+        p[p.len() - 1].gamma_change_pct[1] - p[0].gamma_change_pct[1]
     }
 }
 
@@ -79,8 +80,9 @@ pub fn run(base: &Params) -> Result<Sweeps> {
     let results: Vec<Result<CurveResult>> = jobs
         .par_iter()
         .map(|&(_, label, params)| {
-            let s =
-                sweep(base, params, SPAN, STEPS).with_context(|| format!("sweep of {params:?}"))?;
+            let s = covib_vehicle::model()
+                .sweep(base.values(), params, SPAN, STEPS)
+                .with_context(|| format!("sweep of {params:?}"))?;
             Ok(CurveResult {
                 label: label.to_string(),
                 sweep: s,
@@ -134,10 +136,10 @@ pub fn csv(f: &FigureResult) -> String {
                 Cell::Text(&cr.label),
                 Cell::Text(&params),
                 Cell::Num(p.factor),
-                Cell::Num(p.coefficients.gamma_cab),
-                Cell::Num(p.coefficients.gamma_car),
-                Cell::Num(p.gamma_cab_change_pct),
-                Cell::Num(p.gamma_car_change_pct),
+                Cell::Num(p.coefficients.gamma[0]),
+                Cell::Num(p.coefficients.gamma[1]),
+                Cell::Num(p.gamma_change_pct[0]),
+                Cell::Num(p.gamma_change_pct[1]),
             ]);
         }
     }
@@ -151,7 +153,7 @@ pub fn svg(f: &FigureResult) -> Result<String> {
     let mut a = Panel::new(
         format!(
             "(a) cab coupling coefficient γ_cab (baseline {})",
-            crate::numfmt::sig(f.curves[0].sweep.reference.gamma_cab, 4)
+            crate::numfmt::sig(f.curves[0].sweep.reference.gamma[0], 4)
         ),
         x_label,
         "change of γ_cab (%)",
@@ -159,7 +161,7 @@ pub fn svg(f: &FigureResult) -> Result<String> {
     let mut b = Panel::new(
         format!(
             "(b) carriage coupling coefficient γ_car (baseline {})",
-            crate::numfmt::sig(f.curves[0].sweep.reference.gamma_car, 4)
+            crate::numfmt::sig(f.curves[0].sweep.reference.gamma[1], 4)
         ),
         x_label,
         "change of γ_car (%)",
@@ -170,10 +172,10 @@ pub fn svg(f: &FigureResult) -> Result<String> {
         let xs = cr.sweep.points.iter().map(|p| 100.0 * (p.factor - 1.0));
         let ca: Vec<_> = xs
             .clone()
-            .zip(cr.sweep.points.iter().map(|p| p.gamma_cab_change_pct))
+            .zip(cr.sweep.points.iter().map(|p| p.gamma_change_pct[0]))
             .collect();
         let cb: Vec<_> = xs
-            .zip(cr.sweep.points.iter().map(|p| p.gamma_car_change_pct))
+            .zip(cr.sweep.points.iter().map(|p| p.gamma_change_pct[1]))
             .collect();
         let mut sa = Series::line(&cr.label, ca, i);
         let mut sb = Series::line(&cr.label, cb, i);

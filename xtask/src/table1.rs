@@ -1,8 +1,9 @@
-//! Table 1 of the paper, from the parameter registry: every parameter with its meaning,
+//! Table 1 of the paper, from the truck's system file: every parameter with its meaning,
 //! unit, baseline and ±10 % study range, and whether it is a Table 1 design variable, an
 //! assumed value of the coupling model or an assumed value of the ride model.
 
-use covib_vehicle::registry::{REGISTRY, Role};
+use covib_system::Role;
+use covib_vehicle::registry;
 
 use crate::csv::{Cell, Csv};
 use crate::numfmt::num;
@@ -13,20 +14,20 @@ pub fn csv() -> String {
     let mut c = Csv::new(&[
         "name", "meaning", "unit", "baseline", "lower", "upper", "role", "study",
     ]);
-    for s in REGISTRY.iter() {
+    for s in registry::all().iter() {
         let (lo, hi) = if s.study {
             (num(s.lower()), num(s.upper()))
         } else {
             (String::new(), String::new())
         };
         c.row(&[
-            Cell::Text(s.name),
-            Cell::Text(s.meaning),
-            Cell::Text(s.unit),
-            Cell::Num(s.baseline),
+            Cell::Text(&s.name),
+            Cell::Text(&s.meaning),
+            Cell::Text(&s.unit),
+            Cell::Num(s.value),
             Cell::Text(&lo),
             Cell::Text(&hi),
-            Cell::Text(s.role.label()),
+            Cell::Text(role(s)),
             Cell::Text(if s.study { "yes" } else { "no" }),
         ]);
     }
@@ -39,7 +40,7 @@ pub fn markdown(header: &str) -> String {
     m.push_str(header);
     m.push_str("# Table 1: design variables and assumed values\n\n");
     m.push_str(
-        "From the parameter registry (`covib_vehicle::REGISTRY`). Role `design`: one of the \
+        "From the truck's system file (`examples/systems/truck.toml`, its `[parameters]`). Role `design`: one of the \
          paper's 52 Table 1 variables (baseline = midpoint of its ±10 % range); `assumed`: \
          used by the coupling model but not given by the paper (the chassis mass and inertias \
          are study variables too: 55 in all); `ride-assumed`: used only by the 15-DOF ride \
@@ -47,7 +48,7 @@ pub fn markdown(header: &str) -> String {
     );
     m.push_str("| name | meaning | unit | baseline | range (±10 %) | role |\n");
     m.push_str("|---|---|---|---|---|---|\n");
-    for s in REGISTRY.iter() {
+    for s in registry::all().iter() {
         let range = if s.study {
             format!("{} - {}", num(s.lower()), num(s.upper()))
         } else {
@@ -58,19 +59,23 @@ pub fn markdown(header: &str) -> String {
             s.name,
             s.meaning,
             s.unit,
-            num(s.baseline),
+            num(s.value),
             range,
-            s.role.label()
+            role(s)
         ));
     }
-    let n = |r: Role| REGISTRY.iter().filter(|s| s.role == r).count();
+    let n = |r: Role| registry::all().iter().filter(|s| s.role == Some(r)).count();
     m.push_str(&format!(
         "\n{} design variables, {} assumed (coupling model), {} assumed (ride model); {} study \
          variables.\n",
         n(Role::Design),
         n(Role::Assumed),
         n(Role::RideAssumed),
-        REGISTRY.iter().filter(|s| s.study).count()
+        registry::all().iter().filter(|s| s.study).count()
     ));
     m
+}
+
+fn role(s: &covib_system::Parameter) -> &'static str {
+    s.role.map_or("-", Role::label)
 }
