@@ -1,5 +1,5 @@
-//! End-to-end tests of `covib params`, `covib analyze` and `covib sweep` against
-//! `shared/spec/CLI.md`.
+//! End-to-end tests of `covib params`, `covib analyze` and `covib sweep` against the CLI
+//! contract (README.md, "The `covib` command").
 
 use covib_tests::{assert_error, run, stdout, temp_file};
 use proptest::prelude::*;
@@ -197,25 +197,75 @@ fn sweep_formats_agree() {
     assert_eq!(first, steps[0]["gamma_cab"].as_f64().unwrap());
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig { cases: 12, ..ProptestConfig::default() })]
+#[test]
+fn analyze_mode_fields_agree_with_their_eigenvalue() {
+    let v = json(&["analyze", "--format", "json"]);
+    let coords = covib_vehicle::analysis::COORDINATES;
+    for m in v["modes"].as_array().unwrap() {
+        let (re, im) = (
+            m["eigenvalue"]["re"].as_f64().unwrap(),
+            m["eigenvalue"]["im"].as_f64().unwrap(),
+        );
+        let r = re.hypot(im);
+        let oscillatory = m["oscillatory"].as_bool().unwrap();
+        // An oscillatory pair is listed once, by its eigenvalue with im > 0.
+        assert_eq!(oscillatory, im > 0.0, "{m}");
+        // MODEL.md §2: f = |s|/2π, ζ = −Re s/|s| (1 for a real, decaying eigenvalue).
+        let f = m["frequency_hz"].as_f64().unwrap();
+        assert!(
+            (f * 2.0 * std::f64::consts::PI / r - 1.0).abs() < 1e-12,
+            "{m}"
+        );
+        let zeta = m["damping_ratio"].as_f64().unwrap();
+        assert!((zeta - (-re / r)).abs() < 1e-12, "{m}");
+        // A time constant 1/|s| for real modes only.
+        match m.get("time_constant_s") {
+            Some(tc) => {
+                assert!(!oscillatory, "{m}");
+                assert!((tc.as_f64().unwrap() * r - 1.0).abs() < 1e-12, "{m}");
+            }
+            None => assert!(oscillatory, "a real mode has a time constant: {m}"),
+        }
+        let d = &m["dominant"];
+        let (body, motion) = (d["body"].as_str().unwrap(), d["motion"].as_str().unwrap());
+        assert!(
+            coords
+                .iter()
+                .any(|(b, dof)| b.name() == body && *dof == motion),
+            "{body} {motion} is a coordinate of the truck"
+        );
+        let share = d["kinetic_energy_share"].as_f64().unwrap();
+        // The largest of nine shares that sum to 1: at least 1/9.
+        assert!(share > 1.0 / 9.0 - 1e-12 && share <= 1.0 + 1e-12, "{m}");
+    }
+}
 
-    /// Any configuration inside the study bounds analyzes without error (here through the
-    /// binary, for a random subset of six study variables at random in-bound values).
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 16, ..ProptestConfig::default() })]
+
+    /// Any configuration inside the study bounds, all 55 study variables at random values,
+    /// gives through the binary exactly the γ and λ the library computes for it.
     #[test]
-    fn any_config_inside_the_study_bounds_analyzes(
-        picks in proptest::collection::vec((0usize..55, 0.0f64..=1.0), 6)
+    fn binary_and_library_agree_on_any_config_inside_the_study_bounds(
+        u in proptest::collection::vec(0.0f64..=1.0, 55)
     ) {
         let study: Vec<_> = covib_vehicle::registry::study_variables().collect();
-        let entries: Vec<String> = picks
-            .iter()
-            .map(|&(i, u)| {
-                let s = study[i];
-                format!("\"{}\": {}", s.name, s.lower() + u * (s.upper() - s.lower()))
-            })
-            .collect();
-        let f = temp_file(&format!("{{{}}}", entries.join(",")));
+        prop_assert_eq!(study.len(), 55);
+        let mut params = covib_vehicle::Params::baseline();
+        let mut cfg = serde_json::Map::new();
+        for (s, u) in study.iter().zip(&u) {
+            let x = s.lower() + u * (s.upper() - s.lower());
+            params.set(s.name, x).unwrap();
+            cfg.insert(s.name.to_string(), serde_json::json!(x));
+        }
+        let f = temp_file(&Value::Object(cfg).to_string());
         let o = run(&["analyze", "--config", f.path().to_str().unwrap(), "--format", "json"]);
         prop_assert!(o.status.success(), "{}", covib_tests::stderr(&o));
+        let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+        let c = covib_vehicle::analyze(&params).unwrap().coefficients;
+        prop_assert_eq!(v["coupling"]["cab"].as_f64(), Some(c.gamma_cab));
+        prop_assert_eq!(v["coupling"]["carriage"].as_f64(), Some(c.gamma_car));
+        prop_assert_eq!(v["attenuation"]["cab"].as_f64(), Some(c.lambda_cab));
+        prop_assert_eq!(v["attenuation"]["carriage"].as_f64(), Some(c.lambda_car));
     }
 }

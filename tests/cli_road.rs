@@ -256,7 +256,6 @@ fn bad_input_is_an_error_with_exit_code_2() {
             ],
             "1/(10·v·n_hi)",
         ),
-        (&["simulate", "--road", "B"], "speed-kmh"),
     ];
     for (args, needle) in cases {
         let err = assert_error(&run(args));

@@ -30,8 +30,9 @@ fn skip_fit_writes_samples_identically_for_any_thread_count() {
         "{}",
         String::from_utf8_lossy(&oa.stderr)
     );
-    // Not a terminal: silent (CLI.md: no progress bar unless stderr is a terminal).
-    assert!(oa.stderr.is_empty() && oa.stdout.is_empty());
+    // Not a terminal: no progress on stderr; the summary on stdout.
+    assert!(oa.stderr.is_empty());
+    assert!(String::from_utf8_lossy(&oa.stdout).contains("300 Latin hypercube samples"));
     let sa = std::fs::read(a.path().join("samples.csv")).unwrap();
     assert_eq!(sa, std::fs::read(b.path().join("samples.csv")).unwrap());
     let text = String::from_utf8(sa).unwrap();
@@ -89,6 +90,58 @@ fn full_study_writes_every_file_identically_for_any_thread_count() {
         assert!(mse.is_finite() && mse >= 0.0);
     }
     assert!(bpnn["network"]["net"]["weights"].as_array().unwrap().len() == 52);
+    // The summary: the top five of each output as contributions.csv ranks them, and the
+    // network's test MSE as bpnn.json holds it.
+    let summary = String::from_utf8(oa.stdout).unwrap();
+    let top: Vec<Vec<&str>> = summary
+        .lines()
+        .skip_while(|l| !l.starts_with("top five contributions"))
+        .skip(3)
+        .take(5)
+        .map(|l| l.split_whitespace().collect())
+        .collect();
+    assert_eq!(top.len(), 5, "{summary}");
+    for (i, t) in top.iter().enumerate() {
+        let rank = (i + 1).to_string();
+        assert_eq!(t[0], rank);
+        for (col, name, pct) in [(3, t[1], t[2]), (4, t[3], t[4])] {
+            let row = rows.iter().find(|r| r[col] == rank).unwrap();
+            assert_eq!(row[0], name, "rank {rank}: {summary}");
+            let p: f64 = row[col - 2].parse().unwrap();
+            assert_eq!(format!("{p:.2}"), pct);
+        }
+    }
+    // "test MSE <cab> (λ_cab), <car> (λ_car)", each to 4 significant digits.
+    let line = summary.lines().find(|l| l.contains("test MSE")).unwrap();
+    let rest = line.split("test MSE ").nth(1).unwrap();
+    let cab: f64 = rest.split(" (λ_cab), ").next().unwrap().parse().unwrap();
+    let car: f64 = rest
+        .split(" (λ_cab), ")
+        .nth(1)
+        .and_then(|r| r.split(" (λ_car)").next())
+        .unwrap()
+        .parse()
+        .unwrap();
+    for (k, shown) in [("lambda_cab", cab), ("lambda_car", car)] {
+        let mse = bpnn["test_mse"][k].as_f64().unwrap();
+        assert!((shown / mse - 1.0).abs() < 5e-4, "{k} {mse}: {line}");
+    }
+    // The user's case: a smaller --skip-fit run over the full one with --force leaves no
+    // file of the full run behind.
+    let oc = study(a.path(), "500", &["--skip-fit", "--force"], "2");
+    assert!(
+        oc.status.success(),
+        "{}",
+        String::from_utf8_lossy(&oc.stderr)
+    );
+    let mut left: Vec<String> = std::fs::read_dir(a.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    left.sort();
+    assert_eq!(left, ["run.json", "samples.csv"]);
+    let csv = std::fs::read_to_string(a.path().join("samples.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 501);
 }
 
 #[test]

@@ -46,18 +46,95 @@ pub fn stderr(o: &Output) -> String {
     String::from_utf8(o.stderr.clone()).expect("stderr is UTF-8")
 }
 
-/// Asserts the CLI.md error contract: exit code 2, nothing on stdout, every stderr line
-/// starts with `error:`, no panic message; returns stderr.
+/// Asserts the error contract: exit code 2, nothing on stdout, the message lines (every
+/// line up to the first blank one) start with `error:`, anything after them is one of clap's
+/// hints (`tip:`, the usage line, the pointer to `--help`) and carries no `error:`, no panic
+/// message; returns stderr.
 pub fn assert_error(o: &Output) -> String {
     let err = stderr(o);
     assert_eq!(o.status.code(), Some(2), "exit code; stderr: {err}");
     assert!(o.stdout.is_empty(), "stdout must be empty: {}", stdout(o));
     assert!(!err.is_empty(), "stderr must say what was wrong");
+    let mut in_message = true;
     for line in err.lines() {
-        assert!(line.starts_with("error:"), "line without `error:`: {line}");
+        if line.is_empty() {
+            in_message = false;
+        } else if in_message {
+            assert!(line.starts_with("error:"), "line without `error:`: {line}");
+        } else {
+            assert!(
+                !line.starts_with("error:"),
+                "a hint line with `error:`: {line}"
+            );
+            let hint = line.trim_start();
+            assert!(
+                hint.starts_with("tip:")
+                    || hint.starts_with("Usage:")
+                    || hint.starts_with("For more information")
+                    || line.starts_with(' '),
+                "unexpected line after the error message: {line}"
+            );
+        }
     }
+    assert!(
+        err.starts_with("error:"),
+        "the first line is the error: {err}"
+    );
     assert!(!err.contains("panicked"), "panic: {err}");
     err
+}
+
+/// What a run with stderr on a terminal left: its exit status, its stdout (a pipe) and what
+/// it drew on the terminal.
+pub struct TerminalRun {
+    /// Exit status.
+    pub status: std::process::ExitStatus,
+    /// Stdout (a pipe).
+    pub stdout: String,
+    /// Everything written to the terminal that stderr was.
+    pub terminal: String,
+}
+
+/// Runs `covib` with stderr on a fresh pseudo-terminal (stdout stays a pipe).
+///
+/// # Panics
+/// If the pseudo-terminal cannot be opened.
+pub fn run_on_terminal(args: &[&str]) -> TerminalRun {
+    use rustix::pty::{OpenptFlags, grantpt, openpt, ptsname, unlockpt};
+    use std::io::Read;
+    let master = openpt(OpenptFlags::RDWR | OpenptFlags::NOCTTY).expect("openpt");
+    grantpt(&master).expect("grantpt");
+    unlockpt(&master).expect("unlockpt");
+    let name = ptsname(&master, Vec::new()).expect("ptsname");
+    let slave = std::fs::OpenOptions::new()
+        .read(true)
+        .write(true)
+        .open(name.to_str().expect("pts path"))
+        .expect("open the terminal");
+    let mut master = std::fs::File::from(master);
+    let reader = std::thread::spawn(move || {
+        let mut seen = Vec::new();
+        let mut buf = [0u8; 4096];
+        // Linux answers EIO once every writer has closed the terminal.
+        while let Ok(n) = master.read(&mut buf) {
+            if n == 0 {
+                break;
+            }
+            seen.extend_from_slice(&buf[..n]);
+        }
+        seen
+    });
+    let out = Command::new(covib())
+        .args(args)
+        .stderr(slave)
+        .output()
+        .expect("covib runs");
+    let seen = reader.join().expect("reader thread");
+    TerminalRun {
+        status: out.status,
+        stdout: String::from_utf8(out.stdout).expect("stdout is UTF-8"),
+        terminal: String::from_utf8_lossy(&seen).into_owned(),
+    }
 }
 
 /// Writes `text` to a fresh temporary file and returns it (kept alive by the caller).

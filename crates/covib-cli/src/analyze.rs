@@ -10,14 +10,13 @@ pub struct Args {
     /// JSON object of parameter overrides (name -> number) over the baseline.
     #[arg(long, value_name = "FILE")]
     config: Option<PathBuf>,
-    /// Output format: table or json.
-    #[arg(long, value_enum, default_value_t = Format::Table)]
+    /// Output format.
+    #[arg(long, value_parser = output::formats(&[Format::Table, Format::Json]), default_value = "table")]
     format: Format,
 }
 
 /// Runs `covib analyze`.
 pub fn run(args: &Args) -> anyhow::Result<()> {
-    output::allow(args.format, &[Format::Table, Format::Json], "analyze")?;
     let params = output::load_params(args.config.as_deref())?;
     let a = covib_vehicle::analyze(&params)?;
     let c = a.coefficients;

@@ -1,15 +1,22 @@
-//! `covib`: the command-line tool of the covib toolkit (spec: `shared/spec/CLI.md`).
+//! `covib`: the command-line tool of the covib toolkit (interface: README.md, `covib --help`).
 //!
 //! Every subcommand runs on the embedded baseline truck unless `--config FILE` names a JSON
-//! object of parameter overrides. Errors go to stderr as lines starting with `error:`, the exit
-//! code is 2, and nothing is written to stdout.
+//! object of parameter overrides. Errors go to stderr: the lines of the message start with
+//! `error:` (clap's usage hints follow them as they are), the exit code is 2, and nothing is
+//! written to stdout. Commands that write files (`study`) write them through [`outdir`]
+//! (protected folders, `run.json`), show progress through [`progress`] and end with a summary.
 
 mod analyze;
+mod args;
+mod limits;
+mod outdir;
 mod output;
 mod params;
+mod progress;
 mod road;
 mod simulate;
 mod study;
+mod summary;
 mod sweep;
 
 use clap::{Parser, Subcommand};
@@ -40,7 +47,7 @@ enum Command {
 }
 
 fn main() {
-    let cli = match Cli::try_parse() {
+    let cli = match args::parse::<Cli>() {
         Ok(cli) => cli,
         Err(e) => {
             use clap::error::ErrorKind;
@@ -48,7 +55,8 @@ fn main() {
                 print!("{e}");
                 std::process::exit(0);
             }
-            output::fail_lines(&e.to_string());
+            eprint!("{}", args::clap_error_text(&e));
+            std::process::exit(2);
         }
     };
     let result = match cli.command {

@@ -1,4 +1,4 @@
-//! Shared output plumbing: formats, error reporting, atomic files, config loading, tables.
+//! Shared output plumbing: formats, error reporting, config loading, tables.
 
 use std::io::Write;
 use std::path::Path;
@@ -6,8 +6,8 @@ use std::path::Path;
 use anyhow::Context;
 use covib_vehicle::Params;
 
-/// Output formats. Each subcommand accepts the subset that CLI.md gives it.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+/// Output formats. Each subcommand accepts its own subset (see [`formats`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Format {
     /// Aligned columns for people.
     Table,
@@ -50,21 +50,56 @@ pub fn load_params(config: Option<&Path>) -> anyhow::Result<Params> {
     }
 }
 
-/// Rejects a `--format` the subcommand does not offer.
-pub fn allow(format: Format, allowed: &[Format], command: &str) -> anyhow::Result<()> {
-    if allowed.contains(&format) {
-        Ok(())
-    } else {
-        let names: Vec<&str> = allowed.iter().map(|f| name(*f)).collect();
-        anyhow::bail!(
-            "`covib {command}` does not offer --format {}; allowed: {}",
-            name(format),
+/// The value parser of a subcommand's `--format`: exactly the formats it writes, so that
+/// `--help` lists those and no others, and any other value is an error naming the allowed
+/// ones.
+pub fn formats(allowed: &'static [Format]) -> FormatParser {
+    FormatParser(allowed)
+}
+
+/// See [`formats`].
+#[derive(Debug, Clone, Copy)]
+pub struct FormatParser(&'static [Format]);
+
+impl clap::builder::TypedValueParser for FormatParser {
+    type Value = Format;
+
+    fn parse_ref(
+        &self,
+        cmd: &clap::Command,
+        arg: Option<&clap::Arg>,
+        value: &std::ffi::OsStr,
+    ) -> Result<Format, clap::Error> {
+        let text = value.to_string_lossy();
+        if let Some(f) = self.0.iter().find(|f| name(**f) == text) {
+            return Ok(*f);
+        }
+        let flag = arg
+            .and_then(|a| a.get_long())
+            .map_or_else(|| "--format".to_string(), |l| format!("--{l}"));
+        let names: Vec<&str> = self.0.iter().map(|f| name(*f)).collect();
+        let msg = format!(
+            "invalid value '{text}' for '{flag}': `covib {}` writes {}; allowed: {}\n",
+            cmd.get_name(),
+            names.join(" or "),
             names.join(", ")
-        )
+        );
+        Err(clap::Error::raw(clap::error::ErrorKind::InvalidValue, msg).with_cmd(cmd))
+    }
+
+    fn possible_values(
+        &self,
+    ) -> Option<Box<dyn Iterator<Item = clap::builder::PossibleValue> + '_>> {
+        Some(Box::new(
+            self.0
+                .iter()
+                .map(|f| clap::builder::PossibleValue::new(name(*f))),
+        ))
     }
 }
 
-fn name(f: Format) -> &'static str {
+/// The name of a format as typed after `--format`.
+pub fn name(f: Format) -> &'static str {
     match f {
         Format::Table => "table",
         Format::Json => "json",
@@ -90,31 +125,6 @@ pub fn json(value: &serde_json::Value) -> String {
     let mut s = serde_json::to_string_pretty(value).expect("a JSON value always serializes");
     s.push('\n');
     s
-}
-
-/// Writes `contents` to `path` atomically: a temporary file in the same folder, then rename.
-pub fn write_atomic(path: &Path, contents: &[u8]) -> anyhow::Result<()> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    let mut tmp = tempfile::NamedTempFile::new_in(dir)
-        .with_context(|| format!("cannot create a temporary file in {}", dir.display()))?;
-    // A temporary file is private (0600); the finished file gets the usual 0644.
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        tmp.as_file()
-            .set_permissions(std::fs::Permissions::from_mode(0o644))
-            .with_context(|| format!("cannot set the permissions of {}", path.display()))?;
-    }
-    tmp.write_all(contents)
-        .and_then(|()| tmp.as_file().sync_all())
-        .with_context(|| format!("cannot write {}", path.display()))?;
-    tmp.persist(path)
-        .map_err(|e| e.error)
-        .with_context(|| format!("cannot move the finished file to {}", path.display()))?;
-    Ok(())
 }
 
 /// A table for people: a heading, then columns aligned (text left, numbers right).

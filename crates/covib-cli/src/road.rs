@@ -7,25 +7,25 @@ use covib_road::{RoadClass, RoadSpec};
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// ISO 8608 road class, A (best) to H.
-    #[arg(long, value_name = "A..H")]
+    #[arg(long, value_name = "A..H", value_parser = crate::args::road_class)]
     class: String,
     /// Profile length, m.
-    #[arg(long, default_value_t = 1000.0)]
+    #[arg(long, value_name = "M", default_value_t = 1000.0, value_parser = crate::limits::road_length())]
     length: f64,
     /// Sample spacing, m (at most 1/(4·n_hi) = 0.088 m for the default band).
-    #[arg(long, default_value_t = 0.05)]
+    #[arg(long, value_name = "M", default_value_t = 0.05, value_parser = crate::limits::road_dx())]
     dx: f64,
     /// Seed of the random phases (ChaCha20).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = crate::args::seed)]
     seed: u64,
     /// Output format: csv (header x_m,left_m,right_m) or json.
-    #[arg(long, value_enum, default_value_t = Format::Csv)]
+    #[arg(long, value_parser = output::formats(&[Format::Csv, Format::Json]), default_value = "csv")]
     format: Format,
 }
 
 /// Runs `covib road`.
 pub fn run(args: &Args) -> anyhow::Result<()> {
-    output::allow(args.format, &[Format::Csv, Format::Json], "road")?;
+    crate::limits::check_road(args.length, args.dx)?;
     let class: RoadClass = args.class.parse()?;
     let road = RoadSpec::new(class, args.length)
         .with_seed(args.seed)

@@ -9,25 +9,25 @@ use covib_road::{OutputSummary, RideConfig, RideSummary, RoadClass, TruckModel};
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// ISO 8608 road class, A (best) to H.
-    #[arg(long, value_name = "A..H")]
+    #[arg(long, value_name = "A..H", default_value = "B", value_parser = crate::args::road_class)]
     road: String,
-    /// Vehicle speed, km/h.
-    #[arg(long = "speed-kmh", value_name = "V")]
+    /// Vehicle speed, km/h (the paper's Fig 4: 40, 60 and 80).
+    #[arg(long = "speed-kmh", value_name = "KM/H", default_value_t = 60.0, value_parser = crate::limits::speed_kmh())]
     speed_kmh: f64,
     /// Simulated duration, s (statistics skip the first 5 s).
-    #[arg(long, default_value_t = 60.0)]
+    #[arg(long, value_name = "S", default_value_t = 60.0, value_parser = crate::limits::duration())]
     duration: f64,
     /// Newmark time step, s (at most 1/(10·v·n_hi)).
-    #[arg(long, default_value_t = 0.001)]
+    #[arg(long, value_name = "S", default_value_t = 0.001, value_parser = crate::limits::time_step())]
     dt: f64,
     /// Seed of the road's random phases (ChaCha20).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = crate::args::seed)]
     seed: u64,
     /// JSON object of parameter overrides (name -> number) over the baseline.
     #[arg(long, value_name = "FILE")]
     config: Option<PathBuf>,
-    /// Output format: table, json, or csv (the time history).
-    #[arg(long, value_enum, default_value_t = Format::Table)]
+    /// Output format (csv: the time history).
+    #[arg(long, value_parser = output::formats(&[Format::Table, Format::Json, Format::Csv]), default_value = "table")]
     format: Format,
 }
 
@@ -42,6 +42,7 @@ fn summary_json(o: &OutputSummary) -> serde_json::Value {
 /// Runs `covib simulate`.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let class: RoadClass = args.road.parse()?;
+    crate::limits::check_simulate(args.speed_kmh, args.duration, args.dt)?;
     let params = output::load_params(args.config.as_deref())?;
     let model = TruckModel::from_params(&params);
     let cfg = RideConfig {

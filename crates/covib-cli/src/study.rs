@@ -1,26 +1,29 @@
 //! `covib study`: the design study (paper §4.2-4.4, §4.8; MODEL.md §5).
 
-use std::io::IsTerminal;
-use std::path::{Path, PathBuf};
-use std::sync::Mutex;
-
-use anyhow::Context;
 use covib_doe::study::{self, StudyConfig, StudySamples};
 
 use crate::output;
+use crate::progress::Progress;
+
+/// The files `covib study` writes (besides `run.json`).
+pub const OUTPUTS: &[&str] = &[
+    "samples.csv",
+    "contributions.csv",
+    "contributions.json",
+    "bpnn.json",
+];
 
 /// Arguments of `covib study`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// Number of Latin hypercube samples (the paper: 10000).
-    #[arg(long)]
+    #[arg(long, value_name = "N", value_parser = crate::args::count("samples", 1, Some(crate::limits::MAX_STUDY_SAMPLES)))]
     samples: usize,
     /// Seed of the design, the hold-out split and the network.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = crate::args::seed)]
     seed: u64,
-    /// Output folder (created if missing).
-    #[arg(long, value_name = "DIR")]
-    out: PathBuf,
+    #[command(flatten)]
+    out: crate::outdir::OutArgs,
     /// Stop after samples.csv (no regression, no network).
     #[arg(long)]
     skip_fit: bool,
@@ -28,9 +31,6 @@ pub struct Args {
 
 /// Runs `covib study`.
 pub fn run(args: &Args) -> anyhow::Result<()> {
-    if args.samples == 0 {
-        anyhow::bail!("--samples must be at least 1, got 0");
-    }
     let min_fit = min_samples_for_fit();
     if !args.skip_fit && args.samples < min_fit {
         anyhow::bail!(
@@ -43,34 +43,46 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             min_fit
         );
     }
-    std::fs::create_dir_all(&args.out)
-        .with_context(|| format!("cannot create the output folder {}", args.out.display()))?;
+    let mut dir = crate::outdir::RunDir::open(&args.out, "study", OUTPUTS)?;
     let config = StudyConfig {
         samples: args.samples,
         seed: args.seed,
     };
     let samples = sample_with_progress(&config)?;
-    write(&args.out.join("samples.csv"), &samples.to_csv())?;
-    if args.skip_fit {
-        return Ok(());
+    dir.write("samples.csv", samples.to_csv().as_bytes())?;
+    let mut fit = None;
+    if !args.skip_fit {
+        let stage = Progress::stage(&format!(
+            "fitting the quadratic surfaces of γ_cab and γ_car ({} terms)",
+            covib_doe::n_quadratic_terms(55)
+        ));
+        let c = study::contribution_study(&samples, args.seed)?;
+        stage.finish();
+        dir.write("contributions.csv", contributions_csv(&c).as_bytes())?;
+        dir.write(
+            "contributions.json",
+            output::json(&contributions_json(&c, &config)).as_bytes(),
+        )?;
+        let stage = Progress::stage("training the 2-10-2 network (γ_cab, γ_car) -> (λ_cab, λ_car)");
+        let net = study::attenuation_network(&samples, args.seed)?;
+        stage.finish();
+        dir.write(
+            "bpnn.json",
+            output::json(&bpnn_json(&net, &config)?).as_bytes(),
+        )?;
+        fit = Some((c, net));
     }
-    note(&format!(
-        "fitting the quadratic surfaces ({} terms) ...",
-        covib_doe::n_quadratic_terms(55)
-    ));
-    let c = study::contribution_study(&samples, args.seed)?;
-    write(&args.out.join("contributions.csv"), &contributions_csv(&c))?;
-    write(
-        &args.out.join("contributions.json"),
-        &output::json(&contributions_json(&c, &config)),
-    )?;
-    note("training the 2-10-2 network ...");
-    let net = study::attenuation_network(&samples, args.seed)?;
-    write(
-        &args.out.join("bpnn.json"),
-        &output::json(&bpnn_json(&net, &config)?),
-    )?;
-    Ok(())
+    let done = dir.commit(&serde_json::json!({
+        "seed": args.seed,
+        "settings": { "samples": args.samples, "skip_fit": args.skip_fit },
+        "parameters": covib_vehicle::Params::baseline().to_json(),
+    }))?;
+    output::emit(&crate::summary::study(
+        &samples,
+        &config,
+        fit.as_ref().map(|(c, n)| (c, n)),
+        &done,
+    ))
 }
 
 /// The smallest sample count whose 80 % training part covers every quadratic term.
@@ -82,40 +94,11 @@ fn min_samples_for_fit() -> usize {
         .unwrap_or(p)
 }
 
-fn note(msg: &str) {
-    if std::io::stderr().is_terminal() {
-        eprintln!("{msg}");
-    }
-}
-
-fn write(path: &Path, text: &str) -> anyhow::Result<()> {
-    output::write_atomic(path, text.as_bytes())
-}
-
 fn sample_with_progress(config: &StudyConfig) -> anyhow::Result<StudySamples> {
-    if !std::io::stderr().is_terminal() {
-        return Ok(study::sample(config, &|_| {})?);
-    }
-    let bar = indicatif::ProgressBar::new(config.samples as u64);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template(
-            "{msg} [{bar:40}] {pos}/{len} samples ({eta} left)",
-        )
-        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
-        .progress_chars("=> "),
-    );
-    bar.set_message("γ and λ");
-    let high = Mutex::new(0usize);
-    let result = study::sample(config, &|n| {
-        if let Ok(mut h) = high.lock()
-            && n > *h
-        {
-            *h = n;
-            bar.set_position(n as u64);
-        }
-    });
-    bar.finish_and_clear();
-    Ok(result?)
+    let bar = Progress::counter("γ and λ of every sample", config.samples as u64, "samples");
+    let samples = study::sample(config, &|n| bar.set(n as u64))?;
+    bar.finish();
+    Ok(samples)
 }
 
 fn contributions_csv(c: &study::ContributionStudy) -> String {

@@ -16,16 +16,16 @@ pub struct Args {
     )]
     param: Vec<String>,
     /// Relative half-range: factors run from 1 - span to 1 + span.
-    #[arg(long, default_value_t = 0.1)]
+    #[arg(long, default_value_t = 0.1, value_parser = crate::limits::span())]
     span: f64,
     /// Number of steps, both ends included (at least 2).
-    #[arg(long, default_value_t = 21)]
+    #[arg(long, default_value_t = 21, value_parser = crate::args::count("steps", 2, None))]
     steps: usize,
     /// JSON object of parameter overrides (name -> number) over the baseline.
     #[arg(long, value_name = "FILE")]
     config: Option<PathBuf>,
-    /// Output format: table, json or csv.
-    #[arg(long, value_enum, default_value_t = Format::Table)]
+    /// Output format.
+    #[arg(long, value_parser = output::formats(&[Format::Table, Format::Json, Format::Csv]), default_value = "table")]
     format: Format,
 }
 
@@ -33,6 +33,7 @@ pub struct Args {
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let params = output::load_params(args.config.as_deref())?;
     let names: Vec<&str> = args.param.iter().map(|s| s.trim()).collect();
+    crate::limits::check_sweep_names(&names)?;
     let s = covib_vehicle::sweep(&params, &names, args.span, args.steps)?;
     let text = match args.format {
         Format::Json => {

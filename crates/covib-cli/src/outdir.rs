@@ -1,0 +1,469 @@
+//! Output folders of the commands that write files (`study` today; `sensitivity`, `optimize`
+//! and `merge` will use the same): a folder that holds anything is protected unless
+//! `--force`, a run's files replace an earlier run's as a whole, and every run leaves a
+//! manifest `DIR/run.json`.
+//!
+//! The rule (also in `--help` of `--force`):
+//! - `--out DIR` must be new or empty. Anything in it, an earlier run's files (those its
+//!   `run.json` lists, or files named like this command's outputs) or files covib did not
+//!   write, is an error that names the folder and what is in it, unless `--force`.
+//! - With `--force` the earlier run's files are removed and the new run's files take their
+//!   place; entries covib did not write are left as they are (and never overwritten: they
+//!   cannot carry an output's name).
+//! - The new files are written into a hidden scratch folder `DIR/.covib-partial-*` and moved
+//!   in only once the run has succeeded, so a run that fails or is interrupted while it
+//!   computes leaves `DIR` as it was. The move itself is journaled: `run.json` is first
+//!   rewritten with `"complete": false` and the list of every file being replaced, and
+//!   rewritten complete at the end; a folder whose `run.json` says incomplete holds an
+//!   interrupted run, which `--force` removes whole.
+//! - A lock file `DIR/.covib-lock` keeps two runs out of one folder at the same time; a
+//!   scratch folder left by a killed run is removed by the next run in that folder.
+
+use std::fs::File;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, bail};
+use sha2::Digest;
+
+/// The manifest every run writes into its folder.
+pub const MANIFEST: &str = "run.json";
+const LOCK: &str = ".covib-lock";
+const SCRATCH_PREFIX: &str = ".covib-partial-";
+
+/// The long help of `--force`: the folder rule in the user's terms.
+pub const FORCE_HELP: &str = "Replace an earlier run in --out.\n\n\
+--out must be new or empty; anything in it is an error unless --force. With --force the \
+earlier run's files (those its run.json lists, and files named like this command's \
+outputs) are removed and the new run's files take their place as a whole; files and \
+folders covib did not write are kept as they are. The new files are written into a \
+hidden scratch folder inside --out and moved in only when the run has succeeded, so a \
+run that fails or is interrupted leaves the folder as it was; a run interrupted while \
+moving its files in is marked \"complete\": false in run.json, and --force replaces it \
+whole.";
+
+/// `--out DIR` and `--force`, for every command that writes a folder.
+#[derive(Debug, clap::Args)]
+pub struct OutArgs {
+    /// Output folder: created if missing, must be new or empty unless --force.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Replace an earlier run in --out (files covib did not write are kept).
+    #[arg(long, long_help = FORCE_HELP)]
+    pub force: bool,
+}
+
+/// One file of a run, as `run.json` lists it.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct FileRecord {
+    /// The file name inside the folder.
+    pub name: String,
+    /// Its size, bytes.
+    pub bytes: u64,
+    /// SHA-256 of its contents, lowercase hex.
+    pub sha256: String,
+}
+
+/// What a finished run left in its folder.
+#[derive(Debug)]
+pub struct Committed {
+    /// The folder.
+    pub dir: PathBuf,
+    /// The files written (`run.json` besides).
+    pub files: Vec<FileRecord>,
+    /// Files of an earlier run that were removed or replaced.
+    pub replaced: Vec<String>,
+    /// Entries covib did not write, kept as they were.
+    pub kept: Vec<String>,
+}
+
+/// An output folder being written: files go to a scratch folder until [`RunDir::commit`].
+pub struct RunDir {
+    dir: PathBuf,
+    command: &'static str,
+    outputs: &'static [&'static str],
+    scratch: Option<tempfile::TempDir>,
+    lock: Option<File>,
+    earlier: Vec<String>,
+    kept: Vec<String>,
+    files: Vec<FileRecord>,
+    created: bool,
+}
+
+/// What an earlier `run.json` says.
+struct Earlier {
+    files: Vec<String>,
+    complete: bool,
+    command_line: Option<String>,
+}
+
+fn read_manifest(path: &Path) -> Option<Earlier> {
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(path).ok()?).ok()?;
+    let mut files = Vec::new();
+    let names = |key: &str| -> Vec<String> {
+        v[key]
+            .as_array()
+            .map(|a| {
+                a.iter()
+                    .filter_map(|f| f.get("name").unwrap_or(f).as_str())
+                    .map(str::to_string)
+                    .collect()
+            })
+            .unwrap_or_default()
+    };
+    files.extend(names("files"));
+    files.extend(names("replacing"));
+    let command_line = v["command_line"].as_array().map(|a| {
+        a.iter()
+            .filter_map(|s| s.as_str())
+            .collect::<Vec<_>>()
+            .join(" ")
+    });
+    Some(Earlier {
+        files,
+        complete: v["complete"].as_bool().unwrap_or(false),
+        command_line,
+    })
+}
+
+/// A plain file name (no folder part), as a manifest may list.
+fn plain_name(name: &str) -> bool {
+    !name.is_empty()
+        && name != "."
+        && name != ".."
+        && !name.contains(['/', '\\'])
+        && Path::new(name).components().count() == 1
+}
+
+fn list(names: &[String]) -> String {
+    const SHOWN: usize = 8;
+    let mut s = names
+        .iter()
+        .take(SHOWN)
+        .cloned()
+        .collect::<Vec<_>>()
+        .join(", ");
+    if names.len() > SHOWN {
+        s.push_str(&format!(" and {} more", names.len() - SHOWN));
+    }
+    s
+}
+
+impl RunDir {
+    /// Opens `out.out` for a run of `covib <command>` whose files are named in `outputs`,
+    /// applying the folder rule (module docs).
+    ///
+    /// # Errors
+    /// The path is a file; the folder cannot be created or locked; it is in use by another
+    /// run; it holds anything and `out.force` is not set.
+    pub fn open(
+        out: &OutArgs,
+        command: &'static str,
+        outputs: &'static [&'static str],
+    ) -> anyhow::Result<RunDir> {
+        let dir = out.out.clone();
+        let created = match std::fs::metadata(&dir) {
+            Ok(m) if m.is_dir() => false,
+            Ok(_) => bail!(
+                "the output folder {} is a file, not a folder: choose another --out",
+                dir.display()
+            ),
+            Err(_) => {
+                std::fs::create_dir_all(&dir).with_context(|| {
+                    format!("cannot create the output folder {}", dir.display())
+                })?;
+                true
+            }
+        };
+        let mut run = RunDir {
+            dir,
+            command,
+            outputs,
+            scratch: None,
+            lock: None,
+            earlier: Vec::new(),
+            kept: Vec::new(),
+            files: Vec::new(),
+            created,
+        };
+        run.lock()?;
+        run.survey(out.force)?;
+        let scratch = tempfile::Builder::new()
+            .prefix(SCRATCH_PREFIX)
+            .tempdir_in(&run.dir)
+            .with_context(|| {
+                format!(
+                    "cannot create a scratch folder in the output folder {}",
+                    run.dir.display()
+                )
+            })?;
+        run.scratch = Some(scratch);
+        Ok(run)
+    }
+
+    fn lock(&mut self) -> anyhow::Result<()> {
+        let path = self.dir.join(LOCK);
+        let file = std::fs::OpenOptions::new()
+            .create(true)
+            .truncate(false)
+            .write(true)
+            .open(&path)
+            .with_context(|| {
+                format!(
+                    "cannot write into the output folder {} (creating {LOCK})",
+                    self.dir.display()
+                )
+            })?;
+        match file.try_lock() {
+            Ok(()) => {
+                self.lock = Some(file);
+                Ok(())
+            }
+            Err(std::fs::TryLockError::WouldBlock) => bail!(
+                "another covib run is writing to the output folder {}: wait for it to finish, \
+                 or choose another --out",
+                self.dir.display()
+            ),
+            Err(std::fs::TryLockError::Error(e)) => Err(e)
+                .with_context(|| format!("cannot lock the output folder {}", self.dir.display())),
+        }
+    }
+
+    /// Sorts what is in the folder into the earlier run's files and entries covib did not
+    /// write; removes stale scratch folders; refuses anything without `force`.
+    fn survey(&mut self, force: bool) -> anyhow::Result<()> {
+        let mut names = Vec::new();
+        let entries = std::fs::read_dir(&self.dir)
+            .with_context(|| format!("cannot list the output folder {}", self.dir.display()))?;
+        for e in entries {
+            let e = e.with_context(|| format!("cannot list {}", self.dir.display()))?;
+            let name = e.file_name().to_string_lossy().into_owned();
+            if name == LOCK {
+                continue;
+            }
+            let is_dir = e.file_type().map(|t| t.is_dir()).unwrap_or(false);
+            if name.starts_with(SCRATCH_PREFIX) && is_dir {
+                // We hold the lock, so the run that made it is gone: its files are an
+                // unfinished computation, never a result.
+                std::fs::remove_dir_all(e.path()).with_context(|| {
+                    format!(
+                        "cannot remove the scratch folder {} of an interrupted run",
+                        e.path().display()
+                    )
+                })?;
+                continue;
+            }
+            names.push((name, is_dir));
+        }
+        names.sort();
+        let manifest = read_manifest(&self.dir.join(MANIFEST));
+        let listed: Vec<&str> = manifest
+            .as_ref()
+            .map(|m| m.files.iter().map(String::as_str).collect())
+            .unwrap_or_default();
+        for (name, is_dir) in names {
+            let ours = !is_dir
+                && (name == MANIFEST
+                    || self.outputs.contains(&name.as_str())
+                    || (plain_name(&name) && listed.contains(&name.as_str())));
+            if ours {
+                self.earlier.push(name);
+            } else {
+                self.kept
+                    .push(if is_dir { format!("{name}/") } else { name });
+            }
+        }
+        if force || (self.earlier.is_empty() && self.kept.is_empty()) {
+            return Ok(());
+        }
+        let mut parts = Vec::new();
+        if !self.earlier.is_empty() {
+            let what = match &manifest {
+                Some(m) if !m.complete => "an interrupted covib run".to_string(),
+                Some(m) => match &m.command_line {
+                    Some(c) => format!("an earlier run (`{c}`)"),
+                    None => "an earlier covib run".to_string(),
+                },
+                None if self.earlier.iter().any(|n| n == MANIFEST) => {
+                    "an earlier covib run (its run.json is unreadable)".to_string()
+                }
+                None => "files of an earlier covib run".to_string(),
+            };
+            parts.push(format!("{what}: {}", list(&self.earlier)));
+        }
+        if !self.kept.is_empty() {
+            parts.push(format!(
+                "{} {} covib did not write: {}",
+                self.kept.len(),
+                if self.kept.len() == 1 {
+                    "entry"
+                } else {
+                    "entries"
+                },
+                list(&self.kept)
+            ));
+        }
+        bail!(
+            "the output folder {} is not empty; it holds {}\n\
+             use --force to replace the earlier run's files (entries covib did not write are \
+             kept), or choose another --out",
+            self.dir.display(),
+            parts.join("; and ")
+        )
+    }
+
+    fn scratch(&self) -> &Path {
+        self.scratch
+            .as_ref()
+            .map_or(self.dir.as_path(), tempfile::TempDir::path)
+    }
+
+    /// Writes one output file of the run (into the scratch folder until [`RunDir::commit`]).
+    ///
+    /// # Errors
+    /// `name` is not one of the command's outputs (a bug), or the file cannot be written.
+    pub fn write(&mut self, name: &str, contents: &[u8]) -> anyhow::Result<()> {
+        if !self.outputs.contains(&name) || name == MANIFEST {
+            bail!(
+                "internal error: `covib {}` does not declare the output file {name}",
+                self.command
+            );
+        }
+        let path = self.scratch().join(name);
+        let mut f = File::create(&path)
+            .with_context(|| format!("cannot write {name} in {}", self.dir.display()))?;
+        f.write_all(contents)
+            .and_then(|()| f.sync_all())
+            .with_context(|| format!("cannot write {name} in {}", self.dir.display()))?;
+        self.files.retain(|r| r.name != name);
+        self.files.push(FileRecord {
+            name: name.to_string(),
+            bytes: contents.len() as u64,
+            sha256: format!("{:x}", sha2::Sha256::digest(contents)),
+        });
+        Ok(())
+    }
+
+    fn manifest(&self, info: &serde_json::Value, replacing: Option<&[String]>) -> Vec<u8> {
+        let command_line: Vec<String> = std::env::args_os()
+            .map(|a| a.to_string_lossy().into_owned())
+            .collect();
+        let mut v = serde_json::json!({
+            "covib_version": env!("CARGO_PKG_VERSION"),
+            "command": self.command,
+            "command_line": command_line,
+            "complete": replacing.is_none(),
+        });
+        if let (Some(obj), Some(extra)) = (v.as_object_mut(), info.as_object()) {
+            for (k, x) in extra {
+                obj.insert(k.clone(), x.clone());
+            }
+        }
+        v["files"] = serde_json::json!(self.files);
+        if let Some(r) = replacing {
+            v["replacing"] = serde_json::json!(r);
+        }
+        crate::output::json(&v).into_bytes()
+    }
+
+    /// Writes `bytes` as `name` in the scratch folder, then renames it into the folder.
+    fn place_manifest(&self, bytes: &[u8]) -> anyhow::Result<()> {
+        let tmp = self.scratch().join(MANIFEST);
+        let mut f = File::create(&tmp)
+            .with_context(|| format!("cannot write {MANIFEST} in {}", self.dir.display()))?;
+        f.write_all(bytes)
+            .and_then(|()| f.sync_all())
+            .with_context(|| format!("cannot write {MANIFEST} in {}", self.dir.display()))?;
+        std::fs::rename(&tmp, self.dir.join(MANIFEST))
+            .with_context(|| format!("cannot move {MANIFEST} into {}", self.dir.display()))
+    }
+
+    /// Moves the run's files into the folder, replacing the earlier run's, and writes
+    /// `run.json` with `info`'s keys (seed, parameters, settings) besides the command line,
+    /// the version and the files with their sizes and SHA-256.
+    ///
+    /// # Errors
+    /// A file cannot be removed, moved or written.
+    pub fn commit(mut self, info: &serde_json::Value) -> anyhow::Result<Committed> {
+        let new: Vec<String> = self.files.iter().map(|f| f.name.clone()).collect();
+        let mut replacing: Vec<String> = self
+            .earlier
+            .iter()
+            .filter(|n| *n != MANIFEST)
+            .cloned()
+            .collect();
+        for n in &new {
+            if !replacing.contains(n) {
+                replacing.push(n.clone());
+            }
+        }
+        // 1. The journal: from here until step 4 the folder says it is being replaced.
+        self.place_manifest(&self.manifest(info, Some(&replacing)))?;
+        // 2. The earlier run's files that the new run does not write.
+        for n in self.earlier.iter().filter(|n| *n != MANIFEST) {
+            if !new.contains(n) {
+                match std::fs::remove_file(self.dir.join(n)) {
+                    Ok(()) => {}
+                    Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+                    Err(e) => {
+                        return Err(e).with_context(|| {
+                            format!(
+                                "cannot remove {n}, a file of the earlier run in {}",
+                                self.dir.display()
+                            )
+                        });
+                    }
+                }
+            }
+        }
+        // 3. The new files, each by one rename.
+        for n in &new {
+            std::fs::rename(self.scratch().join(n), self.dir.join(n))
+                .with_context(|| format!("cannot move {n} into {}", self.dir.display()))?;
+        }
+        // 4. The complete manifest.
+        self.place_manifest(&self.manifest(info, None))?;
+        if let Ok(d) = File::open(&self.dir) {
+            let _ = d.sync_all();
+        }
+        let replaced = self
+            .earlier
+            .iter()
+            .filter(|n| *n != MANIFEST)
+            .cloned()
+            .collect();
+        self.created = false;
+        Ok(Committed {
+            dir: self.dir.clone(),
+            files: self.files.clone(),
+            replaced,
+            kept: self.kept.clone(),
+        })
+    }
+}
+
+impl Drop for RunDir {
+    fn drop(&mut self) {
+        drop(self.scratch.take());
+        if self.lock.take().is_some() {
+            let _ = std::fs::remove_file(self.dir.join(LOCK));
+        }
+        if self.created {
+            // A folder this run created and did not fill: leave no empty folder behind.
+            let _ = std::fs::remove_dir(&self.dir);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn manifest_names_must_be_plain() {
+        assert!(plain_name("samples.csv"));
+        for bad in ["", ".", "..", "../x", "a/b", "/etc/passwd", "a\\b"] {
+            assert!(!plain_name(bad), "{bad}");
+        }
+    }
+}

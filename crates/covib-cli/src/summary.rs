@@ -1,0 +1,129 @@
+//! The short summaries on stdout that end the commands writing files: what was computed,
+//! the headline numbers and where the files are.
+
+use covib_doe::TrainedNet;
+use covib_doe::study::{ContributionStudy, RESPONSES, StudyConfig, StudySamples};
+
+use crate::outdir::{Committed, MANIFEST};
+use crate::output::{self, Table};
+
+/// A size for people: bytes, kB, MB (powers of 1000).
+pub fn size(bytes: u64) -> String {
+    let b = bytes as f64;
+    if b < 1e3 {
+        format!("{bytes} B")
+    } else if b < 1e6 {
+        format!("{:.1} kB", b / 1e3)
+    } else {
+        format!("{:.1} MB", b / 1e6)
+    }
+}
+
+/// The files of a finished run, what it replaced and what it kept.
+pub fn files(done: &Committed) -> String {
+    let mut t = Table::new(&["file", "size", "sha256"], &[false, true, false]);
+    for f in &done.files {
+        t.row(vec![
+            f.name.clone(),
+            size(f.bytes),
+            f.sha256[..16].to_string(),
+        ]);
+    }
+    t.row(vec![
+        MANIFEST.to_string(),
+        String::new(),
+        "(this run's manifest)".into(),
+    ]);
+    let mut s = format!("files in {}:\n{}", done.dir.display(), t.render());
+    if !done.replaced.is_empty() {
+        s.push_str(&format!(
+            "replaced the earlier run's {} file(s): {}\n",
+            done.replaced.len(),
+            done.replaced.join(", ")
+        ));
+    }
+    if !done.kept.is_empty() {
+        s.push_str(&format!(
+            "kept {} {} covib did not write: {}\n",
+            done.kept.len(),
+            if done.kept.len() == 1 {
+                "entry"
+            } else {
+                "entries"
+            },
+            done.kept.join(", ")
+        ));
+    }
+    s
+}
+
+/// The summary of `covib study`.
+pub fn study(
+    samples: &StudySamples,
+    config: &StudyConfig,
+    fit: Option<(&ContributionStudy, &TrainedNet)>,
+    done: &Committed,
+) -> String {
+    let mut s = format!(
+        "covib study: {} Latin hypercube samples of the {} study variables, seed {}\n\n",
+        samples.len(),
+        samples.variables.len(),
+        config.seed
+    );
+    let mut ranges = Table::new(&["response", "min", "max"], &[false, true, true]);
+    for (k, name) in RESPONSES.iter().enumerate() {
+        let r = samples.response(k);
+        let lo = r.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = r.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        ranges.row(vec![
+            name.to_string(),
+            output::num(lo, 6),
+            output::num(hi, 6),
+        ]);
+    }
+    s.push_str(&ranges.render());
+    match fit {
+        None => s.push_str("\n--skip-fit: no regression, no network\n"),
+        Some((c, net)) => {
+            let r2 = |q: &covib_doe::QuadraticSurface| {
+                q.held_out().map_or_else(
+                    || output::num(q.r_squared(), 6),
+                    |h| output::num(h.r_squared, 6),
+                )
+            };
+            s.push_str(&format!(
+                "\ntop five contributions (quadratic regression; held-out R² {} for γ_cab, {} for \
+                 γ_car)\n",
+                r2(&c.surface_cab),
+                r2(&c.surface_car)
+            ));
+            let mut top = Table::new(
+                &["rank", "γ_cab", "%", "γ_car", "%"],
+                &[true, false, true, false, true],
+            );
+            for rank in 1..=5.min(c.rows.len()) {
+                let cab = c.rows.iter().find(|r| r.rank_cab == rank);
+                let car = c.rows.iter().find(|r| r.rank_car == rank);
+                top.row(vec![
+                    rank.to_string(),
+                    cab.map_or(String::new(), |r| r.name.to_string()),
+                    cab.map_or(String::new(), |r| format!("{:.2}", r.cab)),
+                    car.map_or(String::new(), |r| r.name.to_string()),
+                    car.map_or(String::new(), |r| format!("{:.2}", r.car)),
+                ]);
+            }
+            s.push_str(&top.render());
+            let mse = net.test_mse().unwrap_or(&[]);
+            let m = |i: usize| mse.get(i).map_or("n/a".to_string(), |x| output::num(*x, 4));
+            s.push_str(&format!(
+                "\nnetwork 2-10-2 (γ_cab, γ_car) -> (λ_cab, λ_car): test MSE {} (λ_cab), {} \
+                 (λ_car) on the [0, 1] scale of each output\n",
+                m(0),
+                m(1)
+            ));
+        }
+    }
+    s.push('\n');
+    s.push_str(&files(done));
+    s
+}
