@@ -79,3 +79,21 @@ fn the_csv_history_after_settling_gives_the_json_rms() {
         );
     }
 }
+
+#[test]
+fn a_simulation_shows_progress_on_a_terminal_only() {
+    let r = covib_tests::run_on_terminal(&RUN);
+    assert!(r.status.success(), "{}", r.terminal);
+    assert!(
+        r.terminal
+            .contains("simulating the 15-DOF response: done in"),
+        "{}",
+        r.terminal
+    );
+    assert!(r.stdout.contains("carriage floor") && !r.stdout.contains("done in"));
+    let o = run(&RUN);
+    assert!(
+        o.status.success() && o.stderr.is_empty(),
+        "silent off a terminal"
+    );
+}

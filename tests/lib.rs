@@ -1,8 +1,9 @@
 //! Workspace-level integration tests: they run the `covib` binary end to end.
 //!
 //! The test files live beside this one (`tests/*.rs`, declared in `Cargo.toml`). The helpers
-//! here locate the binary that `cargo test --workspace` builds (cargo builds `covib` because
-//! the `covib-cli` package has an integration test of its own) and run it.
+//! here locate the binary that `cargo test --workspace` (or `cargo test -p covib-cli -p
+//! covib-tests`) builds (cargo builds `covib` because the `covib-cli` package has an
+//! integration test of its own), refuse a binary older than the sources, and run it.
 
 use std::path::PathBuf;
 use std::process::{Command, Output};
@@ -22,10 +23,62 @@ pub fn covib() -> PathBuf {
     let bin = dir.join(format!("covib{}", std::env::consts::EXE_SUFFIX));
     assert!(
         bin.exists(),
-        "{} is missing: run `cargo test --workspace`, or `cargo build -p covib-cli` first",
+        "{} is missing: run `cargo test -p covib-cli -p covib-tests` or `cargo test --workspace`",
         bin.display()
     );
+    static FRESH: std::sync::OnceLock<()> = std::sync::OnceLock::new();
+    FRESH.get_or_init(|| assert_fresh(&bin));
     bin
+}
+
+/// Panics if a source file of the workspace's crates is newer than the binary: the tests
+/// would check an old `covib`. (`cargo test -p covib-tests` alone does not rebuild it; a
+/// test run that names `covib-cli` too, or the whole workspace, does.)
+fn assert_fresh(bin: &std::path::Path) {
+    fn newest(dir: &std::path::Path, best: &mut Option<(std::time::SystemTime, PathBuf)>) {
+        let Ok(entries) = std::fs::read_dir(dir) else {
+            return;
+        };
+        for e in entries.flatten() {
+            let path = e.path();
+            if path.is_dir() {
+                newest(&path, best);
+            } else if let Ok(t) = e.metadata().and_then(|m| m.modified())
+                && best.as_ref().is_none_or(|(b, _)| t > *b)
+            {
+                *best = Some((t, path));
+            }
+        }
+    }
+    let Ok(built) = std::fs::metadata(bin).and_then(|m| m.modified()) else {
+        return;
+    };
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("tests/ is inside the workspace");
+    let mut best = None;
+    if let Ok(crates) = std::fs::read_dir(root.join("crates")) {
+        for c in crates.flatten() {
+            newest(&c.path().join("src"), &mut best);
+            newest_file(&c.path().join("Cargo.toml"), &mut best);
+        }
+    }
+    fn newest_file(p: &std::path::Path, best: &mut Option<(std::time::SystemTime, PathBuf)>) {
+        if let Ok(t) = std::fs::metadata(p).and_then(|m| m.modified())
+            && best.as_ref().is_none_or(|(b, _)| t > *b)
+        {
+            *best = Some((t, p.to_path_buf()));
+        }
+    }
+    if let Some((t, path)) = best {
+        assert!(
+            t <= built,
+            "{} was built before {} changed: run `cargo test -p covib-cli -p covib-tests` \
+             (or `cargo test --workspace`), which rebuilds it",
+            bin.display(),
+            path.display()
+        );
+    }
 }
 
 /// Runs `covib` with `args` and returns its output.

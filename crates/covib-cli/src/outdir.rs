@@ -32,15 +32,16 @@ const LOCK: &str = ".covib-lock";
 const SCRATCH_PREFIX: &str = ".covib-partial-";
 
 /// The long help of `--force`: the folder rule in the user's terms.
-pub const FORCE_HELP: &str = "Replace an earlier run in --out.\n\n\
---out must be new or empty; anything in it is an error unless --force. With --force the \
-earlier run's files (those its run.json lists, and files named like this command's \
-outputs) are removed and the new run's files take their place as a whole; files and \
-folders covib did not write are kept as they are. The new files are written into a \
-hidden scratch folder inside --out and moved in only when the run has succeeded, so a \
-run that fails or is interrupted leaves the folder as it was; a run interrupted while \
-moving its files in is marked \"complete\": false in run.json, and --force replaces it \
-whole.";
+pub const FORCE_HELP: &str = "Replace an earlier run in --out.
+
+--out must be new or empty: anything in it is an error unless --force.
+With --force the earlier run's files (those its run.json lists, and files
+named like this command's outputs) are removed and the new run's files take
+their place as a whole; files and folders covib did not write are kept.
+The new files are written into a hidden scratch folder inside --out and moved
+in only when the run has succeeded, so a run that fails or is interrupted
+leaves the folder as it was. A run interrupted while moving its files in says
+\"complete\": false in its run.json; --force replaces it whole.";
 
 /// `--out DIR` and `--force`, for every command that writes a folder.
 #[derive(Debug, clap::Args)]

@@ -52,7 +52,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         ..RideConfig::kmh(class, args.speed_kmh)
     };
     cfg.validate()?;
+    let stage = crate::progress::Progress::stage("simulating the 15-DOF response");
     let response = covib_road::simulate(&model, &cfg)?;
+    stage.finish();
     let text = match args.format {
         Format::Csv => {
             let n = response.carriage_floor.len();

@@ -16,7 +16,7 @@ pub const OUTPUTS: &[&str] = &[
 /// Arguments of `covib study`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Number of Latin hypercube samples (the paper: 10000).
+    /// Number of Latin hypercube samples (the paper: 10000; at most 1000000).
     #[arg(long, value_name = "N", value_parser = crate::args::count("samples", 1, Some(crate::limits::MAX_STUDY_SAMPLES)))]
     samples: usize,
     /// Seed of the design, the hold-out split and the network.
