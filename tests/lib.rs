@@ -73,8 +73,8 @@ fn assert_fresh(bin: &std::path::Path) {
     if let Some((t, path)) = best {
         assert!(
             t <= built,
-            "{} was built before {} changed: run `cargo test -p covib-cli -p covib-tests` \
-             (or `cargo test --workspace`), which rebuilds it",
+            "{} was built before {} changed: run `cargo test -p covib-cli -p covib-tests` (no --test \
+             filter) or `cargo test --workspace`, which rebuild it",
             bin.display(),
             path.display()
         );

@@ -29,7 +29,7 @@ impl Progress {
     pub fn counter(what: &str, len: u64, unit: &str) -> Self {
         let bar = on_terminal().then(|| {
             let bar = ProgressBar::new(len);
-            let template = format!("{{msg}} [{{bar:40}}] {{pos}}/{{len}} {unit} ({{eta}} left)");
+            let template = format!("{{msg}} [{{wide_bar}}] {{pos}}/{{len}} {unit} ({{eta}} left)");
             bar.set_style(
                 ProgressStyle::with_template(&template)
                     .unwrap_or_else(|_| ProgressStyle::default_bar())
