@@ -81,7 +81,10 @@ impl clap::builder::TypedValueParser for FormatParser {
         let msg = format!(
             "invalid value '{text}' for '{flag}': `covib {}` writes {}; allowed: {}\n",
             cmd.get_name(),
-            names.join(" or "),
+            match names.split_last() {
+                Some((last, rest)) if !rest.is_empty() => format!("{} or {last}", rest.join(", ")),
+                _ => names.join(""),
+            },
             names.join(", ")
         );
         Err(clap::Error::raw(clap::error::ErrorKind::InvalidValue, msg).with_cmd(cmd))
