@@ -30,7 +30,7 @@ fn baseline_analyze_json_has_every_key() {
         assert!(m["oscillatory"].is_boolean());
     }
     let params = v["parameters"].as_object().unwrap();
-    assert_eq!(params.len(), covib_vehicle::REGISTRY.len());
+    assert_eq!(params.len(), covib_vehicle::registry::all().len());
     assert_eq!(params["l1"].as_f64(), Some(3.2));
     // The claim C1 (paper §4.5): γ_car much larger than γ_cab.
     assert!(
@@ -113,16 +113,32 @@ fn every_problem_of_a_config_is_listed() {
 }
 
 #[test]
-fn unstable_system_is_an_error_naming_the_eigenvalue() {
-    // Without any damping the system is conservative: no attenuation coefficient exists.
-    let zero: Vec<String> = covib_vehicle::REGISTRY
+fn undamped_system_keeps_its_modes_and_warns_that_lambda_is_undefined() {
+    // Without any damping the system is conservative: no attenuation coefficient exists,
+    // but the modes, γ and the static state do (docs/SYSTEM.md "Names and errors").
+    let zero: Vec<String> = covib_vehicle::registry::all()
         .iter()
         .filter(|s| s.name.starts_with("c_") && !s.name.starts_with("c_tyre"))
         .map(|s| format!("\"{}\": 0", s.name))
         .collect();
     let f = temp_file(&format!("{{{}}}", zero.join(",")));
-    let err = assert_error(&run(&["analyze", "--config", f.path().to_str().unwrap()]));
-    assert!(err.contains("eigenvalue"), "{err}");
+    let path = f.path().to_str().unwrap();
+    let o = run(&["analyze", "--config", path, "--format", "json"]);
+    assert!(o.status.success(), "{}", covib_tests::stderr(&o));
+    let err = covib_tests::stderr(&o);
+    assert!(err.starts_with("warning: ") && err.contains("eigenvalue"), "{err}");
+    assert!(err.contains("c_cab1 = 0"), "the warning names the changed values: {err}");
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert!(v["attenuation"]["cab"].is_null() && v["attenuation"]["carriage"].is_null());
+    assert!(v["coupling"]["cab"].as_f64().unwrap() > 0.0);
+    // Undamped: every mode of D_coupled is a pair on the imaginary axis.
+    let modes = v["modes"].as_array().unwrap();
+    assert_eq!(modes.len(), 9);
+    assert!(modes.iter().all(|m| m["damping_ratio"].as_f64().unwrap().abs() < 1e-9));
+    assert_eq!(v["normal_modes"].as_array().unwrap().len(), 15);
+    let t = run(&["analyze", "--config", path]);
+    assert!(t.status.success());
+    assert!(stdout(&t).contains("undefined"), "{}", stdout(&t));
 }
 
 #[test]
@@ -149,7 +165,7 @@ fn other_bad_inputs_are_errors() {
 fn params_lists_every_parameter_in_every_format() {
     let v = json(&["params", "--format", "json"]);
     let rows = v["parameters"].as_array().unwrap();
-    assert_eq!(rows.len(), covib_vehicle::REGISTRY.len());
+    assert_eq!(rows.len(), covib_vehicle::registry::all().len());
     assert_eq!(rows.iter().filter(|r| r["role"] == "design").count(), 52);
     assert_eq!(rows.iter().filter(|r| r["study"] == true).count(), 55);
     let l1 = rows.iter().find(|r| r["name"] == "l1").unwrap();
@@ -157,7 +173,7 @@ fn params_lists_every_parameter_in_every_format() {
     assert!((l1["lower"].as_f64().unwrap() - 2.88).abs() < 1e-12); // Table 1
     let csv = stdout(&run(&["params", "--format", "csv"]));
     assert!(csv.starts_with("name,meaning,unit,baseline,lower,upper,role,study\n"));
-    assert_eq!(csv.lines().count(), covib_vehicle::REGISTRY.len() + 1);
+    assert_eq!(csv.lines().count(), covib_vehicle::registry::all().len() + 1);
     let table = stdout(&run(&["params"]));
     assert!(table.contains("k_sus4") && table.contains("N/m"));
 }
@@ -200,7 +216,10 @@ fn sweep_formats_agree() {
 #[test]
 fn analyze_mode_fields_agree_with_their_eigenvalue() {
     let v = json(&["analyze", "--format", "json"]);
-    let coords = covib_vehicle::analysis::COORDINATES;
+    let coords: Vec<(String, String)> = ["chassis", "cab", "carriage"]
+        .iter()
+        .flat_map(|b| ["bounce", "roll", "pitch"].map(|m| (b.to_string(), m.to_string())))
+        .collect();
     for m in v["modes"].as_array().unwrap() {
         let (re, im) = (
             m["eigenvalue"]["re"].as_f64().unwrap(),
@@ -231,7 +250,7 @@ fn analyze_mode_fields_agree_with_their_eigenvalue() {
         assert!(
             coords
                 .iter()
-                .any(|(b, dof)| b.name() == body && *dof == motion),
+                .any(|(b, dof)| b == body && dof == motion),
             "{body} {motion} is a coordinate of the truck"
         );
         let share = d["kinetic_energy_share"].as_f64().unwrap();
@@ -255,7 +274,7 @@ proptest! {
         let mut cfg = serde_json::Map::new();
         for (s, u) in study.iter().zip(&u) {
             let x = s.lower() + u * (s.upper() - s.lower());
-            params.set(s.name, x).unwrap();
+            params.set(&s.name, x).unwrap();
             cfg.insert(s.name.to_string(), serde_json::json!(x));
         }
         let f = temp_file(&Value::Object(cfg).to_string());

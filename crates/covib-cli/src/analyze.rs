@@ -1,15 +1,20 @@
-//! `covib analyze`: coupling and attenuation coefficients and modes.
+//! `covib analyze`: everything every system gets (docs/SYSTEM.md "Outputs"): the normal
+//! modes with their energy distribution, the damped modes, the static state under gravity,
+//! and with a `[coupling]` section the coupling and attenuation coefficients and the modes of
+//! `D_coupled`.
 
-use std::path::PathBuf;
+use covib_coupling::CouplingError;
+use covib_system::{Analysis, CouplingAnalysis};
 
+use crate::modes_text::{self, argmax, energy_grid, mode_json, mode_table};
 use crate::output::{self, Format, Table};
+use crate::system::{Loaded, SystemArgs};
 
 /// Arguments of `covib analyze`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// JSON object of parameter overrides (name -> number) over the baseline.
-    #[arg(long, value_name = "FILE")]
-    config: Option<PathBuf>,
+    #[command(flatten)]
+    system: SystemArgs,
     /// Output format.
     #[arg(long, value_parser = output::formats(&[Format::Table, Format::Json]), default_value = "table")]
     format: Format,
@@ -17,91 +22,213 @@ pub struct Args {
 
 /// Runs `covib analyze`.
 pub fn run(args: &Args) -> anyhow::Result<()> {
-    let params = output::load_params(args.config.as_deref())?;
-    let a = covib_vehicle::analyze(&params)?;
-    let c = a.coefficients;
-    let text = if args.format == Format::Json {
-        let modes: Vec<serde_json::Value> = a
-            .modes
-            .iter()
-            .map(|m| {
-                let mut v = serde_json::json!({
-                    "frequency_hz": m.frequency_hz,
-                    "damping_ratio": m.damping_ratio,
-                    "oscillatory": m.oscillatory,
-                    "eigenvalue": { "re": m.eigenvalue.re, "im": m.eigenvalue.im },
-                });
-                let ((body, dof), share) = covib_vehicle::analysis::dominant_motion(&params, m);
-                v["dominant"] = serde_json::json!({ "body": body.name(), "motion": dof, "kinetic_energy_share": share });
-                if let Some(tc) = m.time_constant {
-                    v["time_constant_s"] = serde_json::json!(tc);
-                }
-                v
+    let loaded = args.system.load()?;
+    let a = loaded.model.analyze(&loaded.values)?;
+    if let Some(c) = &a.coupling
+        && let Err(e) = &c.lambda
+    {
+        output::warn(&unstable_warning(e, &loaded));
+    }
+    let text = match args.format {
+        Format::Json => output::json(&json(&loaded, &a)),
+        _ => table(&loaded, &a),
+    };
+    output::emit(&text)
+}
+
+/// Why λ is missing, in the user's terms: the eigenvalue, and the values `--config` moved.
+fn unstable_warning(e: &CouplingError, loaded: &Loaded) -> String {
+    let moved = loaded
+        .changed_text()
+        .map_or(String::new(), |c| format!(" (with {c} from --config)"));
+    format!(
+        "the attenuation coefficients λ do not exist for this system{moved}: {e}; λ needs a \
+         coupling set whose motions all decay (every mount set damped); everything else is \
+         reported"
+    )
+}
+
+fn coupling_json(c: &CouplingAnalysis) -> (serde_json::Value, serde_json::Value, serde_json::Value) {
+    let gamma: serde_json::Map<String, serde_json::Value> = c
+        .names
+        .iter()
+        .zip(&c.gamma)
+        .map(|(n, g)| (n.clone(), serde_json::json!(g)))
+        .collect();
+    let lambda: serde_json::Map<String, serde_json::Value> = c
+        .names
+        .iter()
+        .enumerate()
+        .map(|(i, n)| {
+            let v = c.lambda.as_ref().ok().map(|l| l[i]);
+            (n.clone(), serde_json::json!(v))
+        })
+        .collect();
+    let modes: Vec<serde_json::Value> = c
+        .modes
+        .iter()
+        .map(|m| mode_json(&c.mass, &c.coordinates, m))
+        .collect();
+    (gamma.into(), lambda.into(), modes.into())
+}
+
+fn json(loaded: &Loaded, a: &Analysis) -> serde_json::Value {
+    let mut v = serde_json::json!({
+        "system": { "name": loaded.model.name, "file": loaded.model.origin },
+        "parameters": loaded.parameters_json(),
+    });
+    if let Some(c) = &a.coupling {
+        let (g, l, m) = coupling_json(c);
+        v["coupling"] = g;
+        v["attenuation"] = l;
+        v["modes"] = m;
+    }
+    let normal: Vec<serde_json::Value> = a
+        .normal_modes
+        .iter()
+        .map(|m| {
+            let energy: serde_json::Map<String, serde_json::Value> = a
+                .coordinates
+                .iter()
+                .zip(&m.energy_pct)
+                .map(|(k, e)| (k.clone(), serde_json::json!(e)))
+                .collect();
+            serde_json::json!({
+                "frequency_hz": m.frequency_hz,
+                "energy_pct": energy,
+                "dominant": a.coordinates[argmax(&m.energy_pct)],
             })
-            .collect();
-        output::json(&serde_json::json!({
-            "coupling": { "cab": c.gamma_cab, "carriage": c.gamma_car },
-            "attenuation": { "cab": c.lambda_cab, "carriage": c.lambda_car },
-            "modes": modes,
-            "parameters": params.to_json(),
-        }))
-    } else {
+        })
+        .collect();
+    v["normal_modes"] = normal.into();
+    let mass = whole_mass(loaded, a);
+    let damped: Vec<serde_json::Value> = a
+        .damped_modes
+        .iter()
+        .map(|m| mode_json(&mass, &a.coordinates, m))
+        .collect();
+    v["damped_modes"] = damped.into();
+    let displacement: serde_json::Map<String, serde_json::Value> = a
+        .coordinates
+        .iter()
+        .zip(a.statics.displacement.iter())
+        .map(|(k, q)| (k.clone(), serde_json::json!(q)))
+        .collect();
+    let mounts: serde_json::Map<String, serde_json::Value> = loaded
+        .model
+        .mounts
+        .iter()
+        .zip(&a.statics.mounts)
+        .map(|(m, l)| {
+            (
+                m.name.clone(),
+                serde_json::json!({ "deformation_m": l.deformation_m, "force_n": l.force_n }),
+            )
+        })
+        .collect();
+    v["static"] = serde_json::json!({
+        "gravity_m_s2": covib_system::GRAVITY,
+        "displacement": displacement,
+        "mounts": mounts,
+    });
+    v
+}
+
+/// The whole system's mass matrix, for the energy shares of its damped modes.
+fn whole_mass(loaded: &Loaded, _a: &Analysis) -> nalgebra::DMatrix<f64> {
+    let m = &loaded.model;
+    m.evaluate(&loaded.values)
+        .ok()
+        .and_then(|ev| m.mount_system(&ev).ok())
+        .and_then(|s| s.assemble().ok())
+        .map_or_else(|| nalgebra::DMatrix::zeros(0, 0), |asm| asm.m)
+}
+
+fn table(loaded: &Loaded, a: &Analysis) -> String {
+    let mut out = format!("covib analyze: {}\n", loaded.source());
+    if let Some(changed) = loaded.changed_text() {
+        out.push_str(&format!("with --config: {changed}\n"));
+    }
+    if let Some(c) = &loaded.model.coupling
+        && let Some(ca) = &a.coupling
+    {
+        out.push_str(
+            "\nγ = ‖A_i‖_F / ‖D_coupled‖_F (eq 26); λ = ‖H(D_coupled)‖₂ / ‖H(D_coupled − A_i)‖₂ \
+             (eq 28)\n\n",
+        );
         let mut coef = Table::new(
             &["subsystem", "coupling γ", "attenuation λ"],
             &[false, true, true],
         );
-        coef.row(vec![
-            "chassis-cab".into(),
-            output::num(c.gamma_cab, 5),
-            output::num(c.lambda_cab, 6),
-        ]);
-        coef.row(vec![
-            "chassis-carriage".into(),
-            output::num(c.gamma_car, 5),
-            output::num(c.lambda_car, 6),
-        ]);
-        let mut modes = Table::new(
-            &[
-                "mode",
-                "frequency Hz",
-                "damping ratio",
-                "kind",
-                "time constant s",
-                "dominant motion (kinetic energy share)",
-            ],
-            &[true, true, true, false, true, false],
-        );
-        for (i, m) in a.modes.iter().enumerate() {
-            modes.row(vec![
-                (i + 1).to_string(),
-                output::num(m.frequency_hz, 4),
-                output::num(m.damping_ratio, 3),
-                if m.oscillatory {
-                    "oscillatory"
-                } else {
-                    "overdamped (real)"
-                }
-                .into(),
-                m.time_constant.map_or(String::new(), |t| output::num(t, 3)),
-                {
-                    let ((body, dof), share) = covib_vehicle::analysis::dominant_motion(&params, m);
-                    format!("{} {dof} ({:.0} %)", body.name(), 100.0 * share)
-                },
+        for (i, name) in ca.names.iter().enumerate() {
+            coef.row(vec![
+                format!("{}-{name}", c.base_name),
+                output::num(ca.gamma[i], 5),
+                ca.lambda
+                    .as_ref()
+                    .map_or("undefined".into(), |l| output::num(l[i], 6)),
             ]);
         }
-        let source = match &args.config {
-            Some(p) => format!("config {}", p.display()),
-            None => "baseline truck".to_string(),
+        out.push_str(&coef.render());
+        out.push_str(&format!(
+            "\nmodes of D_coupled ({} oscillatory pairs, {} real eigenvalues)\n\n{}",
+            ca.modes.iter().filter(|m| m.oscillatory).count(),
+            ca.modes.iter().filter(|m| !m.oscillatory).count(),
+            mode_table(&ca.mass, &ca.coordinates, &ca.modes)
+        ));
+    }
+    out.push_str(&format!(
+        "\nnormal modes of the whole system (undamped, K φ = ω² M φ, nothing held): kinetic \
+         energy by DOF, %; * marks each mode's dominant DOF, . is below 0.05 %\n\n{}",
+        energy_grid(&a.coordinates, &a.normal_modes)
+    ));
+    let mass = whole_mass(loaded, a);
+    out.push_str(&format!(
+        "\ndamped modes of the whole system ({} oscillatory pairs, {} real eigenvalues)\n\n{}",
+        a.damped_modes.iter().filter(|m| m.oscillatory).count(),
+        a.damped_modes.iter().filter(|m| !m.oscillatory).count(),
+        mode_table(&mass, &a.coordinates, &a.damped_modes)
+    ));
+    out.push_str(&statics_table(loaded, a));
+    out
+}
+
+fn statics_table(loaded: &Loaded, a: &Analysis) -> String {
+    let mut q = Table::new(&["coordinate", "deflection"], &[false, true]);
+    // Round-off of a deflection that symmetry makes zero prints as 0.
+    let floor = 1e-12 * a.statics.displacement.amax();
+    for (k, v) in a.coordinates.iter().zip(a.statics.displacement.iter()) {
+        let v = if v.abs() <= floor { 0.0 } else { *v };
+        let (_, dof) = modes_text::split(k);
+        let cell = if dof.starts_with('r') {
+            format!("{} mrad", output::num(1e3 * v, 4))
+        } else {
+            format!("{} mm", output::num(1e3 * v, 4))
         };
-        format!(
-            "covib analyze: {source}\n\
-             γ = ‖A_i‖_F / ‖D_coupled‖_F (eq 26); λ = ‖H(D_coupled)‖₂ / ‖H(D_coupled − A_i)‖₂ (eq 28)\n\n\
-             {}\nmodes of D_coupled ({} oscillatory pairs, {} real eigenvalues)\n\n{}",
-            coef.render(),
-            a.modes.iter().filter(|m| m.oscillatory).count(),
-            a.modes.iter().filter(|m| !m.oscillatory).count(),
-            modes.render()
-        )
+        q.row(vec![k.clone(), cell]);
+    }
+    let mut m = Table::new(
+        &["mount", "deformation u, v, w (mm)", "force u, v, w (N)"],
+        &[false, true, true],
+    );
+    let three = |v: &[f64; 3], scale: f64| {
+        v.iter()
+            .map(|x| output::num(scale * x, 4))
+            .collect::<Vec<_>>()
+            .join(", ")
     };
-    output::emit(&text)
+    for (def, l) in loaded.model.mounts.iter().zip(&a.statics.mounts) {
+        m.row(vec![
+            def.name.clone(),
+            three(&l.deformation_m, 1e3),
+            three(&l.force_n, 1.0),
+        ]);
+    }
+    format!(
+        "\nstatic state under gravity (g = {} m/s² along −z on every body that keeps z)\n\n{}\n\
+         mount deformation and force along the mount's own axes (u, v, w); negative = compression\n\n{}",
+        covib_system::GRAVITY,
+        q.render(),
+        m.render()
+    )
 }

@@ -1,6 +1,7 @@
 //! `covib`: the command-line tool of the covib toolkit (interface: README.md, `covib --help`).
 //!
-//! Every subcommand runs on the embedded baseline truck unless `--config FILE` names a JSON
+//! Every subcommand runs on the system of `--system FILE` (docs/SYSTEM.md), or on the
+//! embedded truck (examples/systems/truck.toml) without it; `--config FILE` names a JSON
 //! object of parameter overrides. Errors go to stderr: the lines of the message start with
 //! `error:` (clap's usage hints follow them as they are), the exit code is 2, and nothing is
 //! written to stdout. Commands that write files (`study`) write them through [`outdir`]
@@ -8,7 +9,9 @@
 
 mod analyze;
 mod args;
+mod check;
 mod limits;
+mod modes_text;
 mod outdir;
 mod output;
 mod params;
@@ -18,11 +21,13 @@ mod simulate;
 mod study;
 mod summary;
 mod sweep;
+mod system;
 
 use clap::{Parser, Subcommand};
 
-/// Coupled vibration of road vehicles: coupling and attenuation coefficients, ride response and
-/// design studies for the three-axle truck of Zhang et al. (2015).
+/// Coupled vibration of road vehicles and other multi-supported systems: modes, coupling and
+/// attenuation coefficients, ride response and design studies of any system described in a
+/// file (--system FILE; default: the three-axle truck of Zhang et al. 2015).
 #[derive(Debug, Parser)]
 #[command(name = "covib", version, about, long_about = None)]
 struct Cli {
@@ -32,9 +37,11 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// Validate a system file and print what it holds.
+    Check(check::Args),
     /// Every parameter: name, meaning, unit, baseline, bounds and role.
     Params(params::Args),
-    /// Coupling and attenuation coefficients and modes.
+    /// Modes, energy distribution, static state, coupling and attenuation coefficients.
     Analyze(analyze::Args),
     /// One-at-a-time sweep of one or more parameters together.
     Sweep(sweep::Args),
@@ -60,6 +67,7 @@ fn main() {
         }
     };
     let result = match cli.command {
+        Command::Check(a) => check::run(&a),
         Command::Params(a) => params::run(&a),
         Command::Analyze(a) => analyze::run(&a),
         Command::Sweep(a) => sweep::run(&a),
@@ -70,4 +78,12 @@ fn main() {
     if let Err(e) = result {
         output::fail(&e);
     }
+}
+
+/// DOF names of a body as the file writes them: `z, rx, ry`.
+pub(crate) fn read_dof_names(dofs: &[covib_mount::Dof]) -> String {
+    dofs.iter()
+        .map(|d| covib_system::dof_name(*d))
+        .collect::<Vec<_>>()
+        .join(", ")
 }

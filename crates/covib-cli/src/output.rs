@@ -1,10 +1,7 @@
 //! Shared output plumbing: formats, error reporting, config loading, tables.
 
 use std::io::Write;
-use std::path::Path;
-
 use anyhow::Context;
-use covib_vehicle::Params;
 
 /// Output formats. Each subcommand accepts its own subset (see [`formats`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -37,16 +34,12 @@ pub fn fail_lines(text: &str) -> ! {
     std::process::exit(2)
 }
 
-/// The parameters in effect: the baseline, overridden by `--config FILE` if given.
-pub fn load_params(config: Option<&Path>) -> anyhow::Result<Params> {
-    match config {
-        None => Ok(Params::baseline()),
-        Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .with_context(|| format!("cannot read config file {}", path.display()))?;
-            Params::from_json_str(&text)
-                .map_err(|e| anyhow::anyhow!("in config file {}:\n{e}", path.display()))
-        }
+/// Prints each line of `text` as `warning: ...` on stderr.
+pub fn warn(text: &str) {
+    let stderr = std::io::stderr();
+    let mut err = stderr.lock();
+    for line in text.lines().map(str::trim_end).filter(|l| !l.is_empty()) {
+        let _ = writeln!(err, "warning: {line}");
     }
 }
 

@@ -1,33 +1,53 @@
-//! `covib params`: every registered parameter.
+//! `covib params`: every parameter of the system, as its file gives it.
+
+use std::path::PathBuf;
+
+use covib_system::Role;
 
 use crate::output::{self, Format, Table};
-use covib_vehicle::REGISTRY;
+use crate::system::SystemArgs;
 
 /// Arguments of `covib params`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
+    /// A system description file (.toml or .json). Default: the embedded truck.
+    #[arg(long, value_name = "FILE")]
+    system: Option<PathBuf>,
     /// Output format.
     #[arg(long, value_parser = output::formats(&[Format::Table, Format::Json, Format::Csv]), default_value = "table")]
     format: Format,
 }
 
+fn role(r: Option<Role>) -> &'static str {
+    r.map_or("", Role::label)
+}
+
 /// Runs `covib params`.
 pub fn run(args: &Args) -> anyhow::Result<()> {
+    let loaded = SystemArgs {
+        system: args.system.clone(),
+        config: None,
+    }
+    .load()?;
+    let list = loaded.model.parameters.list();
     let text = match args.format {
         Format::Json => {
-            let rows: Vec<serde_json::Value> = REGISTRY
+            let rows: Vec<serde_json::Value> = list
                 .iter()
                 .map(|s| {
                     serde_json::json!({
                         "name": s.name,
                         "meaning": s.meaning,
                         "unit": s.unit,
-                        "baseline": s.baseline,
+                        "baseline": s.value,
                         "lower": s.lower(),
                         "upper": s.upper(),
-                        "role": s.role.label(),
-                        "table1": s.role == covib_vehicle::Role::Design,
+                        "bounds": s.bounds,
+                        "quantity": s.quantity,
+                        "role": role(s.role),
+                        "table1": s.role == Some(Role::Design),
                         "study": s.study,
+                        "coupling_reads": loaded.model.coupling_reads(loaded.model.parameters.index(&s.name).unwrap_or(0)),
                     })
                 })
                 .collect();
@@ -35,16 +55,16 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         }
         Format::Csv => {
             let mut s = String::from("name,meaning,unit,baseline,lower,upper,role,study\n");
-            for p in REGISTRY.iter() {
+            for p in list {
                 s.push_str(&format!(
                     "{},{},{},{},{},{},{},{}\n",
                     p.name,
-                    output::csv_field(p.meaning),
-                    output::csv_field(p.unit),
-                    p.baseline,
+                    output::csv_field(&p.meaning),
+                    output::csv_field(&p.unit),
+                    p.value,
                     p.lower(),
                     p.upper(),
-                    p.role.label(),
+                    role(p.role),
                     p.study
                 ));
             }
@@ -57,22 +77,24 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 ],
                 &[false, false, true, true, true, false, false, false],
             );
-            for p in REGISTRY.iter() {
+            for p in list {
                 t.row(vec![
-                    p.name.to_string(),
-                    p.unit.to_string(),
-                    output::num(p.baseline, 6),
+                    p.name.clone(),
+                    p.unit.clone(),
+                    output::num(p.value, 6),
                     output::num(p.lower(), 6),
                     output::num(p.upper(), 6),
-                    p.role.label().to_string(),
+                    role(p.role).to_string(),
                     if p.study { "yes" } else { "no" }.to_string(),
-                    p.meaning.to_string(),
+                    p.meaning.clone(),
                 ]);
             }
             format!(
-                "covib parameters: {} in all; role `design` = the 52 Table 1 design variables, \
-                 bounds = baseline ±10 %, study = one of the 55 study variables\n\n{}",
-                REGISTRY.len(),
+                "covib parameters of {}: {} in all, {} study variables (study = yes: varied by \
+                 `covib study` within lower..upper)\n\n{}",
+                loaded.source(),
+                list.len(),
+                list.iter().filter(|p| p.study).count(),
                 t.render()
             )
         }

@@ -23,7 +23,7 @@ pub struct Args {
     /// Seed of the road's random phases (ChaCha20).
     #[arg(long, default_value_t = 1, value_parser = crate::args::seed)]
     seed: u64,
-    /// JSON object of parameter overrides (name -> number) over the baseline.
+    /// JSON object of parameter overrides (name -> number) over the truck's values.
     #[arg(long, value_name = "FILE")]
     config: Option<PathBuf>,
     /// Output format (csv: the time history).
@@ -43,7 +43,12 @@ fn summary_json(o: &OutputSummary) -> serde_json::Value {
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let class: RoadClass = args.road.parse()?;
     crate::limits::check_simulate(args.speed_kmh, args.duration, args.dt)?;
-    let params = output::load_params(args.config.as_deref())?;
+    let loaded = crate::system::SystemArgs {
+        system: None,
+        config: args.config.clone(),
+    }
+    .load()?;
+    let params = covib_vehicle::Params::from_values(loaded.values);
     let model = TruckModel::from_params(&params);
     let cfg = RideConfig {
         duration: args.duration,

@@ -1,6 +1,6 @@
 //! `covib study`: the design study (paper §4.2-4.4, §4.8; MODEL.md §5).
 
-use covib_doe::study::{self, StudyConfig, StudySamples};
+use covib_study::{self as study, StudyConfig, StudySamples, StudySpace};
 
 use crate::output;
 use crate::progress::Progress;
@@ -23,6 +23,8 @@ pub struct Args {
     #[arg(long, default_value_t = 1, value_parser = crate::args::seed)]
     seed: u64,
     #[command(flatten)]
+    system: crate::system::SystemArgs,
+    #[command(flatten)]
     out: crate::outdir::OutArgs,
     /// Stop after samples.csv (no regression, no network).
     #[arg(long)]
@@ -31,15 +33,19 @@ pub struct Args {
 
 /// Runs `covib study`.
 pub fn run(args: &Args) -> anyhow::Result<()> {
-    let min_fit = min_samples_for_fit();
+    let loaded = args.system.load()?;
+    let model = &loaded.model;
+    let space = StudySpace::of(model)?;
+    let d = space.dim();
+    let min_fit = min_samples_for_fit(d);
     if !args.skip_fit && args.samples < min_fit {
         anyhow::bail!(
             "--samples {} is too few for the quadratic regression: its {} terms need at least {} \
              samples ({} fitted after holding out 20 %); use --samples {} or more, or --skip-fit",
             args.samples,
-            covib_doe::n_quadratic_terms(55),
+            covib_doe::n_quadratic_terms(d),
             min_fit,
-            covib_doe::n_quadratic_terms(55),
+            covib_doe::n_quadratic_terms(d),
             min_fit
         );
     }
@@ -48,13 +54,16 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         samples: args.samples,
         seed: args.seed,
     };
-    let samples = sample_with_progress(&config)?;
+    let samples = sample_with_progress(model, &loaded.values, &config)?;
     dir.write("samples.csv", samples.to_csv().as_bytes())?;
     let mut fit = None;
     if !args.skip_fit {
+        let gammas: Vec<String> = space.labels.iter().map(|l| format!("γ_{l}")).collect();
+        let lambdas: Vec<String> = space.labels.iter().map(|l| format!("λ_{l}")).collect();
         let stage = Progress::stage(&format!(
-            "fitting the quadratic surfaces of γ_cab and γ_car ({} terms)",
-            covib_doe::n_quadratic_terms(55)
+            "fitting the quadratic surfaces of {} ({} terms)",
+            gammas.join(" and "),
+            covib_doe::n_quadratic_terms(d)
         ));
         let c = study::contribution_study(&samples, args.seed)?;
         stage.finish();
@@ -63,19 +72,25 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             "contributions.json",
             output::json(&contributions_json(&c, &config)).as_bytes(),
         )?;
-        let stage = Progress::stage("training the 2-10-2 network (γ_cab, γ_car) -> (λ_cab, λ_car)");
+        let n = space.labels.len();
+        let stage = Progress::stage(&format!(
+            "training the {n}-10-{n} network ({}) -> ({})",
+            gammas.join(", "),
+            lambdas.join(", ")
+        ));
         let net = study::attenuation_network(&samples, args.seed)?;
         stage.finish();
         dir.write(
             "bpnn.json",
-            output::json(&bpnn_json(&net, &config)?).as_bytes(),
+            output::json(&bpnn_json(&net, &samples, &config)?).as_bytes(),
         )?;
         fit = Some((c, net));
     }
     let done = dir.commit(&serde_json::json!({
         "seed": args.seed,
+        "system": model.origin,
         "settings": { "samples": args.samples, "skip_fit": args.skip_fit },
-        "parameters": covib_vehicle::Params::baseline().to_json(),
+        "parameters": loaded.parameters_json(),
     }))?;
     output::emit(&crate::summary::study(
         &samples,
@@ -86,36 +101,53 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
 }
 
 /// The smallest sample count whose 80 % training part covers every quadratic term.
-fn min_samples_for_fit() -> usize {
-    let p = covib_doe::n_quadratic_terms(55);
+fn min_samples_for_fit(d: usize) -> usize {
+    let p = covib_doe::n_quadratic_terms(d);
     // round(0.2 n) held out; n - round(0.2 n) >= p.
     (p..)
         .find(|&n| n - (0.2 * n as f64).round() as usize >= p)
         .unwrap_or(p)
 }
 
-fn sample_with_progress(config: &StudyConfig) -> anyhow::Result<StudySamples> {
+fn sample_with_progress(
+    model: &covib_system::SystemModel,
+    values: &[f64],
+    config: &StudyConfig,
+) -> anyhow::Result<StudySamples> {
     let bar = Progress::counter("γ and λ of every sample", config.samples as u64, "samples");
-    let samples = study::sample(config, &|n| bar.set(n as u64))?;
+    let samples = study::sample(model, values, config, &|n| bar.set(n as u64))?;
     bar.finish();
     Ok(samples)
 }
 
 fn contributions_csv(c: &study::ContributionStudy) -> String {
-    let mut s = String::from("variable,gamma_cab_pct,gamma_car_pct,rank_cab,rank_car\n");
+    let mut cols = vec!["variable".to_string()];
+    cols.extend(c.labels.iter().map(|l| format!("gamma_{l}_pct")));
+    cols.extend(c.labels.iter().map(|l| format!("rank_{l}")));
+    let mut s = cols.join(",");
+    s.push('\n');
     for r in &c.rows {
-        s.push_str(&format!(
-            "{},{},{},{},{}\n",
-            r.name, r.cab, r.car, r.rank_cab, r.rank_car
-        ));
+        let mut row = vec![r.name.clone()];
+        row.extend(r.pct.iter().map(f64::to_string));
+        row.extend(r.rank.iter().map(usize::to_string));
+        s.push_str(&row.join(","));
+        s.push('\n');
     }
     s
 }
 
-fn fit_json(surface: &covib_doe::QuadraticSurface) -> serde_json::Value {
-    let held = surface
-        .held_out()
-        .map(|h| serde_json::json!({ "samples": h.n, "rmse": h.rmse, "r_squared": h.r_squared }));
+fn fit_json(
+    surface: &covib_doe::QuadraticSurface,
+    holdout: &covib_doe::QuadraticSurface,
+) -> serde_json::Value {
+    let held = holdout.held_out().map(|h| {
+        serde_json::json!({
+            "samples": h.n,
+            "fitted_samples": holdout.n_train(),
+            "rmse": h.rmse,
+            "r_squared": h.r_squared,
+        })
+    });
     serde_json::json!({
         "terms": surface.coefficients().len(),
         "fitted_samples": surface.n_train(),
@@ -130,41 +162,59 @@ fn contributions_json(c: &study::ContributionStudy, config: &StudyConfig) -> ser
         .rows
         .iter()
         .map(|r| {
-            serde_json::json!({
-                "variable": r.name,
-                "gamma_cab_pct": r.cab,
-                "gamma_car_pct": r.car,
-                "rank_cab": r.rank_cab,
-                "rank_car": r.rank_car,
-            })
+            let mut m = serde_json::Map::new();
+            m.insert("variable".into(), serde_json::json!(r.name));
+            for (i, l) in c.labels.iter().enumerate() {
+                m.insert(format!("gamma_{l}_pct"), serde_json::json!(r.pct[i]));
+            }
+            for (i, l) in c.labels.iter().enumerate() {
+                m.insert(format!("rank_{l}"), serde_json::json!(r.rank[i]));
+            }
+            serde_json::Value::Object(m)
         })
+        .collect();
+    let fits: serde_json::Map<String, serde_json::Value> = c
+        .labels
+        .iter()
+        .enumerate()
+        .map(|(i, l)| (format!("gamma_{l}"), fit_json(&c.surfaces[i], &c.holdout[i])))
         .collect();
     serde_json::json!({
         "samples": config.samples,
         "seed": config.seed,
-        "measure": "C_i = (|b_i| + |b_ii| + 1/2 sum_j |b_ij|) / sum |b| x 100 % on variables scaled to [-1, 1] (MODEL.md §5)",
-        "fit": { "gamma_cab": fit_json(&c.surface_cab), "gamma_car": fit_json(&c.surface_car) },
+        "measure": "C_i = (|b_i| + |b_ii| + 1/2 sum_j |b_ij|) / sum |b| x 100 % on variables scaled to [-1, 1] (docs/MODEL.md §5), from the fit on all samples; held_out: a separate fit on 80 % of them, its error on the other 20 %",
+        "fit": fits,
         "variables": rows,
     })
 }
 
 fn bpnn_json(
     net: &covib_doe::TrainedNet,
+    samples: &StudySamples,
     config: &StudyConfig,
 ) -> anyhow::Result<serde_json::Value> {
     let network: serde_json::Value = serde_json::from_str(&net.to_json()?)?;
     let mse = net.test_mse().unwrap_or(&[]);
     let (n_train, n_val, n_test) = net.split_sizes();
+    let n = samples.subsystems();
+    let (inputs, outputs) = samples.responses.split_at(n);
+    let test: serde_json::Map<String, serde_json::Value> = outputs
+        .iter()
+        .enumerate()
+        .map(|(i, o)| (o.clone(), serde_json::json!(mse.get(i))))
+        .collect();
+    let mut test_mse = serde_json::json!({
+        "scale": "[0, 1] min-max scale of each output (a quarter of the MSE on [-1, 1])",
+    });
+    if let Some(obj) = test_mse.as_object_mut() {
+        obj.extend(test);
+    }
     Ok(serde_json::json!({
         "samples": config.samples,
         "seed": config.seed,
-        "inputs": ["gamma_cab", "gamma_car"],
-        "outputs": ["lambda_cab", "lambda_car"],
-        "test_mse": {
-            "scale": "[0, 1] min-max scale of each output (a quarter of the MSE on [-1, 1])",
-            "lambda_cab": mse.first(),
-            "lambda_car": mse.get(1),
-        },
+        "inputs": inputs,
+        "outputs": outputs,
+        "test_mse": test_mse,
         "split": { "train": n_train, "validation": n_val, "test": n_test },
         "network": network,
     }))

@@ -2,7 +2,7 @@
 //! the headline numbers and where the files are.
 
 use covib_doe::TrainedNet;
-use covib_doe::study::{ContributionStudy, RESPONSES, StudyConfig, StudySamples};
+use covib_study::{ContributionStudy, StudyConfig, StudySamples};
 
 use crate::outdir::{Committed, MANIFEST};
 use crate::output::{self, Table};
@@ -71,7 +71,7 @@ pub fn study(
         config.seed
     );
     let mut ranges = Table::new(&["response", "min", "max"], &[false, true, true]);
-    for (k, name) in RESPONSES.iter().enumerate() {
+    for (k, name) in samples.responses.iter().enumerate() {
         let r = samples.response(k);
         let lo = r.iter().copied().fold(f64::INFINITY, f64::min);
         let hi = r.iter().copied().fold(f64::NEG_INFINITY, f64::max);
@@ -91,35 +91,54 @@ pub fn study(
                     |h| output::num(h.r_squared, 6),
                 )
             };
+            let held: Vec<String> = c
+                .labels
+                .iter()
+                .zip(&c.holdout)
+                .map(|(l, q)| format!("{} for γ_{l}", r2(q)))
+                .collect();
             s.push_str(&format!(
-                "\ntop five contributions (quadratic regression; held-out R² {} for γ_cab, {} for \
-                 γ_car)\n",
-                r2(&c.surface_cab),
-                r2(&c.surface_car)
+                "\ntop five contributions (quadratic regression on all samples; held-out R² of a \
+                 fit on 80 %: {})\n",
+                held.join(", ")
             ));
-            let mut top = Table::new(
-                &["rank", "γ_cab", "%", "γ_car", "%"],
-                &[true, false, true, false, true],
-            );
+            let mut head = vec!["rank".to_string()];
+            let mut numeric = vec![true];
+            for l in &c.labels {
+                head.push(format!("γ_{l}"));
+                head.push("%".into());
+                numeric.extend([false, true]);
+            }
+            let head_ref: Vec<&str> = head.iter().map(String::as_str).collect();
+            let mut top = Table::new(&head_ref, &numeric);
             for rank in 1..=5.min(c.rows.len()) {
-                let cab = c.rows.iter().find(|r| r.rank_cab == rank);
-                let car = c.rows.iter().find(|r| r.rank_car == rank);
-                top.row(vec![
-                    rank.to_string(),
-                    cab.map_or(String::new(), |r| r.name.to_string()),
-                    cab.map_or(String::new(), |r| format!("{:.2}", r.cab)),
-                    car.map_or(String::new(), |r| r.name.to_string()),
-                    car.map_or(String::new(), |r| format!("{:.2}", r.car)),
-                ]);
+                let mut row = vec![rank.to_string()];
+                for k in 0..c.labels.len() {
+                    let r = c.rows.iter().find(|r| r.rank[k] == rank);
+                    row.push(r.map_or(String::new(), |r| r.name.clone()));
+                    row.push(r.map_or(String::new(), |r| format!("{:.2}", r.pct[k])));
+                }
+                top.row(row);
             }
             s.push_str(&top.render());
             let mse = net.test_mse().unwrap_or(&[]);
-            let m = |i: usize| mse.get(i).map_or("n/a".to_string(), |x| output::num(*x, 4));
+            let n = samples.subsystems();
+            let (ins, outs) = samples.responses.split_at(n);
+            let per: Vec<String> = outs
+                .iter()
+                .enumerate()
+                .map(|(i, o)| {
+                    format!(
+                        "{} ({o})",
+                        mse.get(i).map_or("n/a".to_string(), |x| output::num(*x, 4))
+                    )
+                })
+                .collect();
             s.push_str(&format!(
-                "\nnetwork 2-10-2 (γ_cab, γ_car) -> (λ_cab, λ_car): test MSE {} (λ_cab), {} \
-                 (λ_car) on the [0, 1] scale of each output\n",
-                m(0),
-                m(1)
+                "\nnetwork {n}-10-{n} ({}) -> ({}): test MSE {} on the [0, 1] scale of each output\n",
+                ins.join(", "),
+                outs.join(", "),
+                per.join(", ")
             ));
         }
     }

@@ -1,8 +1,7 @@
 //! `covib sweep`: one-at-a-time sweep of one or more parameters together.
 
-use std::path::PathBuf;
-
 use crate::output::{self, Format, Table};
+use crate::system::SystemArgs;
 
 /// Arguments of `covib sweep`.
 #[derive(Debug, clap::Args)]
@@ -21,9 +20,8 @@ pub struct Args {
     /// Number of steps, both ends included (at least 2).
     #[arg(long, default_value_t = 21, value_parser = crate::args::count("steps", 2, None))]
     steps: usize,
-    /// JSON object of parameter overrides (name -> number) over the baseline.
-    #[arg(long, value_name = "FILE")]
-    config: Option<PathBuf>,
+    #[command(flatten)]
+    system: SystemArgs,
     /// Output format.
     #[arg(long, value_parser = output::formats(&[Format::Table, Format::Json, Format::Csv]), default_value = "table")]
     format: Format,
@@ -31,85 +29,97 @@ pub struct Args {
 
 /// Runs `covib sweep`.
 pub fn run(args: &Args) -> anyhow::Result<()> {
-    let params = output::load_params(args.config.as_deref())?;
+    let loaded = args.system.load()?;
+    let model = &loaded.model;
     let names: Vec<&str> = args.param.iter().map(|s| s.trim()).collect();
     crate::limits::check_sweep_names(&names)?;
-    let s = covib_vehicle::sweep(&params, &names, args.span, args.steps)?;
+    for n in &names {
+        if let Some(i) = model.parameters.index(n)
+            && !model.coupling_reads(i)
+        {
+            output::warn(&format!(
+                "parameter `{n}` does not enter the coupling analysis (it belongs to no body or \
+                 mount of the [coupling] set: a ride-only value, say), so γ and λ do not move \
+                 with it"
+            ));
+        }
+    }
+    let s = model.sweep(&loaded.values, &names, args.span, args.steps)?;
+    let labels: Vec<String> = model
+        .coupling
+        .as_ref()
+        .map(|c| c.subsystems.iter().map(|s| s.label.clone()).collect())
+        .unwrap_or_default();
+    let coef = |c: &covib_coupling::Coefficients| {
+        let mut m = serde_json::Map::new();
+        for (i, l) in labels.iter().enumerate() {
+            m.insert(format!("gamma_{l}"), serde_json::json!(c.gamma[i]));
+        }
+        for (i, l) in labels.iter().enumerate() {
+            m.insert(format!("lambda_{l}"), serde_json::json!(c.lambda[i]));
+        }
+        m
+    };
     let text = match args.format {
         Format::Json => {
             let steps: Vec<serde_json::Value> = s
                 .points
                 .iter()
                 .map(|p| {
-                    serde_json::json!({
-                        "factor": p.factor,
-                        "gamma_cab": p.coefficients.gamma_cab,
-                        "gamma_car": p.coefficients.gamma_car,
-                        "lambda_cab": p.coefficients.lambda_cab,
-                        "lambda_car": p.coefficients.lambda_car,
-                        "gamma_cab_change_pct": p.gamma_cab_change_pct,
-                        "gamma_car_change_pct": p.gamma_car_change_pct,
-                    })
+                    let mut m = serde_json::Map::new();
+                    m.insert("factor".into(), serde_json::json!(p.factor));
+                    m.extend(coef(&p.coefficients));
+                    for (i, l) in labels.iter().enumerate() {
+                        m.insert(
+                            format!("gamma_{l}_change_pct"),
+                            serde_json::json!(p.gamma_change_pct[i]),
+                        );
+                    }
+                    serde_json::Value::Object(m)
                 })
                 .collect();
             output::json(&serde_json::json!({
                 "params": s.names,
                 "span": args.span,
-                "reference": {
-                    "gamma_cab": s.reference.gamma_cab,
-                    "gamma_car": s.reference.gamma_car,
-                    "lambda_cab": s.reference.lambda_cab,
-                    "lambda_car": s.reference.lambda_car,
-                },
+                "reference": coef(&s.reference),
                 "steps": steps,
             }))
         }
         Format::Csv => {
-            let mut t = String::from(
-                "factor,gamma_cab,gamma_car,lambda_cab,lambda_car,gamma_cab_change_pct,gamma_car_change_pct\n",
-            );
+            let mut cols = vec!["factor".to_string()];
+            cols.extend(labels.iter().map(|l| format!("gamma_{l}")));
+            cols.extend(labels.iter().map(|l| format!("lambda_{l}")));
+            cols.extend(labels.iter().map(|l| format!("gamma_{l}_change_pct")));
+            let mut t = cols.join(",");
+            t.push('\n');
             for p in &s.points {
-                let c = p.coefficients;
-                t.push_str(&format!(
-                    "{},{},{},{},{},{},{}\n",
-                    p.factor,
-                    c.gamma_cab,
-                    c.gamma_car,
-                    c.lambda_cab,
-                    c.lambda_car,
-                    p.gamma_cab_change_pct,
-                    p.gamma_car_change_pct
-                ));
+                let mut row = vec![p.factor.to_string()];
+                row.extend(p.coefficients.gamma.iter().map(f64::to_string));
+                row.extend(p.coefficients.lambda.iter().map(f64::to_string));
+                row.extend(p.gamma_change_pct.iter().map(f64::to_string));
+                t.push_str(&row.join(","));
+                t.push('\n');
             }
             t
         }
         Format::Table => {
-            let mut t = Table::new(
-                &[
-                    "factor",
-                    "γ_cab",
-                    "γ_car",
-                    "λ_cab",
-                    "λ_car",
-                    "Δγ_cab %",
-                    "Δγ_car %",
-                ],
-                &[true; 7],
-            );
+            let mut head = vec!["factor".to_string()];
+            head.extend(labels.iter().map(|l| format!("γ_{l}")));
+            head.extend(labels.iter().map(|l| format!("λ_{l}")));
+            head.extend(labels.iter().map(|l| format!("Δγ_{l} %")));
+            let head_ref: Vec<&str> = head.iter().map(String::as_str).collect();
+            let mut t = Table::new(&head_ref, &vec![true; head.len()]);
             for p in &s.points {
-                let c = p.coefficients;
-                t.row(vec![
-                    format!("{:.4}", p.factor),
-                    output::num(c.gamma_cab, 6),
-                    output::num(c.gamma_car, 6),
-                    output::num(c.lambda_cab, 6),
-                    output::num(c.lambda_car, 6),
-                    format!("{:+.3}", p.gamma_cab_change_pct),
-                    format!("{:+.3}", p.gamma_car_change_pct),
-                ]);
+                let mut row = vec![format!("{:.4}", p.factor)];
+                row.extend(p.coefficients.gamma.iter().map(|g| output::num(*g, 6)));
+                row.extend(p.coefficients.lambda.iter().map(|g| output::num(*g, 6)));
+                row.extend(p.gamma_change_pct.iter().map(|d| format!("{d:+.3}")));
+                t.row(row);
             }
             format!(
-                "covib sweep: {} together, factor {} to {} in {} steps; Δ = change from the unswept value\n\n{}",
+                "covib sweep of {}: {} together, factor {} to {} in {} steps; Δ = change from the \
+                 unswept value\n\n{}",
+                loaded.source(),
                 s.names.join(", "),
                 1.0 - args.span,
                 1.0 + args.span,
