@@ -45,12 +45,28 @@ fn analyze_table_is_for_people() {
     let t = stdout(&o);
     assert!(t.contains("chassis-cab") && t.contains("chassis-carriage"));
     assert!(t.contains("frequency Hz"));
-    // MODEL.md §2: 7 oscillatory pairs at baseline, one table row each.
-    let rows = t
+    // docs/MODEL.md §2: 7 oscillatory pairs at baseline, one table row each, in the table
+    // of D_coupled's modes (the whole system's damped modes follow in a table of their own).
+    let coupled = t
+        .split("modes of D_coupled")
+        .nth(1)
+        .and_then(|r| r.split("normal modes of the whole system").next())
+        .expect("a D_coupled section before the normal modes");
+    let rows = coupled
         .lines()
         .filter(|l| l.split("  ").any(|c| c.trim() == "oscillatory"))
         .count();
     assert_eq!(rows, 7);
+    // The energy grid: one row per normal mode of the 15-DOF truck, each with one dominant
+    // DOF marked.
+    let grid = t
+        .split("normal modes of the whole system")
+        .nth(1)
+        .and_then(|r| r.split("damped modes").next())
+        .unwrap();
+    let marked = grid.lines().filter(|l| l.matches('*').count() == 1).count();
+    assert_eq!(marked, 15, "{grid}");
+    assert!(t.contains("static state under gravity") && t.contains("cab_mount_1"));
 }
 
 #[test]
