@@ -1,11 +1,12 @@
 //! Criterion bench `doe`: Latin hypercube sampling, `γ` and `λ` of the truck at 10 000
 //! study samples (the sampling stage of `covib study`, on every core), the d = 55 quadratic
 //! response surface fit, and BPNN training (on a smooth synthetic map to the 1e-8 goal, and
-//! the study's own `γ → λ` network), all with fixed seeds.
+//! the study's own `γ → λ` network) and Sobol indices (the Saltelli design and the
+//! estimators with their bootstrap, at the truck's size), all with fixed seeds.
 //! Run with `cargo bench -p covib-benches --bench doe`.
 use covib_doe::{
-    BpnnConfig, Interval, QuadraticOptions, fit_quadratic, latin_hypercube, maximin_improve,
-    train_bpnn,
+    BpnnConfig, Interval, QuadraticOptions, SaltelliDesign, SobolOptions, fit_quadratic,
+    latin_hypercube, maximin_improve, sobol_indices, train_bpnn,
 };
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -132,5 +133,39 @@ fn bpnn(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, lhs, study_sampling, quadratic, bpnn);
+/// Sobol indices at the truck's size: d = 55 parameters, N = 1024 base points, so
+/// N (d + 2) = 58 368 rows (as many coupling analyses on the truck). The model here is a
+/// cheap analytic one, `Σ_i (1 + i mod 5) x_i + x_0 x_1`, so the figures are the design's
+/// and the estimators' own cost: generating every row, and S1, ST with 1000 bootstrap
+/// resamples.
+fn sobol(c: &mut Criterion) {
+    let d = 55;
+    let bounds: Vec<Interval> = (0..d)
+        .map(|i| Interval::relative(1.0 + i as f64, 0.1).unwrap())
+        .collect();
+    let des = SaltelliDesign::new(&bounds, 1024, 1).unwrap();
+    let rows = des.n_rows();
+    let x = des.rows(0..rows).unwrap();
+    let y: Vec<f64> = x
+        .chunks_exact(d)
+        .map(|r| {
+            r.iter()
+                .enumerate()
+                .map(|(i, v)| (1 + i % 5) as f64 * v)
+                .sum::<f64>()
+                + r[0] * r[1]
+        })
+        .collect();
+    let mut g = c.benchmark_group("sobol");
+    g.sample_size(20);
+    g.bench_function("saltelli_rows_d55_n1024", |b| {
+        b.iter(|| des.rows(black_box(0..rows)).unwrap())
+    });
+    g.bench_function("indices_d55_n1024_bootstrap1000", |b| {
+        b.iter(|| sobol_indices(d, black_box(&y), &SobolOptions::default()).unwrap())
+    });
+    g.finish();
+}
+
+criterion_group!(benches, lhs, study_sampling, quadratic, bpnn, sobol);
 criterion_main!(benches);

@@ -75,6 +75,23 @@
 //! fixed chunks added in a fixed order, so the weights are bit-identical whatever the
 //! number of threads.
 //!
+//! # Sobol indices ([`SaltelliDesign`], [`sobol_indices`])
+//!
+//! Saltelli's design (Saltelli et al. 2010, Comput. Phys. Commun. 181, §3): from one
+//! `2d`-dimensional Owen-scrambled Sobol' sequence (seeded), `A` and `B` (`N × d`) and
+//! the `A_B^(i)` (`A` with column `i` from `B`), `N (d + 2)` rows in the order
+//! `A_j, A_B^(1)_j … A_B^(d)_j, B_j` for `j = 0..N`, uniform in the bounds. Any row range
+//! is generated alone ([`SaltelliDesign::rows`]), so shards merge by concatenation.
+//! With `V` the variance of the `f(A)` and `f(B)` values together:
+//!
+//! `S1_i = (1/N) Σ_j f(B)_j (f(A_B^(i))_j − f(A)_j) / V` (Saltelli 2010, Table 2 (b)),
+//!
+//! `ST_i = (1/2N) Σ_j (f(A)_j − f(A_B^(i))_j)² / V` (Jansen 1999; Table 2 (f)),
+//!
+//! the values centred first (as SALib does). Confidence: `S1_conf`, `ST_conf` are
+//! `1.96 ×` the standard deviation over `B` (default 1000) bootstrap resamples of the
+//! base points, SALib's convention, each resample on its own seeded stream.
+//!
 //! # Example
 //!
 //! ```
@@ -116,7 +133,9 @@ mod lhs;
 mod mapminmax;
 mod mlp;
 mod quadratic;
+mod saltelli;
 mod simd_state;
+mod sobol_indices;
 mod split;
 #[cfg(feature = "truck")]
 pub mod study;
@@ -133,4 +152,6 @@ pub use quadratic::{
     HeldOut, QuadraticOptions, QuadraticSurface, fit_quadratic, n_quadratic_terms,
     quadratic_features,
 };
+pub use saltelli::{MAX_BASE_SAMPLES, RowKind, SaltelliDesign};
+pub use sobol_indices::{SobolIndices, SobolOptions, sobol_indices};
 pub use trainlm::{LmParams, StopReason, TrainReport};
