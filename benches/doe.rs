@@ -1,12 +1,13 @@
 //! Criterion bench `doe`: Latin hypercube sampling, `γ` and `λ` of the truck at 10 000
 //! study samples (the sampling stage of `covib study`, on every core), the d = 55 quadratic
 //! response surface fit, and BPNN training (on a smooth synthetic map to the 1e-8 goal, and
-//! the study's own `γ → λ` network) and Sobol indices (the Saltelli design and the
-//! estimators with their bootstrap, at the truck's size), all with fixed seeds.
+//! the study's own `γ → λ` network), Sobol indices (the Saltelli design and the
+//! estimators with their bootstrap, at the truck's size) and NSGA-II's own overhead on
+//! ZDT1, all with fixed seeds.
 //! Run with `cargo bench -p covib-benches --bench doe`.
 use covib_doe::{
-    BpnnConfig, Interval, QuadraticOptions, SaltelliDesign, SobolOptions, fit_quadratic,
-    latin_hypercube, maximin_improve, sobol_indices, train_bpnn,
+    BpnnConfig, Interval, Nsga2Config, Problem, QuadraticOptions, SaltelliDesign, SobolOptions,
+    fit_quadratic, latin_hypercube, maximin_improve, nsga2, sobol_indices, train_bpnn,
 };
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -167,5 +168,42 @@ fn sobol(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, lhs, study_sampling, quadratic, bpnn, sobol);
+/// NSGA-II's own overhead: population 100, 100 generations (10 100 evaluations) on ZDT1
+/// (30 variables), whose evaluation costs next to nothing; on the truck the 10 000
+/// coupling analyses dominate.
+fn nsga2_zdt1(c: &mut Criterion) {
+    let problem = Problem {
+        bounds: vec![Interval::new(0.0, 1.0).unwrap(); 30],
+        n_objectives: 2,
+        n_constraints: 0,
+    };
+    let config = Nsga2Config {
+        population: 100,
+        generations: 100,
+        seed: 1,
+        ..Default::default()
+    };
+    let zdt1 = |x: &[f64], f: &mut [f64], _: &mut [f64]| -> Result<(), std::convert::Infallible> {
+        let g = 1.0 + 9.0 * x[1..].iter().sum::<f64>() / 29.0;
+        f[0] = x[0];
+        f[1] = g * (1.0 - (x[0] / g).sqrt());
+        Ok(())
+    };
+    let mut g = c.benchmark_group("nsga2");
+    g.sample_size(20);
+    g.bench_function("zdt1_pop100_gen100", |b| {
+        b.iter(|| nsga2(black_box(&problem), &config, zdt1).unwrap())
+    });
+    g.finish();
+}
+
+criterion_group!(
+    benches,
+    lhs,
+    study_sampling,
+    quadratic,
+    bpnn,
+    sobol,
+    nsga2_zdt1
+);
 criterion_main!(benches);

@@ -92,6 +92,19 @@
 //! `1.96 ×` the standard deviation over `B` (default 1000) bootstrap resamples of the
 //! base points, SALib's convention, each resample on its own seeded stream.
 //!
+//! # NSGA-II ([`nsga2`], [`hypervolume`])
+//!
+//! Deb, Pratap, Agarwal & Meyarivan 2002 (IEEE Trans. Evol. Comput. 6(2)): fast
+//! non-dominated sort (§III-A), crowding distance (§III-B), binary tournaments by the
+//! crowded comparison and elitist survival of the best `N` of parents and offspring
+//! (§III-C), constrained domination for `g_k(x) ≤ 0` (§VI), simulated binary crossover
+//! (`p_c = 0.9`, `η_c = 20`) and polynomial mutation (`p_m = 1/n`, `η_m = 20`) in their
+//! bounded forms. The caller's function evaluates a whole generation in parallel;
+//! failures are typed errors naming the design ([`Nsga2Error`]); the result, the
+//! final non-dominated feasible designs ([`ParetoFront`]), is the same for any number of
+//! threads. [`hypervolume`] measures a front against a stated reference point, exactly
+//! (a sweep for two objectives, slicing for more).
+//!
 //! # Example
 //!
 //! ```
@@ -128,10 +141,12 @@
 mod bpnn;
 mod contribution;
 mod error;
+mod hypervolume;
 mod interval;
 mod lhs;
 mod mapminmax;
 mod mlp;
+mod nsga2;
 mod quadratic;
 mod saltelli;
 mod simd_state;
@@ -144,10 +159,12 @@ mod trainlm;
 pub use bpnn::{BpnnConfig, Split, TrainedNet, train_bpnn};
 pub use contribution::{contributions, ranks};
 pub use error::{DoeError, Result};
+pub use hypervolume::hypervolume;
 pub use interval::Interval;
 pub use lhs::{Design, MaximinReport, latin_hypercube, maximin_improve};
 pub use mapminmax::MinMax;
 pub use mlp::{Mlp, n_weights, tansig};
+pub use nsga2::{Nsga2Config, Nsga2Error, ParetoFront, Problem, nsga2};
 pub use quadratic::{
     HeldOut, QuadraticOptions, QuadraticSurface, fit_quadratic, n_quadratic_terms,
     quadratic_features,
