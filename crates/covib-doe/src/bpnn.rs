@@ -1,5 +1,6 @@
-//! BPNN surrogate: `mapminmax` scaling, Nguyen-Widrow initialisation,
-//! Levenberg-Marquardt training with early stopping, test error, serde.
+//! The BPNN surrogate put together: the seeded split into training, validation and test
+//! samples, `mapminmax` scaling, Nguyen-Widrow initial weights, Levenberg-Marquardt
+//! training with early stopping (`trainlm.rs`), the test error, and JSON.
 
 use crate::error::{DoeError, Result, check_finite};
 use crate::mapminmax::MinMax;
@@ -27,6 +28,37 @@ impl Default for Split {
             test_fraction: 0.1,
             val_fraction: 0.15,
             seed: 0,
+        }
+    }
+}
+
+/// The samples of each set of a [`Split`] of `n` samples.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct SplitIndices {
+    /// Training samples.
+    pub train: Vec<usize>,
+    /// Validation samples (early stopping).
+    pub val: Vec<usize>,
+    /// Test samples, never seen in training.
+    pub test: Vec<usize>,
+}
+
+impl Split {
+    /// Which of `n` samples go to which set: a seeded ChaCha8 permutation of `0..n`
+    /// whose first `round(test_fraction · n)` entries are the test set, the next
+    /// `round(val_fraction · (n − n_test))` the validation set and the rest the training
+    /// set, each in permutation order (the order training sees them in). Fractions
+    /// outside `[0, 1)` are rejected by [`train_bpnn`]; here they are clamped.
+    pub fn indices(&self, n: usize) -> SplitIndices {
+        let perm = split::permutation(n, self.seed);
+        let n_test = split::count(self.test_fraction.clamp(0.0, 1.0), n);
+        let n_val = split::count(self.val_fraction.clamp(0.0, 1.0), n - n_test);
+        let (test, rest) = perm.split_at(n_test);
+        let (val, train) = rest.split_at(n_val);
+        SplitIndices {
+            train: train.to_vec(),
+            val: val.to_vec(),
+            test: test.to_vec(),
         }
     }
 }
@@ -64,6 +96,7 @@ pub struct TrainedNet {
     n_train: usize,
     n_val: usize,
     n_test: usize,
+    split: Split,
     test_mse: Option<Vec<f64>>,
     report: TrainReport,
 }
@@ -124,10 +157,8 @@ pub fn train_bpnn(
             });
         }
     }
-    let perm = split::permutation(n, config.split.seed);
-    let n_test = split::count(config.split.test_fraction, n);
-    let n_val = split::count(config.split.val_fraction, n - n_test);
-    let n_train = n - n_test - n_val;
+    let sets = config.split.indices(n);
+    let (n_train, n_val, n_test) = (sets.train.len(), sets.val.len(), sets.test.len());
     if n_train * n_out < nw {
         return Err(DoeError::TooFewSamples {
             what: "BPNN training (training samples × outputs ≥ number of weights)",
@@ -151,10 +182,8 @@ pub fn train_bpnn(
         }
         (xs, ts)
     };
-    let (test_idx, rest) = perm.split_at(n_test);
-    let (val_idx, train_idx) = rest.split_at(n_val);
-    let (xtr, ttr) = gather(train_idx);
-    let (xva, tva) = gather(val_idx);
+    let (xtr, ttr) = gather(&sets.train);
+    let (xva, tva) = gather(&sets.val);
     let train = Data {
         x: &xtr,
         t: &ttr,
@@ -168,7 +197,7 @@ pub fn train_bpnn(
     let mut net = Mlp::nguyen_widrow(n_in, config.n_hidden, n_out, config.init_seed)?;
     let report = train_lm(&mut net, train, val, &config.lm);
     let test_mse = (n_test > 0).then(|| {
-        let (xte, tte) = gather(test_idx);
+        let (xte, tte) = gather(&sets.test);
         let mut sums = vec![0.0; n_out];
         for (xi, ti) in xte.chunks_exact(n_in).zip(tte.chunks_exact(n_out)) {
             // Inputs are finite and sizes checked, so eval cannot fail here.
@@ -187,6 +216,7 @@ pub fn train_bpnn(
         n_train,
         n_val,
         n_test,
+        split: config.split,
         test_mse,
         report,
     })
@@ -233,6 +263,13 @@ impl TrainedNet {
     /// Sizes of the training, validation and test sets.
     pub fn split_sizes(&self) -> (usize, usize, usize) {
         (self.n_train, self.n_val, self.n_test)
+    }
+
+    /// The division the net was trained with; `split().indices(n)` names the test
+    /// samples of the `n` it was trained on, so its test error can be recomputed from
+    /// the samples and [`TrainedNet::predict`].
+    pub fn split(&self) -> &Split {
+        &self.split
     }
 
     /// Training record.
@@ -358,12 +395,20 @@ mod tests {
         assert_eq!(a.report(), b.report());
     }
 
+    /// Written and read back, the net predicts the same bits everywhere; and its test
+    /// MSE is recomputed from the samples alone: the test set from `split().indices`,
+    /// predictions in original units, both scaled by the output map to `[-1, 1]`, the
+    /// squared error quartered for the `[0, 1]` scale.
     #[test]
-    fn json_round_trip() {
-        let (x, t) = smooth_data(200, 2);
+    fn json_round_trip_predicts_the_same_and_recomputes_the_test_error() {
+        let (x, t) = smooth_data(400, 2);
         let cfg = BpnnConfig {
             lm: LmParams {
-                epochs: 20,
+                epochs: 30,
+                ..Default::default()
+            },
+            split: Split {
+                seed: 9,
                 ..Default::default()
             },
             ..Default::default()
@@ -372,10 +417,39 @@ mod tests {
         let s = net.to_json().unwrap();
         let back = TrainedNet::from_json(&s).unwrap();
         assert_eq!(back, net);
+        for k in 0..200 {
+            let p = [-2.5 + 0.025 * k as f64, ((k * 37) % 101) as f64 / 100.0];
+            let (a, b) = (net.predict(&p).unwrap(), back.predict(&p).unwrap());
+            assert_eq!(a[0].to_bits(), b[0].to_bits());
+            assert_eq!(a[1].to_bits(), b[1].to_bits());
+        }
+        let sets = back.split().indices(400);
+        assert_eq!(sets.test.len(), 40);
         assert_eq!(
-            back.predict(&[0.1, 0.2]).unwrap(),
-            net.predict(&[0.1, 0.2]).unwrap()
+            (sets.train.len(), sets.val.len(), sets.test.len()),
+            back.split_sizes()
         );
+        let mut sums = [0.0; 2];
+        for &i in &sets.test {
+            let mut y = back.predict(&x[2 * i..2 * i + 2]).unwrap();
+            let mut ti = [t[2 * i], t[2 * i + 1]];
+            back.output_map().apply(&mut y);
+            back.output_map().apply(&mut ti);
+            for o in 0..2 {
+                sums[o] += (y[o] - ti[o]).powi(2);
+            }
+        }
+        let mse = back.test_mse().unwrap();
+        for o in 0..2 {
+            let again = sums[o] / 40.0 / 4.0;
+            // Predicting through the output map and back rounds differently from the
+            // scaled evaluation used in training: agreement to rounding.
+            assert!(
+                (again - mse[o]).abs() <= 1e-9 * mse[o],
+                "{again} vs {}",
+                mse[o]
+            );
+        }
         assert!(matches!(TrainedNet::from_json("{"), Err(DoeError::Json(_))));
         let mut v: serde_json::Value = serde_json::from_str(&s).unwrap();
         v["net"]["weights"].as_array_mut().unwrap().pop();
@@ -386,7 +460,7 @@ mod tests {
     }
 
     #[test]
-    fn goal_and_validation_stops() {
+    fn goal_and_epoch_limit_through_train_bpnn() {
         let (x, t) = smooth_data(300, 3);
         let loose = BpnnConfig {
             lm: LmParams {
@@ -397,7 +471,6 @@ mod tests {
         };
         let net = train_bpnn(&x, &t, 2, 2, &loose).unwrap();
         assert_eq!(net.report().stop, StopReason::Goal);
-        assert!(net.report().train_mse <= 1e-2 || net.report().best_epoch < net.report().epochs);
         // No validation set: the last weights are returned and no validation stop.
         let noval = BpnnConfig {
             lm: LmParams {

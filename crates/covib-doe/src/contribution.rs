@@ -1,9 +1,11 @@
-//! Contribution of each variable to a quadratic response surface (MODEL.md §5, choice).
+//! Contribution of each variable to a quadratic response surface (MODEL.md §5, choice),
+//! and ranks.
 
+use crate::basis::{linear_index, n_quadratic_terms, product_index, square_index};
 use crate::error::{DoeError, Result};
 
 /// Contributions `C_i` in percent from the coefficients of the full quadratic model
-/// laid out as in [`crate::QuadraticSurface`] (intercept, `d` linear, `d` squares,
+/// in the order of [`crate::quadratic_features`] (intercept, `d` linear, `d` squares,
 /// `d(d−1)/2` products `i < j` in lexicographic order):
 ///
 /// `C_i = (|b_i| + |b_ii| + ½ Σ_{j≠i} |b_ij|) / Σ_terms |b| × 100 %`,
@@ -11,7 +13,7 @@ use crate::error::{DoeError, Result};
 /// the intercept excluded from the sum, so that `Σ_i C_i = 100 %` (each product is
 /// shared half and half between its two variables).
 pub fn contributions(d: usize, coefficients: &[f64]) -> Result<Vec<f64>> {
-    let p = crate::quadratic::n_quadratic_terms(d);
+    let p = n_quadratic_terms(d);
     if coefficients.len() != p {
         return Err(DoeError::SizeMismatch {
             what: "number of quadratic coefficients, 1 + 2d + d(d-1)/2",
@@ -25,15 +27,13 @@ pub fn contributions(d: usize, coefficients: &[f64]) -> Result<Vec<f64>> {
         return Err(DoeError::DegenerateContributions);
     }
     let mut c: Vec<f64> = (0..d)
-        .map(|i| coefficients[1 + i].abs() + coefficients[1 + d + i].abs())
+        .map(|i| coefficients[linear_index(i)].abs() + coefficients[square_index(d, i)].abs())
         .collect();
-    let mut k = 1 + 2 * d;
     for i in 0..d {
         for j in i + 1..d {
-            let half = 0.5 * coefficients[k].abs();
+            let half = 0.5 * coefficients[product_index(d, i, j)].abs();
             c[i] += half;
             c[j] += half;
-            k += 1;
         }
     }
     Ok(c.into_iter().map(|ci| 100.0 * ci / total).collect())

@@ -2,11 +2,12 @@
 //! §4.2-4.4 and §4.8; MODEL.md §5): Latin hypercube sampling, a full quadratic
 //! response surface with the contribution of each variable, and a small
 //! back-propagation neural network (BPNN) trained by Levenberg-Marquardt as MATLAB's
-//! `trainlm` does it. Everything except the [`study`] module (behind the default feature `truck`, the only
-//! part that depends on another covib crate) is generic and knows
-//! nothing about trucks. The paper states these
-//! steps in words (§4.2 sampling, §4.3 BPNN, §4.4 contributions) without equation
-//! numbers; the equations below are MODEL.md §5's reconstruction.
+//! `trainlm` does it; beyond the paper, variance-based sensitivity (Sobol indices) and
+//! multi-objective design by NSGA-II. Everything except the [`study`] module (behind
+//! the default feature `truck`, the only part that depends on another covib crate) is
+//! generic and knows nothing about trucks. The paper states its steps in words (§4.2
+//! sampling, §4.3 BPNN, §4.4 contributions) without equation numbers; the equations
+//! below are MODEL.md §5's reconstruction.
 //!
 //! # Latin hypercube ([`latin_hypercube`], [`maximin_improve`])
 //!
@@ -32,7 +33,11 @@
 //! singular; bit-identical for any thread count. Reported: `R²`
 //! on the fitted samples and RMSE and `R²` on held-out samples (choice: a seeded
 //! random 20 % held out by default, [`QuadraticOptions`]; the coefficients are those
-//! of the fit to the other 80 %).
+//! of the fit to the other 80 %). A study that wants the contributions from all
+//! samples fits twice: [`QuadraticOptions::ALL_SAMPLES`] for the coefficients and
+//! [`QuadraticOptions::holdout`] for the held-out error
+//! ([`QuadraticOptions::held_out_indices`] names those samples,
+//! [`QuadraticSurface::score`] scores any samples).
 //!
 //! Contribution of variable `i` (MODEL.md §5, **choice**; the paper does not give its
 //! formula):
@@ -69,8 +74,10 @@
 //! (1350) are the validation set for early stopping and 85 % (7650) the training set.
 //! Reported: test MSE per output on the `[0, 1]` min-max scale, a quarter of the MSE
 //! on `[-1, 1]` (the paper's 0.0898 cab and 0.0537 carriage "mean square fitting
-//! error" does not say on which set). The trained net serializes with serde
-//! ([`TrainedNet::to_json`]) and predicts in original units ([`TrainedNet::predict`]).
+//! error" does not say on which set). The trained net is written and read as JSON
+//! ([`TrainedNet::to_json`], [`TrainedNet::from_json`]), predicts in original units
+//! ([`TrainedNet::predict`]) and keeps its split, so that its test samples
+//! ([`Split::indices`]) and test error can be recomputed from the samples alone.
 //! Training is deterministic: fixed seeds, and the parallel sums over samples use
 //! fixed chunks added in a fixed order, so the weights are bit-identical whatever the
 //! number of threads.
@@ -138,9 +145,11 @@
 //! ```
 #![warn(missing_docs)]
 
+mod basis;
 mod bpnn;
 mod contribution;
 mod error;
+mod faer_kernels;
 mod hypervolume;
 mod interval;
 mod lhs;
@@ -156,7 +165,8 @@ mod split;
 pub mod study;
 mod trainlm;
 
-pub use bpnn::{BpnnConfig, Split, TrainedNet, train_bpnn};
+pub use basis::{n_quadratic_terms, quadratic_features};
+pub use bpnn::{BpnnConfig, Split, SplitIndices, TrainedNet, train_bpnn};
 pub use contribution::{contributions, ranks};
 pub use error::{DoeError, Result};
 pub use hypervolume::hypervolume;
@@ -165,10 +175,7 @@ pub use lhs::{Design, MaximinReport, latin_hypercube, maximin_improve};
 pub use mapminmax::MinMax;
 pub use mlp::{Mlp, n_weights, tansig};
 pub use nsga2::{Nsga2Config, Nsga2Error, ParetoFront, Problem, nsga2};
-pub use quadratic::{
-    HeldOut, QuadraticOptions, QuadraticSurface, fit_quadratic, n_quadratic_terms,
-    quadratic_features,
-};
+pub use quadratic::{HeldOut, QuadraticOptions, QuadraticSurface, fit_quadratic};
 pub use saltelli::{MAX_BASE_SAMPLES, RowKind, SaltelliDesign};
 pub use sobol_indices::{SobolIndices, SobolOptions, sobol_indices};
 pub use trainlm::{LmParams, StopReason, TrainReport};

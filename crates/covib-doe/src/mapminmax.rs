@@ -1,4 +1,5 @@
-//! MATLAB `mapminmax`: per-row affine scaling of data onto `[-1, 1]`.
+//! MATLAB `mapminmax`: per-variable affine scaling of data onto `[-1, 1]` (per column
+//! of our row-major data; MATLAB's variables are rows).
 
 use crate::error::{DoeError, Result};
 use serde::{Deserialize, Serialize};

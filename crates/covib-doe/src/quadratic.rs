@@ -1,41 +1,18 @@
-//! Full quadratic response surface fitted by Householder QR least squares (faer).
+//! The full quadratic response surface ([`crate::basis`]) fitted by least squares:
+//! the normal equations by Cholesky with iterative refinement on the residual
+//! (corrected semi-normal equations), the regression matrix formed in row blocks and
+//! never stored; Householder QR of the whole matrix only when those are numerically
+//! singular or do not settle. Fit quality on the fitted and on held-out samples.
 
+use crate::basis::{n_quadratic_terms, product_index, quadratic_features, scale_to_unit};
 use crate::contribution;
 use crate::error::{DoeError, Result, check_finite};
+use crate::faer_kernels;
 use crate::interval::{Interval, check_bounds};
-use crate::simd_state::clear_upper_state;
 use crate::split;
-use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::linalg::cholesky::llt;
-use faer::linalg::matmul;
-use faer::linalg::qr::no_pivoting::{factor, solve};
-use faer::{Accum, Mat, MatRef, Par};
+use faer::{Accum, Mat, MatRef};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-
-/// Number of terms of the full quadratic model in `d` variables:
-/// `1 + d + d + d(d−1)/2` (1596 for `d = 55`).
-pub fn n_quadratic_terms(d: usize) -> usize {
-    1 + 2 * d + d * d.saturating_sub(1) / 2
-}
-
-/// Writes the regressors of scaled point `u` into `out` (length
-/// [`n_quadratic_terms`]): `1, u_1..u_d, u_1²..u_d², u_i·u_j (i < j, lexicographic)`.
-pub fn quadratic_features(u: &[f64], out: &mut [f64]) {
-    let d = u.len();
-    out[0] = 1.0;
-    out[1..=d].copy_from_slice(u);
-    for (o, &ui) in out[1 + d..=2 * d].iter_mut().zip(u) {
-        *o = ui * ui;
-    }
-    let mut k = 1 + 2 * d;
-    for i in 0..d {
-        for j in i + 1..d {
-            out[k] = u[i] * u[j];
-            k += 1;
-        }
-    }
-}
 
 /// Options of [`fit_quadratic`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -52,6 +29,36 @@ impl Default for QuadraticOptions {
             holdout_fraction: 0.2,
             seed: 0,
         }
+    }
+}
+
+impl QuadraticOptions {
+    /// Fit every sample, none held out (e.g. for the contributions).
+    pub const ALL_SAMPLES: Self = Self {
+        holdout_fraction: 0.0,
+        seed: 0,
+    };
+
+    /// Hold out a seeded random `fraction` of the samples (e.g. 0.2 for the held-out
+    /// error of an 80 % fit).
+    pub fn holdout(fraction: f64, seed: u64) -> Self {
+        Self {
+            holdout_fraction: fraction,
+            seed,
+        }
+    }
+
+    /// Indices of the samples these options hold out of a fit to `n` samples (the first
+    /// `round(holdout_fraction · n)` of a seeded ChaCha8 permutation), in that order;
+    /// the others are fitted. Empty if the fraction is not in `[0, 1)`.
+    pub fn held_out_indices(&self, n: usize) -> Vec<usize> {
+        let h = self.holdout_fraction;
+        if !(h.is_finite() && (0.0..1.0).contains(&h)) {
+            return Vec::new();
+        }
+        let mut perm = split::permutation(n, self.seed);
+        perm.truncate(split::count(h, n));
+        perm
     }
 }
 
@@ -128,11 +135,7 @@ pub fn fit_quadratic(
             got: m,
         });
     }
-    let scale = |i: usize, u: &mut [f64]| {
-        for ((uj, &xj), b) in u.iter_mut().zip(&x[i * d..(i + 1) * d]).zip(bounds) {
-            *uj = b.to_unit(xj);
-        }
-    };
+    let scale = |i: usize, u: &mut [f64]| scale_to_unit(&x[i * d..(i + 1) * d], bounds, u);
 
     let ytr: Vec<f64> = train.iter().map(|&i| y[i]).collect();
     let mean = ytr.iter().sum::<f64>() / m as f64;
@@ -210,13 +213,7 @@ impl Rows<'_> {
         out.par_chunks_mut(p).zip(&self.idx[range]).for_each_init(
             || vec![0.0; d],
             |u, (row, &i)| {
-                for ((uj, &xj), b) in u
-                    .iter_mut()
-                    .zip(&self.x[i * d..(i + 1) * d])
-                    .zip(self.bounds)
-                {
-                    *uj = b.to_unit(xj);
-                }
+                scale_to_unit(&self.x[i * d..(i + 1) * d], self.bounds, u);
                 quadratic_features(u, row);
             },
         );
@@ -238,8 +235,7 @@ fn at_times(rows: &Rows, v: &[f64], buf: &mut [f64], p: usize) -> Vec<f64> {
         rows.fill(r0..r1, blk);
         let a = MatRef::from_row_major_slice(blk, r1 - r0, p);
         let vb = MatRef::from_column_major_slice(&v[r0..r1], r1 - r0, 1);
-        matmul::matmul(out.as_mut(), Accum::Add, a.transpose(), vb, 1.0, Par::Seq);
-        clear_upper_state();
+        faer_kernels::matmul(out.as_mut(), Accum::Add, a.transpose(), vb);
     }
     (0..p).map(|k| out[(k, 0)]).collect()
 }
@@ -287,15 +283,12 @@ fn solve_normal_refined(rows: &Rows, y: &[f64]) -> Option<Vec<f64>> {
         let a = MatRef::from_row_major_slice(blk, r1 - r0, p);
         gblocks.par_iter_mut().zip(&starts).for_each(|(g, &c0)| {
             let c1 = c0 + g.ncols();
-            matmul::matmul(
+            faer_kernels::matmul(
                 g.as_mut(),
                 Accum::Add,
                 a.get(.., c0..).transpose(),
                 a.get(.., c0..c1),
-                1.0,
-                Par::Seq,
             );
-            clear_upper_state();
         });
     }
     let mut l = Mat::<f64>::zeros(p, p);
@@ -307,19 +300,8 @@ fn solve_normal_refined(rows: &Rows, y: &[f64]) -> Option<Vec<f64>> {
     drop(gblocks);
     let dmax = (0..p).map(|k| l[(k, k)]).fold(0.0, f64::max);
     let tol = (m.max(p) as f64) * f64::EPSILON * dmax;
-    {
-        let req = llt::factor::cholesky_in_place_scratch::<f64>(p, Par::Seq, Default::default())
-            .or(llt::solve::solve_in_place_scratch::<f64>(p, 1, Par::Seq));
-        let mut mem = MemBuffer::new(req);
-        let stack = MemStack::new(&mut mem);
-        let reg = llt::factor::LltRegularization {
-            dynamic_regularization_delta: 0.0,
-            dynamic_regularization_epsilon: 0.0,
-        };
-        let factored =
-            llt::factor::cholesky_in_place(l.as_mut(), reg, Par::Seq, stack, Default::default());
-        clear_upper_state();
-        factored.ok()?;
+    if !faer_kernels::cholesky_in_place(l.as_mut()) {
+        return None;
     }
     if (0..p).any(|k| {
         let l2 = l[(k, k)] * l[(k, k)];
@@ -329,9 +311,7 @@ fn solve_normal_refined(rows: &Rows, y: &[f64]) -> Option<Vec<f64>> {
     }
     let solve = |rhs: Vec<f64>| {
         let mut r = Mat::<f64>::from_fn(p, 1, |k, _| rhs[k]);
-        let mut mem = MemBuffer::new(llt::solve::solve_in_place_scratch::<f64>(p, 1, Par::Seq));
-        llt::solve::solve_in_place(l.as_ref(), r.as_mut(), Par::Seq, MemStack::new(&mut mem));
-        clear_upper_state();
+        faer_kernels::llt_solve_in_place(l.as_ref(), r.as_mut());
         (0..p).map(|k| r[(k, 0)]).collect::<Vec<f64>>()
     };
     let mut b = solve(at_times(rows, y, &mut buf, p));
@@ -379,19 +359,12 @@ fn solve_householder(rows: &Rows, y: &[f64]) -> Result<Vec<f64>> {
             .copy_from(MatRef::from_row_major_slice(blk, r1 - r0, p));
     }
     drop(buf);
-    // Sequential on purpose: faer's parallel QR splits its reductions by thread count, so
-    // with `Par::rayon(0)` the coefficients (and the study's contributions.csv) change in
-    // the last bits between machines with different core counts.
-    let par = Par::Seq;
-    let bs = factor::recommended_block_size::<f64>(m, p);
-    let mut q_coeff = Mat::<f64>::zeros(bs, p);
+    // Sequential on purpose (as every faer call here): faer's parallel QR splits its
+    // reductions by thread count, so with `Par::rayon(0)` the coefficients (and the
+    // study's contributions.csv) would change in the last bits between machines with
+    // different core counts.
     let mut rhs = Mat::<f64>::from_fn(m, 1, |i, _| y[i]);
-    let req = factor::qr_in_place_scratch::<f64>(m, p, bs, par, Default::default())
-        .or(solve::solve_lstsq_in_place_scratch::<f64>(m, p, bs, 1, par));
-    let mut mem = MemBuffer::new(req);
-    let stack = MemStack::new(&mut mem);
-    factor::qr_in_place(a.as_mut(), q_coeff.as_mut(), par, stack, Default::default());
-    clear_upper_state();
+    let q_coeff = faer_kernels::qr_in_place(a.as_mut());
     let rmax = (0..p).map(|k| a[(k, k)].abs()).fold(0.0, f64::max);
     let tol = (m.max(p) as f64) * f64::EPSILON * rmax;
     if let Some(k) = (0..p).find(|&k| a[(k, k)].abs() <= tol || a[(k, k)].is_nan()) {
@@ -402,15 +375,7 @@ fn solve_householder(rows: &Rows, y: &[f64]) -> Result<Vec<f64>> {
             terms: p,
         });
     }
-    solve::solve_lstsq_in_place(
-        a.as_ref(),
-        q_coeff.as_ref(),
-        a.as_ref(),
-        rhs.as_mut(),
-        par,
-        stack,
-    );
-    clear_upper_state();
+    faer_kernels::qr_lstsq_in_place(a.as_ref(), q_coeff.as_ref(), rhs.as_mut());
     Ok((0..p).map(|k| rhs[(k, 0)]).collect())
 }
 
@@ -454,10 +419,7 @@ impl QuadraticSurface {
             i != j && i < d && j < d,
             "product ({i}, {j}) needs i ≠ j < {d}"
         );
-        let (i, j) = (i.min(j), i.max(j));
-        // Products (a, b), a < i, come first: Σ_{a<i} (d − 1 − a) of them.
-        let before = i * (2 * d - i - 1) / 2;
-        self.coefficients[1 + 2 * d + before + (j - i - 1)]
+        self.coefficients[product_index(d, i, j)]
     }
 
     /// Number of samples fitted.
@@ -490,6 +452,42 @@ impl QuadraticSurface {
         Ok(contribution::ranks(&self.contributions()?))
     }
 
+    /// Fit quality on any samples `x` (row-major `n × d`, original units) with responses
+    /// `y`: RMSE and `R² = 1 − SSE/SST` (SST about their own mean). With the held-out
+    /// samples of the fit ([`QuadraticOptions::held_out_indices`]) this is
+    /// [`QuadraticSurface::held_out`]; with other data, e.g. the samples of another
+    /// run, it is a validation of the surface there.
+    pub fn score(&self, x: &[f64], y: &[f64]) -> Result<HeldOut> {
+        let d = self.n_vars();
+        if y.is_empty() || x.len() != y.len() * d {
+            return Err(DoeError::SizeMismatch {
+                what: "length of x (samples × variables, one sample per response, at least one)",
+                expected: y.len().max(1) * d,
+                got: x.len(),
+            });
+        }
+        check_finite("x", x)?;
+        check_finite("y", y)?;
+        let (mut u, mut feat) = (vec![0.0; d], vec![0.0; self.coefficients.len()]);
+        let sse: f64 = x
+            .chunks_exact(d)
+            .zip(y)
+            .map(|(xi, &yi)| {
+                scale_to_unit(xi, &self.bounds, &mut u);
+                let e = yi - self.eval_scaled(&u, &mut feat);
+                e * e
+            })
+            .sum();
+        let n = y.len();
+        let mean = y.iter().sum::<f64>() / n as f64;
+        let sst: f64 = y.iter().map(|v| (v - mean) * (v - mean)).sum();
+        Ok(HeldOut {
+            n,
+            rmse: (sse / n as f64).sqrt(),
+            r_squared: 1.0 - sse / sst,
+        })
+    }
+
     /// Prediction at `x` in original units.
     pub fn predict(&self, x: &[f64]) -> Result<f64> {
         if x.len() != self.n_vars() {
@@ -500,11 +498,8 @@ impl QuadraticSurface {
             });
         }
         check_finite("x", x)?;
-        let u: Vec<f64> = x
-            .iter()
-            .zip(&self.bounds)
-            .map(|(&v, b)| b.to_unit(v))
-            .collect();
+        let mut u = vec![0.0; x.len()];
+        scale_to_unit(x, &self.bounds, &mut u);
         let mut feat = vec![0.0; self.coefficients.len()];
         Ok(self.eval_scaled(&u, &mut feat))
     }
@@ -528,13 +523,6 @@ mod tests {
         (0..d)
             .map(|i| Interval::new(-1.0 - i as f64, 2.0 + 0.5 * i as f64).unwrap())
             .collect()
-    }
-
-    #[test]
-    fn term_count() {
-        assert_eq!(n_quadratic_terms(55), 1596);
-        assert_eq!(n_quadratic_terms(1), 3);
-        assert_eq!(n_quadratic_terms(2), 6);
     }
 
     #[test]
@@ -670,6 +658,59 @@ mod tests {
                 .collect::<Vec<_>>()
         };
         assert_eq!(bits(&s1), bits(&s3));
+    }
+
+    /// The study's two fits: all samples (for the contributions) and 80 % (for the
+    /// held-out error). The held-out samples are named by the options, and scoring the
+    /// 80 % fit on them reproduces its held-out figures bit for bit.
+    #[test]
+    fn fit_on_all_samples_and_on_eighty_percent() {
+        let d = 3;
+        let bounds = unit_bounds(d);
+        let n = 250;
+        let x = latin_hypercube(n, d, 8).unwrap().map_to(&bounds).unwrap();
+        let y: Vec<f64> = x
+            .chunks_exact(d)
+            .map(|r| r[0].sin() * r[1] + r[2].exp())
+            .collect();
+        let all = fit_quadratic(&x, &y, &bounds, &QuadraticOptions::ALL_SAMPLES).unwrap();
+        assert_eq!(all.n_train(), n);
+        assert!(all.held_out().is_none());
+        let opts = QuadraticOptions::holdout(0.2, 7);
+        let part = fit_quadratic(&x, &y, &bounds, &opts).unwrap();
+        assert_eq!(part.n_train(), 200);
+        let idx = opts.held_out_indices(n);
+        assert_eq!(idx.len(), 50);
+        let xs: Vec<f64> = idx
+            .iter()
+            .flat_map(|&i| x[i * d..(i + 1) * d].to_vec())
+            .collect();
+        let ys: Vec<f64> = idx.iter().map(|&i| y[i]).collect();
+        assert_eq!(part.score(&xs, &ys).unwrap(), part.held_out().unwrap());
+        // Refitting exactly the other 200 samples gives the 80 % fit's coefficients
+        // (up to rounding: the rows come in another order).
+        let rest: Vec<usize> = (0..n).filter(|i| !idx.contains(i)).collect();
+        let xr: Vec<f64> = rest
+            .iter()
+            .flat_map(|&i| x[i * d..(i + 1) * d].to_vec())
+            .collect();
+        let yr: Vec<f64> = rest.iter().map(|&i| y[i]).collect();
+        let again = fit_quadratic(&xr, &yr, &bounds, &QuadraticOptions::ALL_SAMPLES).unwrap();
+        for (a, b) in again.coefficients().iter().zip(part.coefficients()) {
+            assert!((a - b).abs() < 1e-10 * (1.0 + b.abs()), "{a} vs {b}");
+        }
+        // Scoring the all-samples fit on its own data is its in-sample R².
+        let own = all.score(&x, &y).unwrap();
+        assert!((own.r_squared - all.r_squared()).abs() < 1e-12);
+        assert!(matches!(
+            all.score(&x[..5], &y),
+            Err(DoeError::SizeMismatch { .. })
+        ));
+        assert!(
+            QuadraticOptions::holdout(1.0, 0)
+                .held_out_indices(n)
+                .is_empty()
+        );
     }
 
     #[test]

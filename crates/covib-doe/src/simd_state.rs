@@ -6,7 +6,8 @@
 //! a state-transition penalty: measured on this project's machine, `exp` went from 4 ns to
 //! 142 ns per call after one faer product, which made the network's training (its forward
 //! passes are mostly `exp`) about ten times slower. `vzeroupper` after each faer call
-//! restores full speed. It changes no value: it only zeroes register halves that hold
+//! restores full speed; every faer kernel call goes through `faer_kernels.rs`, which
+//! issues it. It changes no value: it only zeroes register halves that hold
 //! nothing live between statements.
 
 /// Executes `vzeroupper` if the CPU has AVX (a no-op elsewhere).

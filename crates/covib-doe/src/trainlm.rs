@@ -205,15 +205,7 @@ fn gram_chunk(
     let phi = faer::MatRef::from_row_major_slice(&phi, range.len(), m);
     let mut g = faer::Mat::<f64>::zeros(m, m);
     // Sequential product inside the chunk (bit-reproducible).
-    faer::linalg::matmul::matmul(
-        g.as_mut(),
-        faer::Accum::Replace,
-        phi.transpose(),
-        phi,
-        1.0,
-        faer::Par::Seq,
-    );
-    crate::simd_state::clear_upper_state();
+    crate::faer_kernels::matmul(g.as_mut(), faer::Accum::Replace, phi.transpose(), phi);
     (g, je_a, je_b)
 }
 
@@ -448,6 +440,205 @@ mod tests {
             assert!((&je - &je_ref).abs().max() < 1e-12 * je_ref.abs().max());
             assert!((gn - je_ref.norm()).abs() < 1e-12 * gn);
         }
+    }
+
+    /// `n` samples of `sin(2.5 x) + noise·U(−1, 1)` on `x ∈ [−1, 1]` (already scaled).
+    fn noisy(n: usize, seed: u64, noise: f64) -> (Vec<f64>, Vec<f64>) {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let x: Vec<f64> = (0..n).map(|_| rng.random_range(-1.0..1.0)).collect();
+        let t = x
+            .iter()
+            .map(|&v| (2.5 * v).sin() + noise * rng.random_range(-1.0..1.0))
+            .collect();
+        (x, t)
+    }
+
+    /// MSE of `net` on `d` by the per-sample public evaluation (`Mlp::eval`), not the
+    /// blocked forward pass that training uses.
+    fn mse_of(net: &Mlp, d: Data) -> f64 {
+        let (ni, no) = (net.n_in(), net.n_out());
+        let mut s = 0.0;
+        for k in 0..d.n {
+            let y = net.eval(&d.x[k * ni..(k + 1) * ni]).unwrap();
+            for (yo, to) in y.iter().zip(&d.t[k * no..(k + 1) * no]) {
+                s += (to - yo).powi(2);
+            }
+        }
+        s / (d.n * no) as f64
+    }
+
+    fn bits(w: &[f64]) -> Vec<u64> {
+        w.iter().map(|v| v.to_bits()).collect()
+    }
+
+    /// Trains `net0` with a validation set and checks the early-stopping bookkeeping
+    /// against an independent record: the weights after `k` epochs, `k = 0..=epochs`,
+    /// from runs of `k` epochs without a validation set (validation does not steer the
+    /// steps), each scored on the validation set by [`mse_of`]. The best epoch must be
+    /// the first epoch of least validation MSE, the returned weights those of that
+    /// epoch, and the reported MSEs theirs. Returns the report and the validation MSEs.
+    fn train_and_check(
+        net0: &Mlp,
+        train: Data,
+        val: Data,
+        p: &LmParams,
+    ) -> (TrainReport, Vec<f64>, Vec<Vec<f64>>) {
+        let mut net = net0.clone();
+        let rep = train_lm(&mut net, train, Some(val), p);
+        let mut vs = Vec::new();
+        let mut ws = Vec::new();
+        for k in 0..=rep.epochs {
+            let mut m = net0.clone();
+            let r = train_lm(&mut m, train, None, &LmParams { epochs: k, ..*p });
+            assert_eq!(r.epochs, k, "the run without validation goes as far");
+            vs.push(mse_of(&m, val));
+            ws.push(m.weights().to_vec());
+        }
+        let best = (0..vs.len()).fold(0, |b, k| if vs[k] < vs[b] { k } else { b });
+        assert_eq!(rep.best_epoch, best, "best epoch; validation MSEs {vs:?}");
+        assert_eq!(
+            bits(net.weights()),
+            bits(&ws[best]),
+            "best weights returned"
+        );
+        let v = rep.val_mse.unwrap();
+        assert!(
+            (v - vs[best]).abs() <= 1e-12 * vs[best],
+            "{v} vs {}",
+            vs[best]
+        );
+        assert!((rep.train_mse - mse_of(&net, train)).abs() <= 1e-12 * rep.train_mse);
+        (rep, vs, ws)
+    }
+
+    fn data<'a>(x: &'a [f64], t: &'a [f64]) -> Data<'a> {
+        Data { x, t, n: x.len() }
+    }
+
+    /// An over-sized net (1-15-1, 46 weights) on 60 noisy samples overfits: the
+    /// validation MSE rises `max_fail` = 6 times in a row after its minimum.
+    #[test]
+    fn validation_stop_returns_the_best_weights() {
+        let (xt, tt) = noisy(60, 1, 0.3);
+        let (xv, tv) = noisy(60, 2, 0.3);
+        let net0 = Mlp::nguyen_widrow(1, 15, 1, 3).unwrap();
+        let p = LmParams {
+            goal: 0.0,
+            ..Default::default()
+        };
+        let (rep, vs, _) = train_and_check(&net0, data(&xt, &tt), data(&xv, &tv), &p);
+        assert_eq!(rep.stop, StopReason::ValidationStop);
+        assert_eq!(rep.epochs, rep.best_epoch + p.max_fail);
+        assert!(
+            vs[rep.best_epoch + 1..]
+                .iter()
+                .all(|&v| v > vs[rep.best_epoch])
+        );
+        assert!(rep.best_epoch < rep.epochs);
+    }
+
+    /// The epoch limit with a validation set still returns the best weights seen.
+    #[test]
+    fn epoch_limit_returns_the_best_weights() {
+        let (xt, tt) = noisy(60, 1, 0.3);
+        let (xv, tv) = noisy(60, 2, 0.3);
+        let net0 = Mlp::nguyen_widrow(1, 15, 1, 3).unwrap();
+        let p = LmParams {
+            epochs: 25,
+            goal: 0.0,
+            max_fail: 1000,
+            ..Default::default()
+        };
+        let (rep, _, _) = train_and_check(&net0, data(&xt, &tt), data(&xv, &tv), &p);
+        assert_eq!(rep.stop, StopReason::MaxEpochs);
+        assert_eq!(rep.epochs, 25);
+    }
+
+    /// Noise-free data and a reachable goal: training stops at the first epoch whose
+    /// training MSE is at most the goal.
+    #[test]
+    fn goal_stop() {
+        let (xt, tt) = noisy(80, 3, 0.0);
+        let (xv, tv) = noisy(40, 4, 0.0);
+        let net0 = Mlp::nguyen_widrow(1, 5, 1, 1).unwrap();
+        let p = LmParams {
+            goal: 1e-6,
+            max_fail: 1000,
+            ..Default::default()
+        };
+        let (rep, _, ws) = train_and_check(&net0, data(&xt, &tt), data(&xv, &tv), &p);
+        assert_eq!(rep.stop, StopReason::Goal);
+        let last = Mlp::new(1, 5, 1, ws[rep.epochs].clone()).unwrap();
+        let before = Mlp::new(1, 5, 1, ws[rep.epochs - 1].clone()).unwrap();
+        assert!(mse_of(&last, data(&xt, &tt)) <= p.goal * (1.0 + 1e-9));
+        assert!(mse_of(&before, data(&xt, &tt)) > p.goal);
+    }
+
+    /// `‖Jᵀe‖` over the training data, from the explicit Jacobian rows.
+    fn gradient_norm(net: &Mlp, d: Data) -> f64 {
+        let dm = net.dims();
+        let nw = n_weights(dm.n_in, dm.n_hidden, dm.n_out);
+        let mut g = vec![0.0; nw];
+        let (mut jac, mut a) = (vec![0.0; dm.n_out * nw], vec![0.0; dm.n_hidden]);
+        for k in 0..d.n {
+            let x = &d.x[k * dm.n_in..(k + 1) * dm.n_in];
+            let y = net.eval(x).unwrap();
+            output_jacobian(dm, net.weights(), x, &mut a, &mut jac);
+            for o in 0..dm.n_out {
+                let e = d.t[k * dm.n_out + o] - y[o];
+                for q in 0..nw {
+                    g[q] += jac[o * nw + q] * e;
+                }
+            }
+        }
+        g.iter().map(|v| v * v).sum::<f64>().sqrt()
+    }
+
+    /// A small net (1-2-1) on noisy data converges to a stationary point of the
+    /// training error: the gradient norm, recomputed from the explicit Jacobian, falls
+    /// below `min_grad` at the stop and not one epoch before.
+    #[test]
+    fn min_gradient_stop() {
+        let (xt, tt) = noisy(60, 5, 0.3);
+        let (xv, tv) = noisy(40, 6, 0.3);
+        let net0 = Mlp::nguyen_widrow(1, 2, 1, 2).unwrap();
+        let p = LmParams {
+            goal: 0.0,
+            min_grad: 1e-5,
+            max_fail: 1000,
+            ..Default::default()
+        };
+        let (rep, _, ws) = train_and_check(&net0, data(&xt, &tt), data(&xv, &tv), &p);
+        assert_eq!(rep.stop, StopReason::MinGradient);
+        let at = |k: usize| Mlp::new(1, 2, 1, ws[k].clone()).unwrap();
+        let g_end = gradient_norm(&at(rep.epochs), data(&xt, &tt));
+        assert!(g_end < p.min_grad, "{g_end}");
+        assert!((g_end - rep.gradient).abs() <= 1e-6 * p.min_grad);
+        assert!(gradient_norm(&at(rep.epochs - 1), data(&xt, &tt)) >= p.min_grad);
+    }
+
+    /// With a low `μ_max` (1e-2, against the default 1e10), the first epoch in which no
+    /// step with `μ ≤ μ_max` lowers the training error ends training: `μ` then exceeds
+    /// `μ_max`, and that last epoch left the weights as they were (here the third, after
+    /// two successful steps).
+    #[test]
+    fn mu_max_stop() {
+        let (xt, tt) = noisy(60, 7, 0.3);
+        let (xv, tv) = noisy(40, 8, 0.3);
+        let net0 = Mlp::nguyen_widrow(1, 3, 1, 5).unwrap();
+        let p = LmParams {
+            goal: 0.0,
+            min_grad: 0.0,
+            mu_max: 1e-2,
+            max_fail: 1000,
+            ..Default::default()
+        };
+        let (rep, _, ws) = train_and_check(&net0, data(&xt, &tt), data(&xv, &tv), &p);
+        assert_eq!(rep.stop, StopReason::MuMax);
+        assert!(rep.mu > p.mu_max);
+        assert_eq!(bits(&ws[rep.epochs]), bits(&ws[rep.epochs - 1]));
+        assert!(rep.epochs >= 2, "{rep:?}");
+        assert_ne!(bits(&ws[1]), bits(&ws[0]), "a successful first step");
     }
 
     #[test]
