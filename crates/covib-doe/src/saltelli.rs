@@ -160,7 +160,8 @@ impl SaltelliDesign {
     }
 
     /// Rows `range` in the parameters' units, row-major `(end − start) × d`; the same
-    /// values as the full design's rows there, whatever the range.
+    /// values as [`SaltelliDesign::row`] gives for each, whatever the range. The `2d`
+    /// coordinates of each base point are computed once for its `d + 2` rows.
     pub fn rows(&self, range: std::ops::Range<usize>) -> Result<Vec<f64>> {
         if range.start > range.end || range.end > self.n_rows() {
             return Err(DoeError::InvalidParameter {
@@ -170,9 +171,26 @@ impl SaltelliDesign {
             });
         }
         let d = self.n_params();
+        let per = d + 2;
         let mut x = vec![0.0; range.len() * d];
+        let mut point = vec![0.0; 2 * d];
+        let mut cached = None;
         for (row, k) in x.chunks_exact_mut(d).zip(range) {
-            self.row(k, row)?;
+            let (j, m) = (k / per, k % per);
+            if cached != Some(j) {
+                for (c, v) in point.iter_mut().enumerate() {
+                    *v = self.coordinate(j, c);
+                }
+                cached = Some(j);
+            }
+            // m = 0: A_j; m = d + 1: B_j; else A_B^(m−1)_j.
+            row.copy_from_slice(&point[if m == d + 1 { d..2 * d } else { 0..d }]);
+            if (1..=d).contains(&m) {
+                row[m - 1] = point[d + m - 1];
+            }
+            for (v, b) in row.iter_mut().zip(&self.bounds) {
+                *v = b.from_fraction(*v);
+            }
         }
         Ok(x)
     }
@@ -286,6 +304,12 @@ mod tests {
             let all = des.rows(0..rows).unwrap();
             let part = des.rows(s..e).unwrap();
             prop_assert_eq!(&all[s * d..e * d], &part[..]);
+            // The one-row path (only the coordinates that row needs) agrees.
+            let mut one = vec![0.0; d];
+            for k in s..e {
+                des.row(k, &mut one).unwrap();
+                prop_assert_eq!(&one[..], &part[(k - s) * d..(k - s + 1) * d]);
+            }
             for (x, bd) in all.chunks_exact(d).flat_map(|r| r.iter().zip(des.bounds())) {
                 prop_assert!(*x >= bd.lo && *x < bd.hi);
             }

@@ -99,11 +99,10 @@ pub fn sobol_indices(d: usize, y: &[f64], opts: &SobolOptions) -> Result<SobolIn
         .map(|j| y[j * per] + y[j * per + per - 1])
         .sum::<f64>()
         / (2 * n) as f64;
-    let yc: Vec<f64> = y.iter().map(|v| v - mean).collect();
-    let all: Vec<usize> = (0..n).collect();
-    let mut acc = Accumulator::new(d);
-    let point = acc.estimate(&yc, d, all.iter().copied());
-    let variance = point.v;
+    let terms = Terms::new(y, d, mean);
+    let mut sums = vec![0.0; terms.width];
+    let point = terms.estimate(0..n, &mut sums);
+    let variance = point.2;
     if variance <= 0.0 || variance.is_nan() {
         return Err(DoeError::ConstantColumn {
             what: "Sobol response",
@@ -111,26 +110,27 @@ pub fn sobol_indices(d: usize, y: &[f64], opts: &SobolOptions) -> Result<SobolIn
             value: y[0],
         });
     }
-    let (s1, st) = point.indices();
+    let (s1, st) = (point.0, point.1);
 
     // Bootstrap: resample b takes N base points from stream b.
-    let boots: Vec<(Vec<f64>, Vec<f64>)> = (0..opts.resamples)
+    let boots: Vec<(Vec<f64>, Vec<f64>, f64)> = (0..opts.resamples)
         .into_par_iter()
         .map_init(
-            || (Accumulator::new(d), vec![0usize; n]),
-            |(acc, idx), b| {
+            || (vec![0.0; terms.width], vec![0usize; n]),
+            |(sums, idx), b| {
                 let mut rng = ChaCha8Rng::seed_from_u64(opts.seed);
                 rng.set_stream(b as u64);
                 for k in idx.iter_mut() {
                     *k = rng.random_range(0..n);
                 }
-                acc.estimate(&yc, d, idx.iter().copied()).indices()
+                terms.estimate(idx.iter().copied(), sums)
             },
         )
         .collect();
     // Column `which` (0: S1, 1: ST) of the resamples → 1.96 × their standard deviation.
     let conf = |which: usize| -> Vec<f64> {
-        let pick = |r: &(Vec<f64>, Vec<f64>), i: usize| if which == 0 { r.0[i] } else { r.1[i] };
+        let pick =
+            |r: &(Vec<f64>, Vec<f64>, f64), i: usize| if which == 0 { r.0[i] } else { r.1[i] };
         (0..d)
             .map(|i| {
                 let m = boots.iter().map(|r| pick(r, i)).sum::<f64>() / boots.len() as f64;
@@ -150,62 +150,57 @@ pub fn sobol_indices(d: usize, y: &[f64], opts: &SobolOptions) -> Result<SobolIn
     })
 }
 
-/// Sums of one estimate over a list of base points.
-struct Accumulator {
-    first: Vec<f64>,
-    total: Vec<f64>,
+/// Each base point's share of the sums, centred values: `[f(A) + f(B), f(A)² + f(B)²,
+/// f(B)(f(A_B^(i)) − f(A)) for every i, (f(A) − f(A_B^(i)))² for every i]`, so that an
+/// estimate over any list of base points (a resample) is a sum of rows.
+struct Terms {
+    rows: Vec<f64>,
+    width: usize,
+    d: usize,
 }
 
-/// The sums of one estimate and `V`.
-struct Estimate<'a> {
-    first: &'a [f64],
-    total: &'a [f64],
-    n: usize,
-    v: f64,
-}
-
-impl Accumulator {
-    fn new(d: usize) -> Self {
-        Self {
-            first: vec![0.0; d],
-            total: vec![0.0; d],
-        }
-    }
-
-    /// Sums over base points `js` (with repetition) of centred values `yc`.
-    fn estimate(&mut self, yc: &[f64], d: usize, js: impl Iterator<Item = usize>) -> Estimate<'_> {
-        let per = d + 2;
-        self.first.fill(0.0);
-        self.total.fill(0.0);
-        let (mut s, mut s2, mut n) = (0.0, 0.0, 0usize);
-        for j in js {
-            let r = &yc[j * per..(j + 1) * per];
-            let (fa, fb) = (r[0], r[per - 1]);
-            s += fa + fb;
-            s2 += fa * fa + fb * fb;
-            n += 1;
-            for ((f, t), &fab) in self.first.iter_mut().zip(&mut self.total).zip(&r[1..=d]) {
-                *f += fb * (fab - fa);
-                *t += (fa - fab) * (fa - fab);
+impl Terms {
+    fn new(y: &[f64], d: usize, mean: f64) -> Self {
+        let (per, width) = (d + 2, 2 * d + 2);
+        let n = y.len() / per;
+        let mut rows = vec![0.0; n * width];
+        for (t, r) in rows.chunks_exact_mut(width).zip(y.chunks_exact(per)) {
+            let (fa, fb) = (r[0] - mean, r[per - 1] - mean);
+            t[0] = fa + fb;
+            t[1] = fa * fa + fb * fb;
+            let (first, total) = t[2..].split_at_mut(d);
+            for ((f, s), &yab) in first.iter_mut().zip(total).zip(&r[1..=d]) {
+                let fab = yab - mean;
+                *f = fb * (fab - fa);
+                *s = (fa - fab) * (fa - fab);
             }
         }
-        let m = s / (2 * n) as f64;
-        Estimate {
-            first: &self.first,
-            total: &self.total,
-            n,
-            v: s2 / (2 * n) as f64 - m * m,
-        }
+        Self { rows, width, d }
     }
-}
 
-impl Estimate<'_> {
-    /// `(S1, ST)` from the sums.
-    fn indices(&self) -> (Vec<f64>, Vec<f64>) {
-        let nf = self.n as f64;
+    /// `(S1, ST, V)` over base points `js` (with repetition); `sums` is scratch.
+    fn estimate(
+        &self,
+        js: impl Iterator<Item = usize>,
+        sums: &mut [f64],
+    ) -> (Vec<f64>, Vec<f64>, f64) {
+        sums.fill(0.0);
+        let mut n = 0usize;
+        for j in js {
+            let t = &self.rows[j * self.width..(j + 1) * self.width];
+            for (s, v) in sums.iter_mut().zip(t) {
+                *s += v;
+            }
+            n += 1;
+        }
+        let nf = n as f64;
+        let m = sums[0] / (2.0 * nf);
+        let v = sums[1] / (2.0 * nf) - m * m;
+        let (first, total) = sums[2..].split_at(self.d);
         (
-            self.first.iter().map(|f| f / nf / self.v).collect(),
-            self.total.iter().map(|t| t / (2.0 * nf) / self.v).collect(),
+            first.iter().map(|f| f / nf / v).collect(),
+            total.iter().map(|t| t / (2.0 * nf) / v).collect(),
+            v,
         )
     }
 }
