@@ -142,15 +142,25 @@ fn undamped_system_keeps_its_modes_and_warns_that_lambda_is_undefined() {
     let o = run(&["analyze", "--config", path, "--format", "json"]);
     assert!(o.status.success(), "{}", covib_tests::stderr(&o));
     let err = covib_tests::stderr(&o);
-    assert!(err.starts_with("warning: ") && err.contains("eigenvalue"), "{err}");
-    assert!(err.contains("c_cab1 = 0"), "the warning names the changed values: {err}");
+    assert!(
+        err.starts_with("warning: ") && err.contains("eigenvalue"),
+        "{err}"
+    );
+    assert!(
+        err.contains("c_cab1 = 0"),
+        "the warning names the changed values: {err}"
+    );
     let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
     assert!(v["attenuation"]["cab"].is_null() && v["attenuation"]["carriage"].is_null());
     assert!(v["coupling"]["cab"].as_f64().unwrap() > 0.0);
     // Undamped: every mode of D_coupled is a pair on the imaginary axis.
     let modes = v["modes"].as_array().unwrap();
     assert_eq!(modes.len(), 9);
-    assert!(modes.iter().all(|m| m["damping_ratio"].as_f64().unwrap().abs() < 1e-9));
+    assert!(
+        modes
+            .iter()
+            .all(|m| m["damping_ratio"].as_f64().unwrap().abs() < 1e-9)
+    );
     assert_eq!(v["normal_modes"].as_array().unwrap().len(), 15);
     let t = run(&["analyze", "--config", path]);
     assert!(t.status.success());
@@ -189,7 +199,10 @@ fn params_lists_every_parameter_in_every_format() {
     assert!((l1["lower"].as_f64().unwrap() - 2.88).abs() < 1e-12); // Table 1
     let csv = stdout(&run(&["params", "--format", "csv"]));
     assert!(csv.starts_with("name,meaning,unit,baseline,lower,upper,role,study\n"));
-    assert_eq!(csv.lines().count(), covib_vehicle::registry::all().len() + 1);
+    assert_eq!(
+        csv.lines().count(),
+        covib_vehicle::registry::all().len() + 1
+    );
     let table = stdout(&run(&["params"]));
     assert!(table.contains("k_sus4") && table.contains("N/m"));
 }
@@ -264,9 +277,7 @@ fn analyze_mode_fields_agree_with_their_eigenvalue() {
         let d = &m["dominant"];
         let (body, motion) = (d["body"].as_str().unwrap(), d["motion"].as_str().unwrap());
         assert!(
-            coords
-                .iter()
-                .any(|(b, dof)| b == body && dof == motion),
+            coords.iter().any(|(b, dof)| b == body && dof == motion),
             "{body} {motion} is a coordinate of the truck"
         );
         let share = d["kinetic_energy_share"].as_f64().unwrap();

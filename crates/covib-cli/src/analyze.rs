@@ -48,7 +48,9 @@ fn unstable_warning(e: &CouplingError, loaded: &Loaded) -> String {
     )
 }
 
-fn coupling_json(c: &CouplingAnalysis) -> (serde_json::Value, serde_json::Value, serde_json::Value) {
+fn coupling_json(
+    c: &CouplingAnalysis,
+) -> (serde_json::Value, serde_json::Value, serde_json::Value) {
     let gamma: serde_json::Map<String, serde_json::Value> = c
         .names
         .iter()

@@ -23,10 +23,10 @@ fn end(m: &SystemModel, e: &EndDef) -> String {
             let p: Vec<String> = parts
                 .iter()
                 .map(|(b, w)| {
-                    let w = w.expr.as_constant().map_or_else(
-                        || w.expr.text().to_string(),
-                        |v| output::num(v, 4),
-                    );
+                    let w = w
+                        .expr
+                        .as_constant()
+                        .map_or_else(|| w.expr.text().to_string(), |v| output::num(v, 4));
                     format!("{} × {w}", m.bodies[*b].name)
                 })
                 .collect();
@@ -62,7 +62,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             def.name.clone(),
             read_dof_names(&def.dofs),
             output::num(v.mass, 6),
-            v.cg.iter().map(|x| output::num(*x, 4)).collect::<Vec<_>>().join(", "),
+            v.cg.iter()
+                .map(|x| output::num(*x, 4))
+                .collect::<Vec<_>>()
+                .join(", "),
             match def.inertia {
                 InertiaDef::Principal(_) => "principal".into(),
                 InertiaDef::Tensor(_) => "full tensor".into(),
@@ -72,12 +75,22 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     }
     out.push_str(&format!("\n{}", b.render()));
     let mut t = Table::new(
-        &["mount", "from", "to", "at x, y, z (m)", "k u, v, w (N/m)", "input"],
+        &[
+            "mount",
+            "from",
+            "to",
+            "at x, y, z (m)",
+            "k u, v, w (N/m)",
+            "input",
+        ],
         &[false, false, false, false, false, false],
     );
     for (def, v) in m.mounts.iter().zip(&ev.mounts) {
         let three = |x: &nalgebra::Vector3<f64>| {
-            x.iter().map(|x| output::num(*x, 4)).collect::<Vec<_>>().join(", ")
+            x.iter()
+                .map(|x| output::num(*x, 4))
+                .collect::<Vec<_>>()
+                .join(", ")
         };
         t.row(vec![
             def.name.clone(),
@@ -85,7 +98,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             end(&m, &def.to),
             three(&v.at),
             three(&v.stiffness),
-            def.input.map_or(String::new(), |i| format!("{i:?}").to_lowercase()),
+            def.input
+                .map_or(String::new(), |i| format!("{i:?}").to_lowercase()),
         ]);
     }
     out.push_str(&format!("\n{}", t.render()));
@@ -95,7 +109,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             p.row(vec![
                 def.name.clone(),
                 m.bodies[def.body].name.clone(),
-                at.iter().map(|x| output::num(*x, 4)).collect::<Vec<_>>().join(", "),
+                at.iter()
+                    .map(|x| output::num(*x, 4))
+                    .collect::<Vec<_>>()
+                    .join(", "),
             ]);
         }
         out.push_str(&format!("\n{}", p.render()));
@@ -104,15 +121,27 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         Some(c) => {
             out.push_str(&format!("\ncoupling: base {}", c.base_name));
             for s in &c.subsystems {
-                let names: Vec<&str> = s.bodies.iter().map(|&b| m.bodies[b].name.as_str()).collect();
-                out.push_str(&format!("; subsystem {} (label {}) = [{}]", s.name, s.label, names.join(", ")));
+                let names: Vec<&str> = s
+                    .bodies
+                    .iter()
+                    .map(|&b| m.bodies[b].name.as_str())
+                    .collect();
+                out.push_str(&format!(
+                    "; subsystem {} (label {}) = [{}]",
+                    s.name,
+                    s.label,
+                    names.join(", ")
+                ));
             }
             let held: Vec<&str> = (0..m.bodies.len())
                 .filter(|b| !c.bodies().contains(b))
                 .map(|b| m.bodies[b].name.as_str())
                 .collect();
             if !held.is_empty() {
-                out.push_str(&format!("; held for the coupling analysis: {}", held.join(", ")));
+                out.push_str(&format!(
+                    "; held for the coupling analysis: {}",
+                    held.join(", ")
+                ));
             }
             out.push('\n');
         }
@@ -127,7 +156,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             q.name.clone(),
             output::num(q.value, 6),
             q.unit.clone(),
-            q.bounds.map_or(String::new(), |[lo, hi]| format!("{} .. {}", output::num(lo, 6), output::num(hi, 6))),
+            q.bounds.map_or(String::new(), |[lo, hi]| {
+                format!("{} .. {}", output::num(lo, 6), output::num(hi, 6))
+            }),
             if q.study { "yes".into() } else { String::new() },
             q.meaning.clone(),
         ]);

@@ -1,7 +1,7 @@
 //! Shared output plumbing: formats, error reporting, config loading, tables.
 
-use std::io::Write;
 use anyhow::Context;
+use std::io::Write;
 
 /// Output formats. Each subcommand accepts its own subset (see [`formats`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

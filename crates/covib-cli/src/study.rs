@@ -177,7 +177,12 @@ fn contributions_json(c: &study::ContributionStudy, config: &StudyConfig) -> ser
         .labels
         .iter()
         .enumerate()
-        .map(|(i, l)| (format!("gamma_{l}"), fit_json(&c.surfaces[i], &c.holdout[i])))
+        .map(|(i, l)| {
+            (
+                format!("gamma_{l}"),
+                fit_json(&c.surfaces[i], &c.holdout[i]),
+            )
+        })
         .collect();
     serde_json::json!({
         "samples": config.samples,

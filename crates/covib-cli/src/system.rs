@@ -86,7 +86,11 @@ pub fn read_system(path: &Path) -> anyhow::Result<SystemModel> {
     };
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("--system {}: cannot read the file", path.display()))?;
-    Ok(covib_system::read(&text, format, &path.display().to_string())?)
+    Ok(covib_system::read(
+        &text,
+        format,
+        &path.display().to_string(),
+    )?)
 }
 
 impl SystemArgs {

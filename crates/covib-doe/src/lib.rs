@@ -3,9 +3,9 @@
 //! response surface with the contribution of each variable, and a small
 //! back-propagation neural network (BPNN) trained by Levenberg-Marquardt as MATLAB's
 //! `trainlm` does it; beyond the paper, variance-based sensitivity (Sobol indices) and
-//! multi-objective design by NSGA-II. Everything except the [`study`] module (behind
-//! the default feature `truck`, the only part that depends on another covib crate) is
-//! generic and knows nothing about trucks. The paper states its steps in words (§4.2
+//! multi-objective design by NSGA-II. Everything here is generic: the crate depends on
+//! no other covib crate and knows nothing about trucks (`covib-study` applies it to the
+//! systems of `covib-system`). The paper states its steps in words (§4.2
 //! sampling, §4.3 BPNN, §4.4 contributions) without equation numbers; the equations
 //! below are MODEL.md §5's reconstruction.
 //!
