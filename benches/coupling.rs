@@ -10,7 +10,8 @@ use std::hint::black_box;
 
 use covib_coupling::{Analyzer, Coefficients, LyapunovWorkspace, StateSpace, inspection_norm};
 use covib_mount::Assembly;
-use covib_vehicle::{Params, Quantity, REGISTRY, Role};
+use covib_system::{Quantity, Role};
+use covib_vehicle::{Params, registry};
 use criterion::{Criterion, criterion_group, criterion_main};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -21,14 +22,12 @@ use rand_chacha::ChaCha8Rng;
 /// outside the timed loops, so the bench measures covib-coupling only.
 fn truck(rng: &mut ChaCha8Rng, jitter: f64) -> Assembly {
     let mut p = Params::baseline();
-    for s in REGISTRY.iter().filter(|s| {
-        matches!(s.quantity, Quantity::Stiffness | Quantity::Damping) && s.role != Role::RideAssumed
+    for (i, s) in registry::all().iter().enumerate().filter(|(_, s)| {
+        matches!(s.quantity, Some(Quantity::Stiffness | Quantity::Damping))
+            && s.role != Some(Role::RideAssumed)
     }) {
-        p.set(
-            s.name,
-            s.baseline * (1.0 + jitter * rng.random_range(-1.0..=1.0)),
-        )
-        .expect("a jitter below 100 % keeps every value >= 0");
+        p.set_at(i, s.value * (1.0 + jitter * rng.random_range(-1.0..=1.0)))
+            .expect("a jitter below 100 % keeps every value >= 0");
     }
     covib_vehicle::truck::assemble(&p).expect("the jittered truck assembles")
 }

@@ -1,7 +1,6 @@
-//! Criterion bench `doe`: Latin hypercube sampling, `γ` and `λ` of the truck at 10 000
-//! study samples (the sampling stage of `covib study`, on every core), the d = 55 quadratic
-//! response surface fit, and BPNN training (on a smooth synthetic map to the 1e-8 goal, and
-//! the study's own `γ → λ` network), Sobol indices (the Saltelli design and the
+//! Criterion bench `doe`: the generic design-of-experiments kernels: Latin hypercube
+//! sampling, the d = 55 quadratic response surface fit, BPNN training (on a smooth synthetic
+//! map to the 1e-8 goal), Sobol indices (the Saltelli design and the
 //! estimators with their bootstrap, at the truck's size) and NSGA-II's own overhead on
 //! ZDT1, all with fixed seeds.
 //! Run with `cargo bench -p covib-benches --bench doe`.
@@ -25,24 +24,6 @@ fn lhs(c: &mut Criterion) {
             let mut d = base.clone();
             maximin_improve(&mut d, 1000, 2)
         })
-    });
-    g.finish();
-}
-
-/// The sampling stage of `covib study --samples 10000 --seed 1`: the Latin hypercube over
-/// the 55 study variables and the coupling analysis (both `γ`, both `λ`) of every sample,
-/// in parallel on rayon's default pool (every core of the machine).
-fn study_sampling(c: &mut Criterion) {
-    use covib_doe::study::{StudyConfig, sample};
-    let config = StudyConfig {
-        samples: 10_000,
-        seed: 1,
-    };
-    let mut g = c.benchmark_group("study");
-    g.sample_size(10);
-    g.measurement_time(Duration::from_secs(10));
-    g.bench_function("sample_gamma_lambda_n10000_seed1", |b| {
-        b.iter(|| sample(black_box(&config), &|_| {}).unwrap())
     });
     g.finish();
 }
@@ -112,25 +93,6 @@ fn bpnn(c: &mut Criterion) {
     g.bench_function("train_2_10_2_n10000_default_split", |bch| {
         bch.iter(|| train_bpnn(&x, &t, 2, 2, &cfg).unwrap())
     });
-    // The study's own network: (γ_cab, γ_car) → (λ_cab, λ_car) of the truck at the 10 000
-    // samples of `covib study --seed 1`, trained on 9000 of them (MODEL.md §5 split).
-    let samples = covib_doe::study::sample(
-        &covib_doe::study::StudyConfig {
-            samples: 10_000,
-            seed: 1,
-        },
-        &|_| {},
-    )
-    .unwrap();
-    let net = covib_doe::study::attenuation_network(&samples, 1).unwrap();
-    eprintln!(
-        "study network: {:?}, test MSE [0,1] {:?}",
-        net.report(),
-        net.test_mse()
-    );
-    g.bench_function("train_study_lambda_n10000_seed1", |bch| {
-        bch.iter(|| covib_doe::study::attenuation_network(black_box(&samples), 1).unwrap())
-    });
     g.finish();
 }
 
@@ -197,13 +159,5 @@ fn nsga2_zdt1(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(
-    benches,
-    lhs,
-    study_sampling,
-    quadratic,
-    bpnn,
-    sobol,
-    nsga2_zdt1
-);
+criterion_group!(benches, lhs, quadratic, bpnn, sobol, nsga2_zdt1);
 criterion_main!(benches);

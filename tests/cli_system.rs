@@ -1,0 +1,365 @@
+//! End-to-end tests of systems described in files (docs/SYSTEM.md): `covib check`,
+//! `--system` on every subcommand, the truck's file against the embedded truck, the errors.
+
+use covib_tests::{assert_error, run, stdout, temp_file};
+use serde_json::Value;
+
+fn example(name: &str) -> String {
+    format!("{}/../examples/systems/{name}", env!("CARGO_MANIFEST_DIR"))
+}
+
+fn json(args: &[&str]) -> Value {
+    let o = run(args);
+    assert!(o.status.success(), "{args:?}: {}", covib_tests::stderr(&o));
+    serde_json::from_str(&stdout(&o)).expect("stdout is one JSON document")
+}
+
+/// A file in a temporary folder with the right extension (the extension picks the format).
+fn system_file(text: &str, ext: &str) -> (tempfile::TempDir, String) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join(format!("sys.{ext}"));
+    std::fs::write(&path, text).unwrap();
+    let p = path.to_str().unwrap().to_string();
+    (dir, p)
+}
+
+#[test]
+fn the_truck_file_gives_the_embedded_truck_exactly() {
+    let truck = example("truck.toml");
+    let strip = |mut v: Value| {
+        v.as_object_mut().unwrap().remove("system");
+        v
+    };
+    let embedded = strip(json(&["analyze", "--format", "json"]));
+    let file = strip(json(&["analyze", "--system", &truck, "--format", "json"]));
+    assert_eq!(embedded, file);
+    let args = [
+        "sweep", "--param", "l11", "--steps", "5", "--format", "json",
+    ];
+    let mut with = args.to_vec();
+    with.extend(["--system", truck.as_str()]);
+    assert_eq!(json(&args), json(&with));
+    assert_eq!(
+        json(&["params", "--format", "json"]),
+        json(&["params", "--system", &truck, "--format", "json"])
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("a"), dir.path().join("b"));
+    for (out, system) in [(&a, None), (&b, Some(truck.as_str()))] {
+        let mut args = vec![
+            "study",
+            "--samples",
+            "40",
+            "--seed",
+            "3",
+            "--skip-fit",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        if let Some(s) = system {
+            args.extend(["--system", s]);
+        }
+        let o = run(&args);
+        assert!(o.status.success(), "{}", covib_tests::stderr(&o));
+    }
+    let read = |d: &std::path::Path| std::fs::read(d.join("samples.csv")).unwrap();
+    assert_eq!(read(&a), read(&b));
+}
+
+#[test]
+fn a_file_and_its_json_form_give_identical_results() {
+    let text = std::fs::read_to_string(example("powertrain.toml")).unwrap();
+    let value: toml::Value = toml::from_str(&text).unwrap();
+    let (_d, path) = system_file(&serde_json::to_string_pretty(&value).unwrap(), "json");
+    let strip = |mut v: Value| {
+        v.as_object_mut().unwrap().remove("system");
+        v
+    };
+    let t = strip(json(&[
+        "analyze",
+        "--system",
+        &example("powertrain.toml"),
+        "--format",
+        "json",
+    ]));
+    let j = strip(json(&["analyze", "--system", &path, "--format", "json"]));
+    assert_eq!(t, j);
+}
+
+#[test]
+fn every_example_checks_and_analyzes() {
+    for name in [
+        "truck.toml",
+        "powertrain.toml",
+        "two_stage.toml",
+        "bus.toml",
+    ] {
+        let o = run(&["check", &example(name)]);
+        assert!(o.status.success(), "{name}: {}", covib_tests::stderr(&o));
+        assert!(stdout(&o).contains(": valid"), "{name}");
+        let v = json(&["analyze", "--system", &example(name), "--format", "json"]);
+        for m in v["normal_modes"].as_array().unwrap() {
+            let sum: f64 = m["energy_pct"]
+                .as_object()
+                .unwrap()
+                .values()
+                .map(|e| e.as_f64().unwrap())
+                .sum();
+            assert!((sum - 100.0).abs() < 1e-9, "{name}: {sum}");
+        }
+        assert!(
+            v["static"]["mounts"].as_object().unwrap().len() >= 4,
+            "{name}"
+        );
+    }
+}
+
+#[test]
+fn powertrain_table_has_the_energy_grid_statics_and_forces() {
+    let o = run(&["analyze", "--system", &example("powertrain.toml")]);
+    assert!(o.status.success());
+    let t = stdout(&o);
+    assert!(t.contains("normal modes of the whole system"), "{t}");
+    assert!(t.contains("|powertrain") && t.contains("|subframe"), "{t}");
+    assert!(
+        t.contains("static state under gravity") && t.contains("mount_front_left"),
+        "{t}"
+    );
+    assert!(t.contains("subframe-powertrain"), "{t}");
+    // 12 modes, each with one dominant DOF marked.
+    let grid = t.split("normal modes of the whole system").nth(1).unwrap();
+    let grid = grid.split("damped modes").next().unwrap();
+    assert_eq!(
+        grid.lines().filter(|l| l.matches('*').count() == 1).count(),
+        12,
+        "{grid}"
+    );
+}
+
+const TWO_BODIES: &str = r#"
+[[body]]
+name = "a"
+mass = 10
+cg = [0, 0, 1]
+inertia = [1, 1, 1]
+
+[[body]]
+name = "b"
+mass = 5
+cg = [0, 0, 2]
+dofs = ["z"]
+
+[[mount]]
+name = "m1"
+from = "a"
+to = "ground"
+at = [0.5, 0, 0]
+stiffness = [1000, 1000, 1000]
+damping = [10, 10, 10]
+
+[[mount]]
+name = "m2"
+from = "a"
+to = "ground"
+at = [-0.5, 0.4, 0]
+stiffness = [1000, 1000, 1000]
+damping = [10, 10, 10]
+
+[[mount]]
+name = "m3"
+from = "a"
+to = "ground"
+at = [-0.5, -0.4, 0.1]
+stiffness = [1000, 1000, 1000]
+damping = [10, 10, 10]
+
+[[mount]]
+name = "m4"
+from = "b"
+to = "a"
+at = [0, 0, 1.5]
+stiffness = [0, 0, 2000]
+damping = [0, 0, 20]
+
+[coupling]
+base = "a"
+subsystems = { top = ["b"] }
+"#;
+
+#[test]
+fn errors_name_the_file_line_and_entry() {
+    let (_d, good) = system_file(TWO_BODIES, "toml");
+    let o = run(&["check", &good]);
+    assert!(o.status.success(), "{}", covib_tests::stderr(&o));
+    let cases = [
+        (
+            TWO_BODIES.replace("to = \"a\"", "to = \"c\""),
+            "sys.toml:",
+            "names body `c`, which is not defined",
+        ),
+        (
+            TWO_BODIES.replace("stiffness = [0, 0, 2000]", "stifness = [0, 0, 2000]"),
+            "sys.toml:",
+            "did you mean `stiffness`?",
+        ),
+        (
+            TWO_BODIES.replace("mass = 5", "mass = -5"),
+            "body `b`",
+            "`mass` must be > 0, got -5",
+        ),
+        (
+            TWO_BODIES.replace("name = \"b\"\nmass", "name = \"a\"\nmass"),
+            "body `a`",
+            "already defined",
+        ),
+        (
+            TWO_BODIES.replace("damping = [0, 0, 20]", "damping = [0, 0, -20]"),
+            "mount `m4`",
+            "`damping[2]` must be >= 0",
+        ),
+        (
+            TWO_BODIES.replace("top = [\"b\"]", "top = [\"b\", \"a\"]"),
+            "coupling",
+            "in the base",
+        ),
+        (
+            TWO_BODIES.replace(
+                "[[body]]\nname = \"a\"",
+                "[[body]]\nname = \"a\"\ncolour = 1",
+            ),
+            "body `a`",
+            "unknown key `colour`",
+        ),
+    ];
+    for (text, place, rule) in cases {
+        let (_d, path) = system_file(&text, "toml");
+        for cmd in [
+            vec!["check", path.as_str()],
+            vec!["analyze", "--system", path.as_str()],
+        ] {
+            let err = assert_error(&run(&cmd));
+            assert!(err.contains(place) && err.contains(rule), "{cmd:?}: {err}");
+            assert!(!err.contains("panicked"), "{err}");
+        }
+    }
+    // The line and column of a TOML problem.
+    let (_d, path) = system_file(&TWO_BODIES.replace("mass = 5", "mass = \"m5\""), "toml");
+    let err = assert_error(&run(&["check", &path]));
+    let line = TWO_BODIES.lines().position(|l| l == "mass = 5").unwrap() + 1;
+    assert!(
+        err.contains(&format!(
+            "sys.toml:{line}:8: body `b`: `mass` = \"m5\": unknown parameter `m5`"
+        )),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_free_dof_and_bad_files_are_errors() {
+    // Body b keeps x too, which nothing holds along x.
+    let free = TWO_BODIES.replace("dofs = [\"z\"]", "dofs = [\"x\", \"z\"]");
+    let (_d, path) = system_file(&free, "toml");
+    let err = assert_error(&run(&["analyze", "--system", &path]));
+    assert!(
+        err.contains("zero-frequency") && err.contains("b.x"),
+        "{err}"
+    );
+    let (_d, path) = system_file(TWO_BODIES, "yaml");
+    let err = assert_error(&run(&["analyze", "--system", &path]));
+    assert!(err.contains(".toml or .json"), "{err}");
+    let err = assert_error(&run(&["analyze", "--system", "/nonexistent/sys.toml"]));
+    assert!(
+        err.contains("/nonexistent/sys.toml") && err.contains("cannot read"),
+        "{err}"
+    );
+    let (_d, path) = system_file("{\"body\": [}", "json");
+    let err = assert_error(&run(&["check", &path]));
+    assert!(
+        err.contains("sys.json:1:") && err.contains("not valid JSON"),
+        "{err}"
+    );
+}
+
+#[test]
+fn an_unstable_coupling_set_warns_in_analyze_and_stops_a_study() {
+    // No damping at all: the coupling set's motions do not decay.
+    let undamped = TWO_BODIES
+        .replace("damping = [10, 10, 10]", "damping = [0, 0, 0]")
+        .replace("damping = [0, 0, 20]", "damping = [0, 0, 0]");
+    let undamped = format!(
+        "[parameters.k]\nvalue = 2000.0\nbounds = [1000.0, 3000.0]\nstudy = true\nquantity = \"stiffness\"\n{}",
+        undamped.replace("[0, 0, 2000]", "[0, 0, \"k\"]")
+    );
+    let (_d, path) = system_file(&undamped, "toml");
+    let o = run(&["analyze", "--system", &path, "--format", "json"]);
+    assert!(o.status.success(), "{}", covib_tests::stderr(&o));
+    let err = covib_tests::stderr(&o);
+    assert!(
+        err.starts_with("warning:") && err.contains("eigenvalue"),
+        "{err}"
+    );
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert!(v["attenuation"]["top"].is_null());
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("s");
+    let err = assert_error(&run(&[
+        "study",
+        "--system",
+        &path,
+        "--samples",
+        "5",
+        "--skip-fit",
+        "--out",
+        out.to_str().unwrap(),
+    ]));
+    assert!(
+        err.contains("sample 0") && err.contains("eigenvalue"),
+        "{err}"
+    );
+}
+
+#[test]
+fn config_over_a_system_file() {
+    let with_param = format!(
+        "[parameters.kt]\nvalue = 2000.0\nbounds = [1000.0, 3000.0]\nquantity = \"stiffness\"\n{}",
+        TWO_BODIES.replace("[0, 0, 2000]", "[0, 0, \"kt\"]")
+    );
+    let (_d, path) = system_file(&with_param, "toml");
+    let f = temp_file(r#"{"kt": 2500}"#);
+    let v = json(&[
+        "analyze",
+        "--system",
+        &path,
+        "--config",
+        f.path().to_str().unwrap(),
+        "--format",
+        "json",
+    ]);
+    assert_eq!(v["parameters"]["kt"].as_f64(), Some(2500.0));
+    let f = temp_file(r#"{"kt": 25000}"#);
+    let o = run(&[
+        "analyze",
+        "--system",
+        &path,
+        "--config",
+        f.path().to_str().unwrap(),
+    ]);
+    assert!(o.status.success());
+    let err = covib_tests::stderr(&o);
+    assert!(
+        err.starts_with("warning: `kt` = 25000") && err.contains("outside its bounds"),
+        "{err}"
+    );
+    let f = temp_file(r#"{"kt": 1, "kt": 2}"#);
+    let err = assert_error(&run(&[
+        "analyze",
+        "--system",
+        &path,
+        "--config",
+        f.path().to_str().unwrap(),
+    ]));
+    assert!(
+        err.contains("parameter `kt`: is given more than once"),
+        "{err}"
+    );
+}
