@@ -111,14 +111,19 @@ fn full_study_writes_every_file_identically_for_any_thread_count() {
             assert_eq!(format!("{p:.2}"), pct);
         }
     }
-    // "test MSE <cab> (λ_cab), <car> (λ_car)", each to 4 significant digits.
+    // "test MSE <cab> (lambda_cab), <car> (lambda_car) on ...", each to 4 significant digits.
     let line = summary.lines().find(|l| l.contains("test MSE")).unwrap();
     let rest = line.split("test MSE ").nth(1).unwrap();
-    let cab: f64 = rest.split(" (λ_cab), ").next().unwrap().parse().unwrap();
+    let cab: f64 = rest
+        .split(" (lambda_cab), ")
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
     let car: f64 = rest
-        .split(" (λ_cab), ")
+        .split(" (lambda_cab), ")
         .nth(1)
-        .and_then(|r| r.split(" (λ_car)").next())
+        .and_then(|r| r.split(" (lambda_car)").next())
         .unwrap()
         .parse()
         .unwrap();

@@ -99,7 +99,10 @@ fn table_rows_are_the_json_steps_rounded() {
     assert!(o.status.success());
     let t = stdout(&o);
     assert!(
-        t.starts_with("covib sweep: k_cab1, k_cab2 together, factor 0.8 to 1.2 in 5 steps"),
+        t.starts_with("covib sweep of three-axle truck")
+            && t.lines().next().unwrap().ends_with(
+                ": k_cab1, k_cab2 together, factor 0.8 to 1.2 in 5 steps; Δ = change from the unswept value"
+            ),
         "{t}"
     );
     let header = t

@@ -79,8 +79,8 @@ impl End {
 
     /// Every `(body, weight, point)` this end moves with: none for the ground, one with
     /// weight 1 for a body, the parts of a lever.
-    pub fn parts(&self) -> impl Iterator<Item = (&str, f64, &Vector3<f64>)> {
-        let (single, lever): (Option<(&str, f64, &Vector3<f64>)>, &[LeverPart]) = match self {
+    pub fn parts(&self) -> impl Iterator<Item = EndPart<'_>> {
+        let (single, lever): (Option<EndPart<'_>>, &[LeverPart]) = match self {
             End::Ground => (None, &[]),
             End::Body { name, point } => (Some((name.as_str(), 1.0, point)), &[]),
             End::Lever { parts } => (None, parts.as_slice()),
@@ -90,6 +90,9 @@ impl End {
             .chain(lever.iter().map(|p| (p.name.as_str(), p.weight, &p.point)))
     }
 }
+
+/// One body an end moves with: its name, the weight of its motion, the point on it.
+pub type EndPart<'a> = (&'a str, f64, &'a Vector3<f64>);
 
 impl fmt::Display for End {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {

@@ -53,7 +53,7 @@ struct Eval<'a> {
 
 impl Eval<'_> {
     /// The field's value; a problem if it breaks `rule` (`None`: finite only).
-    fn get(&mut self, entry: &str, f: &Field, rule: Option<(&str, fn(f64) -> bool)>) -> f64 {
+    fn get(&mut self, entry: &str, f: &Field, rule: Option<Rule>) -> f64 {
         let v = f.expr.eval(self.values);
         let broken = if !v.is_finite() {
             Some("must be finite")
@@ -88,12 +88,7 @@ impl Eval<'_> {
         v
     }
 
-    fn vec3(
-        &mut self,
-        entry: &str,
-        f: &[Field; 3],
-        rule: Option<(&str, fn(f64) -> bool)>,
-    ) -> Vector3<f64> {
+    fn vec3(&mut self, entry: &str, f: &[Field; 3], rule: Option<Rule>) -> Vector3<f64> {
         Vector3::new(
             self.get(entry, &f[0], rule),
             self.get(entry, &f[1], rule),
@@ -102,8 +97,11 @@ impl Eval<'_> {
     }
 }
 
-const POSITIVE: Option<(&str, fn(f64) -> bool)> = Some(("must be > 0", |v| v > 0.0));
-const NON_NEGATIVE: Option<(&str, fn(f64) -> bool)> = Some(("must be >= 0", |v| v >= 0.0));
+/// A value rule: what the value must be, and the test.
+type Rule = (&'static str, fn(f64) -> bool);
+
+const POSITIVE: Option<Rule> = Some(("must be > 0", |v| v > 0.0));
+const NON_NEGATIVE: Option<Rule> = Some(("must be >= 0", |v| v >= 0.0));
 
 impl SystemModel {
     /// Evaluates every field at `values` (indexed as [`SystemModel::parameters`]) and checks
@@ -246,7 +244,7 @@ impl SystemModel {
                 m.name.clone(),
                 first,
                 second,
-                v.orientation.clone(),
+                v.orientation,
                 v.stiffness,
                 v.damping,
             )

@@ -36,12 +36,14 @@ pub struct BodyDef {
 }
 
 /// How a body's inertia is given.
+// One per body, read once per file: the size of `None` does not matter.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq)]
 pub enum InertiaDef {
     /// Principal moments `[I_x, I_y, I_z]` about axes parallel to the global ones.
     Principal([Field; 3]),
     /// The full tensor (rows), `[[Ixx, −Ixy, −Ixz], [−Ixy, Iyy, −Iyz], [−Ixz, −Iyz, Izz]]`.
-    Tensor([[Field; 3]; 3]),
+    Tensor(Box<[[Field; 3]; 3]>),
     /// Not given: the body keeps no rotation, so it does not enter.
     None,
 }

@@ -614,7 +614,9 @@ impl Reader<'_> {
                 None
             }
             (Some(n), None) => self.vec3(n, &entry, "inertia").map(InertiaDef::Principal),
-            (None, Some(n)) => self.tensor(n, &entry).map(InertiaDef::Tensor),
+            (None, Some(n)) => self
+                .tensor(n, &entry)
+                .map(|t| InertiaDef::Tensor(Box::new(t))),
             (None, None) if keeps_rotation => {
                 self.problem(
                     t.at,

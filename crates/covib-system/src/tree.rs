@@ -69,8 +69,11 @@ impl fmt::Display for Position {
 
 /// The line and column of byte `offset` of `source`.
 pub(crate) fn position(source: &str, offset: usize) -> Position {
-    let offset = offset.min(source.len());
-    let before = &source[..source.floor_char_boundary(offset)];
+    let mut offset = offset.min(source.len());
+    while !source.is_char_boundary(offset) {
+        offset -= 1;
+    }
+    let before = &source[..offset];
     let line = before.matches('\n').count() + 1;
     let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
     Position { line, column }

@@ -220,9 +220,7 @@ fn every_problem_at_once() {
 
 #[test]
 fn reserved_and_bad_names() {
-    let t = BASE
-        .replace("name = \"b\"", "name = \"ground\"")
-        .replace("to = \"a\"", "to = \"a\"");
+    let t = BASE.replace("name = \"b\"", "name = \"ground\"");
     let p = problems(&t).to_string();
     assert!(p.contains("`ground` is reserved"), "{p}");
     let t = BASE.replace("name = \"m1\"", "name = \"m 1\"");

@@ -11,10 +11,13 @@ use serde_json::{Value, json};
 /// A random system: body 0 on three 3D mounts to the ground at non-collinear points, bodies
 /// 1..n each on three mounts to body 0, arbitrary orientations; optional lever mount from
 /// body 1 to {body 0, ground-free lever over body 0 and 2}.
+/// A mount: from body, to body (`None`: ground), point, stiffness, damping, angles.
+type MountSpec = (usize, Option<usize>, [f64; 3], [f64; 3], [f64; 3], [f64; 3]);
+
 #[derive(Debug, Clone)]
 struct Spec {
     bodies: Vec<([f64; 3], f64, [f64; 6])>,
-    mounts: Vec<(usize, Option<usize>, [f64; 3], [f64; 3], [f64; 3], [f64; 3])>,
+    mounts: Vec<MountSpec>,
     lever: Option<(f64, [f64; 3])>,
 }
 
