@@ -34,9 +34,9 @@ pub fn rows(s: &Sweeps) -> Result<Vec<Row>> {
         &[Part::holds(
             format!(
                 "baseline γ_cab = {}, γ_car = {}; smallest γ_car/γ_cab over Figs 5-8 = {}",
-                crate::numfmt::sig(g0.gamma[0], 4),
-                crate::numfmt::sig(g0.gamma[1], 4),
-                crate::numfmt::sig(min_ratio, 3)
+                covib_format::sig(g0.gamma[0], 4),
+                covib_format::sig(g0.gamma[1], 4),
+                covib_format::sig(min_ratio, 3)
             ),
             min_ratio >= 10.0,
         )],
@@ -75,8 +75,8 @@ pub fn rows(s: &Sweeps) -> Result<Vec<Row>> {
         c5.push(Part::holds(
             format!(
                 "{l}: Δγ_car {} against Δγ_cab {} (paper: opposite signs)",
-                crate::numfmt::pct(b, 2),
-                crate::numfmt::pct(a, 3)
+                covib_format::pct(b, 2),
+                covib_format::pct(a, 3)
             ),
             a * b < 0.0,
         ));
@@ -117,10 +117,10 @@ pub fn rows(s: &Sweeps) -> Result<Vec<Row>> {
              rising sign of C6. The paper contradicts itself on l21, l22 (5.63 % and 5.59 %); \
              both are within the same factor, we compare with 5.63 %. For information, not \
              part of the verdict: on γ_cab our l23, l24, l21, l22 give {}, {}, {}, {}.",
-            crate::numfmt::pct(cab(6, "l23")?, 3),
-            crate::numfmt::pct(cab(6, "l24")?, 3),
-            crate::numfmt::pct(cab(6, "l21")?, 3),
-            crate::numfmt::pct(cab(6, "l22")?, 3)
+            covib_format::pct(cab(6, "l23")?, 3),
+            covib_format::pct(cab(6, "l24")?, 3),
+            covib_format::pct(cab(6, "l21")?, 3),
+            covib_format::pct(cab(6, "l22")?, 3)
         ),
     ));
     let mut c8 = Vec::new();
@@ -148,10 +148,7 @@ pub fn rows(s: &Sweeps) -> Result<Vec<Row>> {
         &[
             Part::signed("l5: Δγ_cab", 3.2, l5),
             Part::holds(
-                format!(
-                    "|Δγ_cab| of l5 > that of l6 ({})",
-                    crate::numfmt::pct(l6, 2)
-                ),
+                format!("|Δγ_cab| of l5 > that of l6 ({})", covib_format::pct(l6, 2)),
                 l5.abs() > l6.abs(),
             ),
         ],
@@ -295,8 +292,8 @@ pub fn conflict_notes(
              {} over its ±10 % yet takes {} % of the regression's total for γ_car. A \
              contribution is a share of the (small) total variation of γ_car, not a \
              percentage change, so the two statements need not contradict each other.",
-            crate::numfmt::pct(delta, 2),
-            crate::numfmt::sig(share, 3)
+            covib_format::pct(delta, 2),
+            covib_format::sig(share, 3)
         )
     };
     let c8 = explain(

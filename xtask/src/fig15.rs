@@ -1,19 +1,15 @@
 //! Paper Fig 15: the trained network's `λ_cab` and `λ_car` over normalized
 //! `(γ_cab, γ_car)` as heat maps, with samples overlaid; rows N1-N4.
 
-use anyhow::{Result, anyhow};
+use anyhow::Result;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::csv::{Cell, Csv};
-use crate::numfmt::sig;
 use crate::plot::{self, FONT, SIZE, colormap};
-use crate::study::Surface;
+use crate::surface::Surface;
 use crate::verdict::{Part, Row};
-
-fn err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
-    anyhow!("plotting failed: {e:?}")
-}
+use covib_format::csv::{Cell, Csv};
+use covib_format::sig;
 
 /// `fig15_grid.csv`, `fig15_samples.csv` and `fig15.svg`.
 pub fn files(s: &Surface) -> Result<Vec<(String, String)>> {
@@ -27,8 +23,8 @@ pub fn files(s: &Surface) -> Result<Vec<(String, String)>> {
         g.row(&[
             Cell::Num(p[0]),
             Cell::Num(p[1]),
-            Cell::Text(&crate::numfmt::sig_num(p[2], 5)),
-            Cell::Text(&crate::numfmt::sig_num(p[3], 5)),
+            Cell::Text(&covib_format::stable_sig(p[2], 5)),
+            Cell::Text(&covib_format::stable_sig(p[3], 5)),
         ]);
     }
     let mut m = Csv::new(&[
@@ -38,7 +34,7 @@ pub fn files(s: &Surface) -> Result<Vec<(String, String)>> {
         "lambda_car_normalized",
     ]);
     for p in &s.samples {
-        let c: Vec<String> = p.iter().map(|&v| crate::numfmt::sig_num(v, 6)).collect();
+        let c: Vec<String> = p.iter().map(|&v| covib_format::stable_sig(v, 6)).collect();
         m.row(&[
             Cell::Text(&c[0]),
             Cell::Text(&c[1]),
@@ -67,7 +63,7 @@ fn panel(
         .x_label_area_size(42)
         .y_label_area_size(56)
         .build_cartesian_2d(0.0..1.0, 0.0..1.0)
-        .map_err(err)?;
+        .map_err(plot::err)?;
     c.configure_mesh()
         .disable_mesh()
         .x_desc("γ_cab, normalized (min-max over the study, -)")
@@ -77,7 +73,7 @@ fn panel(
         .label_style((FONT, 13))
         .axis_desc_style((FONT, 14))
         .draw()
-        .map_err(err)?;
+        .map_err(plot::err)?;
     let n = (s.grid.len() as f64).sqrt().round() as usize;
     let h = 0.5 / (n - 1) as f64;
     c.draw_series(s.grid.iter().map(|p| {
@@ -85,18 +81,18 @@ fn panel(
         let (y0, y1) = ((p[1] - h).max(0.0), (p[1] + h).min(1.0));
         Rectangle::new([(x0, y0), (x1, y1)], colormap(p[2 + k]).filled())
     }))
-    .map_err(err)?;
+    .map_err(plot::err)?;
     c.draw_series(
         s.samples
             .iter()
             .map(|p| Circle::new((p[0], p[1]), 2, WHITE.mix(0.8).filled())),
     )
-    .map_err(err)?;
+    .map_err(plot::err)?;
     let (px, py) = s.peak[k];
     c.draw_series([EmptyElement::at((px, py))
         + Cross::new((0, 0), 9, RED.stroke_width(3))
         + Circle::new((0, 0), 10, RED.stroke_width(2))])
-        .map_err(err)?;
+        .map_err(plot::err)?;
     // Colour bar.
     let (bw, bh) = bar.dim_in_pixel();
     let (top, bottom) = (40i32, bh as i32 - 50);
@@ -109,13 +105,13 @@ fn panel(
             [(8, y1), (26, y0)],
             colormap(t0 + 0.5 / steps as f64).filled(),
         ))
-        .map_err(err)?;
+        .map_err(plot::err)?;
     }
     bar.draw(&Rectangle::new(
         [(8, top), (26, bottom)],
         BLACK.stroke_width(1),
     ))
-    .map_err(err)?;
+    .map_err(plot::err)?;
     for t in [0.0, 0.25, 0.5, 0.75, 1.0] {
         let y = bottom - ((bottom - top) as f64 * t) as i32;
         bar.draw(&Text::new(
@@ -123,7 +119,7 @@ fn panel(
             (30, y - 6),
             (FONT, 12).into_font().color(&BLACK),
         ))
-        .map_err(err)?;
+        .map_err(plot::err)?;
     }
     let label = if k == 0 {
         "λ_cab (scaled)"
@@ -135,7 +131,7 @@ fn panel(
         (2, top - 24),
         (FONT, 12).into_font().color(&BLACK),
     ))
-    .map_err(err)?;
+    .map_err(plot::err)?;
     let _ = bw;
     Ok(())
 }
@@ -159,36 +155,36 @@ fn svg(s: &Surface) -> Result<String> {
                 [(60, 2), (w as i32 - 20, 34)],
                 RGBColor(150, 150, 150).stroke_width(1),
             ))
-            .map_err(err)?;
+            .map_err(plot::err)?;
         strip
             .draw(&Circle::new((90, 18), 3, RGBColor(120, 120, 120).filled()))
-            .map_err(err)?;
+            .map_err(plot::err)?;
         let font = (FONT, 15).into_font().color(&BLACK);
         strip
             .draw(&Text::new(
                 format!(
                     "samples (every {}th; white dots)",
-                    crate::study::SAMPLE_STEP
+                    crate::surface::SAMPLE_STEP
                 ),
                 (104, 10),
                 font.clone(),
             ))
-            .map_err(err)?;
+            .map_err(plot::err)?;
         strip
             .draw(
                 &(EmptyElement::at((440, 18))
                     + Cross::new((0, 0), 7, RED.stroke_width(3))
                     + Circle::new((0, 0), 8, RED.stroke_width(2))),
             )
-            .map_err(err)?;
+            .map_err(plot::err)?;
         strip
             .draw(&Text::new(
                 "maximum of the network on the grid",
                 (456, 10),
                 font,
             ))
-            .map_err(err)?;
-        root.present().map_err(err)?;
+            .map_err(plot::err)?;
+        root.present().map_err(plot::err)?;
     }
     Ok(out)
 }

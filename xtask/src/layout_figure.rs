@@ -10,8 +10,8 @@ use covib_system::{EndDef, SystemModel};
 use covib_vehicle::Params;
 use plotters::prelude::*;
 
-use crate::csv::{Cell, Csv};
 use crate::plot::{self, FONT, Marker, PALETTE, Series};
+use covib_format::csv::{Cell, Csv};
 
 /// Figure size: wide, because the truck is long.
 const SIZE: (u32, u32) = (960, 560);
@@ -85,10 +85,6 @@ pub fn layout(model: &SystemModel, values: &[f64]) -> Result<Layout> {
         cog,
         elements,
     })
-}
-
-fn err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
-    anyhow!("plotting failed: {e:?}")
 }
 
 /// `fig02_03.csv`: one row per CoG and element: `item,body,support,x_m,y_m,local_x_m,local_y_m`
@@ -182,7 +178,7 @@ pub fn svg(params: &Params) -> Result<String> {
             .x_label_area_size(X_AREA)
             .y_label_area_size(Y_AREA)
             .build_cartesian_2d(x0..x1, -half_y..half_y)
-            .map_err(err)?;
+            .map_err(plot::err)?;
         c.configure_mesh()
             .x_desc("x, forward of the chassis CoG (m)")
             .y_desc("y, left (m)")
@@ -193,7 +189,7 @@ pub fn svg(params: &Params) -> Result<String> {
             .light_line_style(RGBColor(240, 240, 240))
             .bold_line_style(RGBColor(215, 215, 215))
             .draw()
-            .map_err(err)?;
+            .map_err(plot::err)?;
         // Labels: chassis at its lower left, carriage at its lower left inside, cab at
         // its lower right inside, clear of the mount labels.
         let fills = [
@@ -213,11 +209,11 @@ pub fn svg(params: &Params) -> Result<String> {
         ];
         for (r, col, name, at) in fills {
             c.draw_series([Rectangle::new(r, col.mix(0.15).filled())])
-                .map_err(err)?;
+                .map_err(plot::err)?;
             c.draw_series([Rectangle::new(r, col.stroke_width(2))])
-                .map_err(err)?;
+                .map_err(plot::err)?;
             c.draw_series([Text::new(name, at, (FONT, 16).into_font().color(&col))])
-                .map_err(err)?;
+                .map_err(plot::err)?;
         }
         let small = (FONT, 12).into_font().color(&BLACK);
         for e in &layout.elements {
@@ -233,22 +229,22 @@ pub fn svg(params: &Params) -> Result<String> {
                         EmptyElement::at(p) + Rectangle::new([(-5, -5), (5, 5)], col.filled())
                     ])
                     .map(|_| ())
-                    .map_err(err)?,
+                    .map_err(plot::err)?,
                 Marker::Triangle => c
                     .draw_series([TriangleMarker::new(p, 6, col.filled())])
                     .map(|_| ())
-                    .map_err(err)?,
+                    .map_err(plot::err)?,
                 _ => c
                     .draw_series([Circle::new(p, 5, col.filled())])
                     .map(|_| ())
-                    .map_err(err)?,
+                    .map_err(plot::err)?,
             }
             // Labels outside the body, above for the left side and below for the right.
             let dy = if e.global[1] > 0.0 { -22 } else { 8 };
             c.draw_series([
                 EmptyElement::at(p) + Text::new(short(&e.name), (-8, dy), small.clone())
             ])
-            .map_err(err)?;
+            .map_err(plot::err)?;
         }
         let names = ["chassis CoG", "cab CoG", "carriage CoG"];
         for (k, xy) in layout.cog.iter().enumerate() {
@@ -261,7 +257,7 @@ pub fn svg(params: &Params) -> Result<String> {
                     (-30, if k == 2 { -24 } else { 10 }),
                     small.clone(),
                 )])
-            .map_err(err)?;
+            .map_err(plot::err)?;
         }
         let entry = |label: &str, color: usize, marker: Marker| Series {
             label: label.into(),
@@ -284,14 +280,14 @@ pub fn svg(params: &Params) -> Result<String> {
         let x = 90 + 2 * col_w;
         strip
             .draw(&Rectangle::new([(x - 5, 11), (x + 5, 21)], BLACK.filled()))
-            .map_err(err)?;
+            .map_err(plot::err)?;
         strip
             .draw(&Text::new(
                 "suspension S1-S4 (to ground)",
                 (x + 22, 8),
                 (FONT, 15).into_font().color(&BLACK),
             ))
-            .map_err(err)?;
+            .map_err(plot::err)?;
         let y2 = 38;
         strip
             .draw(
@@ -299,15 +295,15 @@ pub fn svg(params: &Params) -> Result<String> {
                     + Circle::new((0, 0), 7, BLACK.stroke_width(2))
                     + Cross::new((0, 0), 7, BLACK.stroke_width(2))),
             )
-            .map_err(err)?;
+            .map_err(plot::err)?;
         strip
             .draw(&Text::new(
                 "body CoG;  odd index = left (+y), even = right;  body outlines: boxes around their mounts (the paper gives no dimensions)",
                 (112, y2 - 8),
                 (FONT, 15).into_font().color(&BLACK),
             ))
-            .map_err(err)?;
-        root.present().map_err(err)?;
+            .map_err(plot::err)?;
+        root.present().map_err(plot::err)?;
     }
     Ok(svg)
 }

@@ -22,14 +22,13 @@
 
 pub mod choices;
 mod coupling_claims;
-mod csv;
 mod fig15;
 mod layout_figure;
-pub mod numfmt;
 mod plot;
 mod report;
 mod ride;
 mod study;
+mod surface;
 mod sweeps;
 mod table1;
 pub mod verdict;

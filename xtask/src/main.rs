@@ -5,10 +5,10 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 const HELP: &str = "\
-usage: cargo xtask reproduce [--out DIR] [--quick] [--check] [--update-docs]
+usage: cargo xtask reproduce [--out DIR] [--quick] [--check] [--update-docs] [--root DIR]
 
 Reproduces every table and figure of Zhang et al. (2015) that the project covers
-(shared spec CLAIMS.md) and writes REPRODUCTION.md beside them.
+(docs/CLAIMS.md lists them) and writes REPRODUCTION.md beside them.
 
 options:
   --out DIR       output directory (default: target/reproduce)
@@ -17,6 +17,12 @@ options:
                   naming the files, if docs/REPRODUCTION.md or docs/figures/ differ
   --update-docs   after a full run, copy its output into docs/ (REPRODUCTION.md
                   and docs/figures/)
+  --root DIR      the tree whose docs/ --check compares (default: this repository);
+                  with --root, --check also takes --quick, to check a tree that a
+                  quick run wrote (the tests do)
+
+exit status: 0 on success, 1 when --check finds stale files or a run fails, 2 for
+a usage error
 ";
 
 #[derive(Debug)]
@@ -25,6 +31,8 @@ struct Args {
     quick: bool,
     check: bool,
     update_docs: bool,
+    /// `--root DIR`, if given.
+    root: Option<PathBuf>,
 }
 
 fn parse(args: &[String]) -> Result<Args, String> {
@@ -43,12 +51,17 @@ fn parse(args: &[String]) -> Result<Args, String> {
         quick: false,
         check: false,
         update_docs: false,
+        root: None,
     };
     while let Some(arg) = it.next() {
         match arg.as_str() {
             "--out" => match it.next() {
                 Some(d) if !d.starts_with("--") => a.out = PathBuf::from(d),
                 _ => return Err("--out needs a directory: --out DIR".into()),
+            },
+            "--root" => match it.next() {
+                Some(d) if !d.starts_with("--") => a.root = Some(PathBuf::from(d)),
+                _ => return Err("--root needs a directory: --root DIR".into()),
             },
             "--quick" => a.quick = true,
             "--check" => a.check = true,
@@ -57,15 +70,18 @@ fn parse(args: &[String]) -> Result<Args, String> {
             other => {
                 return Err(format!(
                     "unknown option `{other}`: allowed are --out DIR, --quick, --check, \
-                     --update-docs"
+                     --update-docs, --root DIR"
                 ));
             }
         }
     }
-    if a.check && (a.quick || a.update_docs) {
+    if a.check && a.update_docs {
+        return Err("--check compares, --update-docs writes: use one of them".into());
+    }
+    if a.check && a.quick && a.root.is_none() {
         return Err(
-            "--check runs the full run on its own: use it without --quick or \
-                    --update-docs"
+            "the committed docs are a full run: --check takes --quick only with \
+             --root DIR (a tree a quick run wrote)"
                 .into(),
         );
     }
@@ -93,9 +109,9 @@ fn main() -> ExitCode {
         }
     };
     let t0 = Instant::now();
-    let root = xtask::project_root();
+    let root = args.root.clone().unwrap_or_else(xtask::project_root);
     let result = if args.check {
-        xtask::check(&root).map(|stale| {
+        xtask::check_run(&root, args.quick).map(|stale| {
             if stale.is_empty() {
                 eprintln!("docs/REPRODUCTION.md and docs/figures/ are up to date");
                 true
@@ -197,5 +213,15 @@ mod tests {
         assert!(e.contains("--check"), "{e}");
         let e = parse(&args(&["reproduce", "--quick", "--update-docs"])).unwrap_err();
         assert!(e.contains("--update-docs"), "{e}");
+        let e = parse(&args(&["reproduce", "--check", "--update-docs"])).unwrap_err();
+        assert!(e.contains("use one of them"), "{e}");
+        let e = parse(&args(&["reproduce", "--root"])).unwrap_err();
+        assert!(e.contains("--root needs a directory"), "{e}");
+    }
+
+    #[test]
+    fn a_quick_check_needs_a_root() {
+        let a = parse(&args(&["reproduce", "--check", "--quick", "--root", "t"])).unwrap();
+        assert!(a.check && a.quick && a.root == Some(PathBuf::from("t")));
     }
 }

@@ -126,7 +126,8 @@ impl Panel {
     }
 }
 
-fn err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
+/// A plotters error as ours: every figure maps its drawing errors through this.
+pub fn err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
     anyhow!("plotting failed: {e:?}")
 }
 

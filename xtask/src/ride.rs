@@ -10,10 +10,10 @@ use covib_vehicle::Params;
 use rayon::prelude::*;
 
 use crate::Settings;
-use crate::csv::{Cell, Csv};
-use crate::numfmt::{sig, sig_num};
 use crate::plot::{self, Marker, Panel, Scale, Series};
 use crate::verdict::{Part, Row};
+use covib_format::csv::{Cell, Csv};
+use covib_format::{sig, stable_sig};
 
 /// Fig 4's files, row T1 and a summary paragraph for the report.
 pub struct RideOut {
@@ -118,27 +118,27 @@ pub fn run(base: &Params, s: &Settings) -> Result<RideOut> {
         let cab = r.summary.cab_floor;
         rms.row(&[
             Cell::Num(r.kmh),
-            Cell::Text(&sig_num(c.rms_m_s2, 8)),
-            Cell::Text(&sig_num(c.rms_frequency_domain_m_s2, 8)),
-            Cell::Text(&sig_num(c.wk_rms_m_s2, 8)),
-            Cell::Text(&sig_num(c.wk_rms_frequency_domain_m_s2, 8)),
-            Cell::Text(&sig_num(cab.rms_m_s2, 8)),
-            Cell::Text(&sig_num(cab.rms_frequency_domain_m_s2, 8)),
+            Cell::Text(&stable_sig(c.rms_m_s2, 8)),
+            Cell::Text(&stable_sig(c.rms_frequency_domain_m_s2, 8)),
+            Cell::Text(&stable_sig(c.wk_rms_m_s2, 8)),
+            Cell::Text(&stable_sig(c.wk_rms_frequency_domain_m_s2, 8)),
+            Cell::Text(&stable_sig(cab.rms_m_s2, 8)),
+            Cell::Text(&stable_sig(cab.rms_frequency_domain_m_s2, 8)),
         ]);
         for &(f, d) in &r.welch {
             psd.row(&[
                 Cell::Num(r.kmh),
                 Cell::Text("welch_newmark"),
                 Cell::Num(f),
-                Cell::Text(&sig_num(d, 8)),
+                Cell::Text(&stable_sig(d, 8)),
             ]);
         }
         for &(f, d) in &r.model {
             psd.row(&[
                 Cell::Num(r.kmh),
                 Cell::Text("frequency_domain"),
-                Cell::Text(&sig_num(f, 8)),
-                Cell::Text(&sig_num(d, 8)),
+                Cell::Text(&stable_sig(f, 8)),
+                Cell::Text(&stable_sig(d, 8)),
             ]);
         }
         series[0].push((r.kmh, c.rms_m_s2));
@@ -152,7 +152,7 @@ pub fn run(base: &Params, s: &Settings) -> Result<RideOut> {
                 r.kmh,
                 sig(c.rms_m_s2, 3),
                 sig(c.rms_frequency_domain_m_s2, 3),
-                crate::numfmt::pct(100.0 * rel, 2)
+                covib_format::pct(100.0 * rel, 2)
             ),
             rel.abs() <= AGREEMENT,
         ));

@@ -6,14 +6,13 @@
 //! docs/MODEL.md §5.
 
 use anyhow::{Result, anyhow};
-use covib_doe::TrainedNet;
 use covib_study::{self as doe_study, StudyConfig};
 use covib_vehicle::TruckCoefficients;
 
 use crate::Settings;
-use crate::csv::{Cell, Csv};
-use crate::numfmt::{sig, sig_num};
 use crate::verdict::{Part, Row};
+use covib_format::csv::{Cell, Csv};
+use covib_format::{sig, stable_sig};
 
 /// The study's files, rows and a summary paragraph.
 pub struct StudyOut {
@@ -185,11 +184,11 @@ fn table2(sm: &Samples, cab: &Fit, car: &Fit) -> (String, String, Vec<Row>, Pair
                 Cell::Text(en.paper),
                 Cell::Num(en.pct),
                 Cell::Text(&en.ours.join("+")),
-                Cell::Text(&sig_num(entry.1, 6)),
-                Cell::Text(&sig_num(entry.2, 6)),
+                Cell::Text(&stable_sig(entry.1, 6)),
+                Cell::Text(&stable_sig(entry.2, 6)),
                 Cell::Num(rank as f64),
                 Cell::Text(&at.0),
-                Cell::Text(&sig_num(at.1, 6)),
+                Cell::Text(&stable_sig(at.1, 6)),
             ]);
             let pair = en.ours.len() == 2;
             if pair {
@@ -234,79 +233,13 @@ fn table2(sm: &Samples, cab: &Fit, car: &Fit) -> (String, String, Vec<Row>, Pair
     for (i, v) in sm.vars.iter().enumerate() {
         all.row(&[
             Cell::Text(v),
-            Cell::Text(&sig_num(cab.contributions[i], 6)),
-            Cell::Text(&sig_num(car.contributions[i], 6)),
+            Cell::Text(&stable_sig(cab.contributions[i], 6)),
+            Cell::Text(&stable_sig(car.contributions[i], 6)),
             Cell::Num(rk_cab[i] as f64),
             Cell::Num(rk_car[i] as f64),
         ]);
     }
     (csv.finish(), all.finish(), rows, counts)
-}
-
-/// Grid points per axis of the Fig 15 surfaces.
-const GRID: usize = 31;
-
-/// Every `SAMPLE_STEP`-th sample is overlaid on Fig 15.
-pub const SAMPLE_STEP: usize = 20;
-
-/// Normalized grid and network outputs for Fig 15.
-pub struct Surface {
-    /// `(t_cab, t_car, λ_cab scaled, λ_car scaled)` per grid point, row-major in `t_car`.
-    pub grid: Vec<[f64; 4]>,
-    /// Overlaid samples (every [`SAMPLE_STEP`]-th), normalized:
-    /// `(t_cab, t_car, λ_cab, λ_car)`.
-    pub samples: Vec<[f64; 4]>,
-    /// Every sample, normalized likewise.
-    pub all: Vec<[f64; 4]>,
-    /// Grid maxima `(t_cab, t_car)` of the two outputs.
-    pub peak: [(f64, f64); 2],
-}
-
-fn minmax(v: impl Iterator<Item = f64>) -> (f64, f64) {
-    v.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
-        (a.min(x), b.max(x))
-    })
-}
-
-fn surface(sm: &Samples, net: &TrainedNet) -> Result<Surface> {
-    let gc = minmax(sm.y.iter().map(|c| c.gamma_cab));
-    let gr = minmax(sm.y.iter().map(|c| c.gamma_car));
-    let lc = minmax(sm.y.iter().map(|c| c.lambda_cab));
-    let lr = minmax(sm.y.iter().map(|c| c.lambda_car));
-    let n = |v: f64, r: (f64, f64)| (v - r.0) / (r.1 - r.0);
-    let mut grid = Vec::with_capacity(GRID * GRID);
-    let mut best = [(f64::NEG_INFINITY, 0.0, 0.0); 2];
-    for j in 0..GRID {
-        for i in 0..GRID {
-            let (tc, tr) = (i as f64 / (GRID - 1) as f64, j as f64 / (GRID - 1) as f64);
-            let p = net.predict(&[gc.0 + tc * (gc.1 - gc.0), gr.0 + tr * (gr.1 - gr.0)])?;
-            let (a, b) = (n(p[0], lc), n(p[1], lr));
-            for (k, v) in [a, b].into_iter().enumerate() {
-                if v > best[k].0 {
-                    best[k] = (v, tc, tr);
-                }
-            }
-            grid.push([tc, tr, a, b]);
-        }
-    }
-    let all: Vec<[f64; 4]> =
-        sm.y.iter()
-            .map(|c| {
-                [
-                    n(c.gamma_cab, gc),
-                    n(c.gamma_car, gr),
-                    n(c.lambda_cab, lc),
-                    n(c.lambda_car, lr),
-                ]
-            })
-            .collect();
-    let samples = all.iter().step_by(SAMPLE_STEP).copied().collect();
-    Ok(Surface {
-        grid,
-        samples,
-        all,
-        peak: [(best[0].1, best[0].2), (best[1].1, best[1].2)],
-    })
 }
 
 /// Runs the study through `covib_study` on the truck's file, as `covib study` does.
@@ -332,7 +265,7 @@ pub fn run(s: &Settings) -> Result<StudyOut> {
         .ok_or_else(|| anyhow!("the network has no test set"))?
         .to_vec();
     let (n_train, n_val, n_test) = net.split_sizes();
-    let surf = surface(&sm, &net)?;
+    let surf = crate::surface::surface(&sm.y, &net)?;
     let mut files = vec![
         ("table2.csv".to_string(), t2),
         ("contributions.csv".to_string(), contrib),
@@ -348,8 +281,8 @@ pub fn run(s: &Settings) -> Result<StudyOut> {
             .map(|(_, c)| c)
             .sum()
     });
-    let lc = minmax(sm.y.iter().map(|c| c.lambda_cab));
-    let lr = minmax(sm.y.iter().map(|c| c.lambda_car));
+    let lc = crate::surface::minmax(sm.y.iter().map(|c| c.lambda_cab));
+    let lr = crate::surface::minmax(sm.y.iter().map(|c| c.lambda_car));
     let summary = format!(
         "The design study (`covib_study`, the same as `covib study`): {n} Latin \
          hypercube samples (plain LHS, ChaCha8 seed {seed}) over \

@@ -6,8 +6,8 @@ use covib_system::Sweep;
 use covib_vehicle::{FIGURE_GROUPS, Params};
 use rayon::prelude::*;
 
-use crate::csv::{Cell, Csv};
 use crate::plot::{self, Panel, Series};
+use covib_format::csv::{Cell, Csv};
 
 /// Relative half-span of every sweep: ±10 % (the paper's Table 1 range).
 pub const SPAN: f64 = 0.1;
@@ -153,7 +153,7 @@ pub fn svg(f: &FigureResult) -> Result<String> {
     let mut a = Panel::new(
         format!(
             "(a) cab coupling coefficient γ_cab (baseline {})",
-            crate::numfmt::sig(f.curves[0].sweep.reference.gamma[0], 4)
+            covib_format::sig(f.curves[0].sweep.reference.gamma[0], 4)
         ),
         x_label,
         "change of γ_cab (%)",
@@ -161,7 +161,7 @@ pub fn svg(f: &FigureResult) -> Result<String> {
     let mut b = Panel::new(
         format!(
             "(b) carriage coupling coefficient γ_car (baseline {})",
-            crate::numfmt::sig(f.curves[0].sweep.reference.gamma[1], 4)
+            covib_format::sig(f.curves[0].sweep.reference.gamma[1], 4)
         ),
         x_label,
         "change of γ_car (%)",

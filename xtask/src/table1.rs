@@ -5,8 +5,8 @@
 use covib_system::Role;
 use covib_vehicle::registry;
 
-use crate::csv::{Cell, Csv};
-use crate::numfmt::num;
+use covib_format::csv::{Cell, Csv};
+use covib_format::stable;
 
 /// `table1.csv`: `name,meaning,unit,baseline,lower,upper,role,study`. Lower and upper are
 /// the ±10 % range for the 55 study variables and empty otherwise.
@@ -16,7 +16,7 @@ pub fn csv() -> String {
     ]);
     for s in registry::all().iter() {
         let (lo, hi) = if s.study {
-            (num(s.lower()), num(s.upper()))
+            (stable(s.lower()), stable(s.upper()))
         } else {
             (String::new(), String::new())
         };
@@ -50,7 +50,7 @@ pub fn markdown(header: &str) -> String {
     m.push_str("|---|---|---|---|---|---|\n");
     for s in registry::all().iter() {
         let range = if s.study {
-            format!("{} - {}", num(s.lower()), num(s.upper()))
+            format!("{} - {}", stable(s.lower()), stable(s.upper()))
         } else {
             "-".into()
         };
@@ -59,7 +59,7 @@ pub fn markdown(header: &str) -> String {
             s.name,
             s.meaning,
             s.unit,
-            num(s.value),
+            stable(s.value),
             range,
             role(s)
         ));

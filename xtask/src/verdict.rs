@@ -3,7 +3,7 @@
 
 use std::fmt;
 
-use crate::numfmt::{pct, sig};
+use covib_format::{pct, sig};
 
 /// The factor within which a magnitude counts as matching.
 pub const FACTOR: f64 = 1.5;

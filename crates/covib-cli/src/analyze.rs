@@ -165,10 +165,10 @@ fn table(loaded: &Loaded, a: &Analysis) -> String {
         for (i, name) in ca.names.iter().enumerate() {
             coef.row(vec![
                 format!("{}-{name}", c.base_name),
-                output::num(ca.gamma[i], 5),
+                covib_format::sig(ca.gamma[i], 5),
                 ca.lambda
                     .as_ref()
-                    .map_or("undefined".into(), |l| output::num(l[i], 6)),
+                    .map_or("undefined".into(), |l| covib_format::sig(l[i], 6)),
             ]);
         }
         out.push_str(&coef.render());
@@ -203,9 +203,9 @@ fn statics_table(loaded: &Loaded, a: &Analysis) -> String {
         let v = if v.abs() <= floor { 0.0 } else { *v };
         let (_, dof) = modes_text::split(k);
         let cell = if dof.starts_with('r') {
-            format!("{} mrad", output::num(1e3 * v, 4))
+            format!("{} mrad", covib_format::sig(1e3 * v, 4))
         } else {
-            format!("{} mm", output::num(1e3 * v, 4))
+            format!("{} mm", covib_format::sig(1e3 * v, 4))
         };
         q.row(vec![k.clone(), cell]);
     }
@@ -215,7 +215,7 @@ fn statics_table(loaded: &Loaded, a: &Analysis) -> String {
     );
     let three = |v: &[f64; 3], scale: f64| {
         v.iter()
-            .map(|x| output::num(scale * x, 4))
+            .map(|x| covib_format::sig(scale * x, 4))
             .collect::<Vec<_>>()
             .join(", ")
     };

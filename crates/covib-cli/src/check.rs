@@ -26,7 +26,7 @@ fn end(m: &SystemModel, e: &EndDef) -> String {
                     let w = w
                         .expr
                         .as_constant()
-                        .map_or_else(|| w.expr.text().to_string(), |v| output::num(v, 4));
+                        .map_or_else(|| w.expr.text().to_string(), |v| covib_format::sig(v, 4));
                     format!("{} × {w}", m.bodies[*b].name)
                 })
                 .collect();
@@ -61,9 +61,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         b.row(vec![
             def.name.clone(),
             read_dof_names(&def.dofs),
-            output::num(v.mass, 6),
+            covib_format::sig(v.mass, 6),
             v.cg.iter()
-                .map(|x| output::num(*x, 4))
+                .map(|x| covib_format::sig(*x, 4))
                 .collect::<Vec<_>>()
                 .join(", "),
             match def.inertia {
@@ -88,7 +88,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     for (def, v) in m.mounts.iter().zip(&ev.mounts) {
         let three = |x: &nalgebra::Vector3<f64>| {
             x.iter()
-                .map(|x| output::num(*x, 4))
+                .map(|x| covib_format::sig(*x, 4))
                 .collect::<Vec<_>>()
                 .join(", ")
         };
@@ -110,7 +110,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 def.name.clone(),
                 m.bodies[def.body].name.clone(),
                 at.iter()
-                    .map(|x| output::num(*x, 4))
+                    .map(|x| covib_format::sig(*x, 4))
                     .collect::<Vec<_>>()
                     .join(", "),
             ]);
@@ -154,10 +154,14 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     for q in m.parameters.list() {
         p.row(vec![
             q.name.clone(),
-            output::num(q.value, 6),
+            covib_format::sig(q.value, 6),
             q.unit.clone(),
             q.bounds.map_or(String::new(), |[lo, hi]| {
-                format!("{} .. {}", output::num(lo, 6), output::num(hi, 6))
+                format!(
+                    "{} .. {}",
+                    covib_format::sig(lo, 6),
+                    covib_format::sig(hi, 6)
+                )
             }),
             if q.study { "yes".into() } else { String::new() },
             q.meaning.clone(),

@@ -5,7 +5,7 @@ use covib_coupling::Mode;
 use covib_system::{NormalMode, complex_energy_shares};
 use nalgebra::DMatrix;
 
-use crate::output::{self, Table};
+use crate::output::Table;
 
 /// The word for a DOF's motion: `x` fore-aft, `y` lateral, `z` bounce, `rx` roll, `ry`
 /// pitch, `rz` yaw.
@@ -79,8 +79,8 @@ pub fn mode_table(m: &DMatrix<f64>, labels: &[String], modes: &[Mode]) -> String
         let (body, dof) = split(label);
         t.row(vec![
             (i + 1).to_string(),
-            output::num(mode.frequency_hz, 4),
-            output::num(mode.damping_ratio, 3),
+            covib_format::sig(mode.frequency_hz, 4),
+            covib_format::sig(mode.damping_ratio, 3),
             if mode.oscillatory {
                 "oscillatory"
             } else {
@@ -88,7 +88,7 @@ pub fn mode_table(m: &DMatrix<f64>, labels: &[String], modes: &[Mode]) -> String
             }
             .into(),
             mode.time_constant
-                .map_or(String::new(), |t| output::num(t, 3)),
+                .map_or(String::new(), |t| covib_format::sig(t, 3)),
             format!("{body} {} ({:.0} %)", motion(dof), 100.0 * share),
         ]);
     }
@@ -136,7 +136,11 @@ pub fn energy_grid(labels: &[String], modes: &[NormalMode]) -> String {
     out.push('\n');
     for (j, mode) in modes.iter().enumerate() {
         let top = argmax(&mode.energy_pct);
-        let mut line = format!("{:>4}  {:>8}", j + 1, output::num(mode.frequency_hz, 4));
+        let mut line = format!(
+            "{:>4}  {:>8}",
+            j + 1,
+            covib_format::sig(mode.frequency_hz, 4)
+        );
         let mut k = 0;
         for (_, dofs) in &groups {
             line.push_str(" |");

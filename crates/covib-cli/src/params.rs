@@ -59,8 +59,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 s.push_str(&format!(
                     "{},{},{},{},{},{},{},{}\n",
                     p.name,
-                    output::csv_field(&p.meaning),
-                    output::csv_field(&p.unit),
+                    covib_format::csv::field(&p.meaning),
+                    covib_format::csv::field(&p.unit),
                     p.value,
                     p.lower(),
                     p.upper(),
@@ -81,9 +81,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 t.row(vec![
                     p.name.clone(),
                     p.unit.clone(),
-                    output::num(p.value, 6),
-                    output::num(p.lower(), 6),
-                    output::num(p.upper(), 6),
+                    covib_format::sig(p.value, 6),
+                    covib_format::sig(p.lower(), 6),
+                    covib_format::sig(p.upper(), 6),
                     role(p.role).to_string(),
                     if p.study { "yes" } else { "no" }.to_string(),
                     p.meaning.clone(),

@@ -105,10 +105,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             ] {
                 t.row(vec![
                     name.into(),
-                    output::num(o.rms_m_s2, 4),
-                    output::num(o.rms_frequency_domain_m_s2, 4),
-                    output::num(o.wk_rms_m_s2, 4),
-                    output::num(o.wk_rms_frequency_domain_m_s2, 4),
+                    covib_format::sig(o.rms_m_s2, 4),
+                    covib_format::sig(o.rms_frequency_domain_m_s2, 4),
+                    covib_format::sig(o.wk_rms_m_s2, 4),
+                    covib_format::sig(o.wk_rms_frequency_domain_m_s2, 4),
                 ]);
             }
             format!(

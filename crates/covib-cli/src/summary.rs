@@ -5,7 +5,7 @@ use covib_doe::TrainedNet;
 use covib_study::{ContributionStudy, StudyConfig, StudySamples};
 
 use crate::outdir::{Committed, MANIFEST};
-use crate::output::{self, Table};
+use crate::output::Table;
 
 /// A size for people: bytes, kB, MB (powers of 1000).
 pub fn size(bytes: u64) -> String {
@@ -77,8 +77,8 @@ pub fn study(
         let hi = r.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         ranges.row(vec![
             name.to_string(),
-            output::num(lo, 6),
-            output::num(hi, 6),
+            covib_format::sig(lo, 6),
+            covib_format::sig(hi, 6),
         ]);
     }
     s.push_str(&ranges.render());
@@ -87,8 +87,8 @@ pub fn study(
         Some((c, net)) => {
             let r2 = |q: &covib_doe::QuadraticSurface| {
                 q.held_out().map_or_else(
-                    || output::num(q.r_squared(), 6),
-                    |h| output::num(h.r_squared, 6),
+                    || covib_format::sig(q.r_squared(), 6),
+                    |h| covib_format::sig(h.r_squared, 6),
                 )
             };
             let held: Vec<String> = c
@@ -130,7 +130,8 @@ pub fn study(
                 .map(|(i, o)| {
                     format!(
                         "{} ({o})",
-                        mse.get(i).map_or("n/a".to_string(), |x| output::num(*x, 4))
+                        mse.get(i)
+                            .map_or("n/a".to_string(), |x| covib_format::sig(*x, 4))
                     )
                 })
                 .collect();

@@ -111,8 +111,18 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             let mut t = Table::new(&head_ref, &vec![true; head.len()]);
             for p in &s.points {
                 let mut row = vec![format!("{:.4}", p.factor)];
-                row.extend(p.coefficients.gamma.iter().map(|g| output::num(*g, 6)));
-                row.extend(p.coefficients.lambda.iter().map(|g| output::num(*g, 6)));
+                row.extend(
+                    p.coefficients
+                        .gamma
+                        .iter()
+                        .map(|g| covib_format::sig(*g, 6)),
+                );
+                row.extend(
+                    p.coefficients
+                        .lambda
+                        .iter()
+                        .map(|g| covib_format::sig(*g, 6)),
+                );
                 row.extend(p.gamma_change_pct.iter().map(|d| format!("{d:+.3}")));
                 t.row(row);
             }

@@ -93,7 +93,7 @@ impl SystemModel {
         let mut values = base.to_vec();
         let mut points = Vec::with_capacity(steps);
         for k in 0..steps {
-            let factor = 1.0 - span + 2.0 * span * k as f64 / (steps - 1) as f64;
+            let factor = grid_factor(span, k, steps);
             for &i in &idx {
                 values[i] = base[i] * factor;
             }
@@ -115,5 +115,28 @@ impl SystemModel {
             reference,
             points,
         })
+    }
+}
+
+/// Factor `k` of `steps` evenly spaced over `[1 − span, 1 + span]`, rounded to 12
+/// significant digits so that the grid's decimal points are the doubles a user would type
+/// (`0.8`, not `0.7999999999999999`); the rounding moves a factor by at most 5e-13
+/// relative, far below any design tolerance, and the factor reported is the one applied.
+fn grid_factor(span: f64, k: usize, steps: usize) -> f64 {
+    let raw = 1.0 - span + 2.0 * span * k as f64 / (steps - 1) as f64;
+    format!("{raw:.11e}").parse().unwrap_or(raw)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::grid_factor;
+
+    #[test]
+    fn grid_factors_are_the_decimals_a_user_types() {
+        // 1 − 0.3 + 0.6·k/6 in plain floating point gives 0.7999999999999999 at k = 1.
+        let shown: Vec<String> = (0..7).map(|k| grid_factor(0.3, k, 7).to_string()).collect();
+        assert_eq!(shown, ["0.7", "0.8", "0.9", "1", "1.1", "1.2", "1.3"]);
+        let shown: Vec<String> = (0..5).map(|k| grid_factor(0.2, k, 5).to_string()).collect();
+        assert_eq!(shown, ["0.8", "0.9", "1", "1.1", "1.2"]);
     }
 }
