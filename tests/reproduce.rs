@@ -89,6 +89,66 @@ fn quick_run_writes_every_file_and_row() {
     assert!(md.matches("Conflict in the paper").count() >= 4);
 }
 
+/// `100 (γ_cab(1 + s) − γ_cab(1 − s)) / γ_cab(1)` for the named parameters scaled together
+/// by `1 ± 0.1`: the paper's "change for a 20 % variation", computed here from the
+/// reference analysis, independently of the xtask's sweeps.
+fn cab_change_pct(names: &[&str]) -> f64 {
+    let gamma = |f: f64| {
+        let mut p = covib_vehicle::Params::baseline();
+        for n in names {
+            p.set(n, p[*n] * f).unwrap();
+        }
+        covib_vehicle::analyze(&p).unwrap().coefficients.gamma_cab
+    };
+    100.0 * (gamma(1.1) - gamma(0.9)) / gamma(1.0)
+}
+
+#[test]
+fn quick_run_claim_verdicts_and_key_figures() {
+    let dir = tempfile::tempdir().unwrap();
+    let report = run(dir.path());
+    let row = |id: &str| report.rows.iter().find(|r| r.id == id).unwrap();
+    // The sweeps (C1-C15) do not depend on the quick run's smaller study: these are the
+    // verdicts of the full run in docs/REPRODUCTION.md. A change of model or of a sweep
+    // that moves one of them must be seen, and explained in that file.
+    use xtask::verdict::Verdict::{Differs, Matches, SignOnly};
+    let expected = [
+        Matches, Matches, SignOnly, SignOnly, Matches, Differs, Differs, Matches, SignOnly,
+        Matches, SignOnly, SignOnly, Matches, Matches, Matches,
+    ];
+    for (i, v) in expected.iter().enumerate() {
+        let r = row(&format!("C{}", i + 1));
+        assert_eq!(&r.verdict, v, "C{}: {}", i + 1, r.ours);
+    }
+    // C2: l11 raises γ_cab by 30.8 % in the paper; ours from the library directly.
+    let c2 = cab_change_pct(&["l11"]);
+    assert!(c2 > 30.8 / 1.5 && c2 < 30.8 * 1.5, "C2 {c2}");
+    let shown = format!("l11: Δγ_cab {}", covib_format::pct(c2, 3));
+    assert!(
+        row("C2").ours.contains(&shown),
+        "{shown} in {}",
+        row("C2").ours
+    );
+    // C11: the front cab mounts' stiffness, 23.8 % in the paper.
+    let c11 = cab_change_pct(&["k_cab1", "k_cab2"]);
+    assert!(c11 > 23.8 / 1.5 && c11 < 23.8 * 1.5, "C11 {c11}");
+    let shown = format!("k_cab1,2: Δγ_cab {}", covib_format::pct(c11, 3));
+    assert!(
+        row("C11").ours.contains(&shown),
+        "{shown} in {}",
+        row("C11").ours
+    );
+    // C3: l12 lowers γ_cab (the paper's -4.3 %), ours by more than a factor 1.5 less.
+    let c3 = cab_change_pct(&["l12"]);
+    assert!(c3 < 0.0 && c3.abs() < 4.3 / 1.5, "C3 {c3}");
+    let shown = format!("l12: Δγ_cab {}", covib_format::pct(c3, 3));
+    assert!(
+        row("C3").ours.contains(&shown),
+        "{shown} in {}",
+        row("C3").ours
+    );
+}
+
 #[test]
 fn quick_run_is_deterministic() {
     let (a, b) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
