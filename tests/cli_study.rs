@@ -131,6 +131,7 @@ fn full_study_writes_every_file_identically_for_any_thread_count() {
         let mse = bpnn["test_mse"][k].as_f64().unwrap();
         assert!((shown / mse - 1.0).abs() < 5e-4, "{k} {mse}: {line}");
     }
+    study_files_agree_with_their_samples(a.path());
     // The user's case: a smaller --skip-fit run over the full one with --force leaves no
     // file of the full run behind.
     let oc = study(a.path(), "500", &["--skip-fit", "--force"], "2");
@@ -147,6 +148,73 @@ fn full_study_writes_every_file_identically_for_any_thread_count() {
     assert_eq!(left, ["run.json", "samples.csv"]);
     let csv = std::fs::read_to_string(a.path().join("samples.csv")).unwrap();
     assert_eq!(csv.lines().count(), 501);
+}
+
+/// The files of a full study read back: `bpnn.json` loads as a network whose test error,
+/// recomputed from `samples.csv` and the net's own split, is the one it states;
+/// `contributions.json` carries the held-out R² the summary prints and ranks the paper's
+/// Table 2 leaders near the top.
+fn study_files_agree_with_their_samples(dir: &std::path::Path) {
+    let read = |f: &str| std::fs::read_to_string(dir.join(f)).unwrap();
+    let bpnn: serde_json::Value = serde_json::from_str(&read("bpnn.json")).unwrap();
+    let net = covib_doe::TrainedNet::from_json(&bpnn["network"].to_string()).unwrap();
+    let csv = read("samples.csv");
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let rows: Vec<Vec<f64>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 2000);
+    let (inputs, outputs) = (["gamma_cab", "gamma_car"], ["lambda_cab", "lambda_car"]);
+    let test = net.split().indices(rows.len()).test;
+    assert_eq!(test.len(), 200);
+    let lo = &bpnn["network"]["output_map"]["min"];
+    let hi = &bpnn["network"]["output_map"]["max"];
+    let mut se = [0.0; 2];
+    for &i in &test {
+        let x: Vec<f64> = inputs.iter().map(|n| rows[i][col(n)]).collect();
+        let y = net.predict(&x).unwrap();
+        for (k, n) in outputs.iter().enumerate() {
+            let span = hi[k].as_f64().unwrap() - lo[k].as_f64().unwrap();
+            se[k] += ((y[k] - rows[i][col(n)]) / span).powi(2);
+        }
+    }
+    for (k, n) in outputs.iter().enumerate() {
+        let mse = se[k] / test.len() as f64;
+        let stated = bpnn["test_mse"][n].as_f64().unwrap();
+        assert!((mse / stated - 1.0).abs() < 1e-9, "{n}: {mse} vs {stated}");
+    }
+    // The held-out fit: 80 % fitted, 20 % judged, R² well above what a quadratic fit of
+    // noise would give, and the summary's figure.
+    let c: serde_json::Value = serde_json::from_str(&read("contributions.json")).unwrap();
+    for g in ["gamma_cab", "gamma_car"] {
+        let h = &c["fit"][g]["held_out"];
+        assert_eq!(h["fitted_samples"], 1600);
+        assert_eq!(h["samples"], 400);
+        let r2 = h["r_squared"].as_f64().unwrap();
+        assert!(r2 > 0.9 && r2 < 1.0, "{g} held-out R² {r2}");
+    }
+    // The paper's Table 2 leaders (single variables): for γ_cab l11 (rank 1), iy_cab (3)
+    // and iy_car (4); for γ_car l4 (1), l24 (2), ix_cha (3) and iy_car (4). Each must be in
+    // our top six of 55.
+    let rank = |v: &str, g: &str| {
+        c["variables"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|e| e["variable"] == v)
+            .unwrap_or_else(|| panic!("{v} in contributions.json"))[format!("rank_{g}")]
+        .as_u64()
+        .unwrap()
+    };
+    for v in ["l11", "iy_cab", "iy_car"] {
+        assert!(rank(v, "cab") <= 6, "{v}: rank {}", rank(v, "cab"));
+    }
+    for v in ["l4", "l24", "ix_cha", "iy_car"] {
+        assert!(rank(v, "car") <= 6, "{v}: rank {}", rank(v, "car"));
+    }
 }
 
 #[test]

@@ -74,16 +74,16 @@ impl Settings {
             Settings {
                 quick,
                 samples: 2500,
-                seed: 2015,
-                road_seed: 2015,
+                seed: covib_study::DEFAULT_SEED,
+                road_seed: covib_study::DEFAULT_SEED,
                 ride_duration_s: 20.0,
             }
         } else {
             Settings {
                 quick,
                 samples: 10_000,
-                seed: 2015,
-                road_seed: 2015,
+                seed: covib_study::DEFAULT_SEED,
+                road_seed: covib_study::DEFAULT_SEED,
                 ride_duration_s: 120.0,
             }
         }

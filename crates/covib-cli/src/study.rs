@@ -20,7 +20,7 @@ pub struct Args {
     #[arg(long, value_name = "N", value_parser = crate::args::count("samples", 1, Some(crate::limits::MAX_STUDY_SAMPLES)))]
     samples: usize,
     /// Seed of the design, the hold-out split and the network.
-    #[arg(long, default_value_t = 1, value_parser = crate::args::seed)]
+    #[arg(long, default_value_t = covib_study::DEFAULT_SEED, value_parser = crate::args::seed)]
     seed: u64,
     #[command(flatten)]
     system: crate::system::SystemArgs,

@@ -39,3 +39,8 @@ pub use error::{Result, StudyError};
 pub use network::attenuation_network;
 pub use sample::{StudyConfig, StudySamples, sample};
 pub use space::StudySpace;
+
+/// The seed of every covib command (`--seed`) and of `cargo xtask reproduce` unless told
+/// otherwise: one default, so that a number in the report is the number a user gets from
+/// the command line without a `--seed`.
+pub const DEFAULT_SEED: u64 = 1;
