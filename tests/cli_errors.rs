@@ -209,3 +209,26 @@ fn simulate_defaults_to_class_b_at_60_kmh_and_says_so() {
     assert_eq!(v["road"], "B");
     assert_eq!(v["speed_kmh"].as_f64(), Some(60.0));
 }
+
+#[test]
+fn absurd_config_values_are_quoted_short_and_named_in_the_error() {
+    // 1e300 N/m printed with `{}` is a 301-digit number; the user typed `1e300`.
+    let f = covib_tests::temp_file(r#"{"k_cab1": 1e300}"#);
+    let o = run(&["analyze", "--config", f.path().to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(o.stdout.is_empty());
+    let all = covib_tests::stderr(&o);
+    let e = all.lines().find(|l| l.starts_with("error:")).unwrap();
+    has(e, &["k_cab1 = 1e300 from --config"]);
+    has(
+        &all,
+        &["`k_cab1` = 1e300 N/m is outside its bounds [43200, 52800] N/m"],
+    );
+    for line in all.lines() {
+        assert!(
+            line.len() < 400,
+            "a line of {} characters: {line}",
+            line.len()
+        );
+    }
+}

@@ -23,7 +23,10 @@ pub struct Args {
 /// Runs `covib analyze`.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let loaded = args.system.load()?;
-    let a = loaded.model.analyze(&loaded.values)?;
+    let a = loaded
+        .model
+        .analyze(&loaded.values)
+        .map_err(|e| loaded.explain(e))?;
     if let Some(c) = &a.coupling
         && let Err(e) = &c.lambda
     {

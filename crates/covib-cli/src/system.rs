@@ -50,9 +50,18 @@ impl Loaded {
         let parts: Vec<String> = self
             .changed
             .iter()
-            .map(|&i| format!("{} = {}", list[i].name, self.values[i]))
+            .map(|&i| format!("{} = {}", list[i].name, covib_format::typed(self.values[i])))
             .collect();
         Some(parts.join(", "))
+    }
+
+    /// `e` with the values `--config` moved, when it moved any: an analysis that fails for
+    /// a configuration says which values made it fail.
+    pub fn explain(&self, e: impl std::fmt::Display) -> anyhow::Error {
+        match self.changed_text() {
+            Some(c) => anyhow::anyhow!("{e} (with {c} from --config)"),
+            None => anyhow::anyhow!("{e}"),
+        }
     }
 
     /// Every parameter in effect as a JSON object name → value.

@@ -11,6 +11,7 @@
 //!   (`0.1 + 0.2`) never shows and reruns write identical bytes.
 //! - [`stable_sig`]: the same with fewer digits, for values whose last digits are noise.
 //! - [`round_sig`]: the rounding itself, as a number.
+//! - [`typed`]: a value quoted in a message, as a user would type it.
 //! - [`csv`]: RFC 4180 quoting of a field and a small in-memory CSV builder.
 //!
 //! ```
@@ -45,6 +46,18 @@ pub fn stable(x: f64) -> String {
 /// whose last digits could depend on the thread count of a parallel solver.
 pub fn stable_sig(x: f64, digits: usize) -> String {
     stable(round_sig(x, digits.min(8)))
+}
+
+/// `x` as a user would type it, in messages that quote a value: Rust's shortest
+/// round-trip form (`0.1`, `52000`, `1e-9`) while that is at most 16 characters long, else
+/// the shortest round-trip scientific form (`1e300`, not three hundred digits).
+pub fn typed(x: f64) -> String {
+    let plain = format!("{x}");
+    if plain.len() <= 16 {
+        plain
+    } else {
+        format!("{x:e}")
+    }
 }
 
 /// `x` with `digits` significant digits for people: fixed notation with the decimals
@@ -106,6 +119,19 @@ mod tests {
         assert_eq!(sig(f64::NAN, 3), "NaN");
         // A rounding that carries into a new digit keeps the digits asked for.
         assert_eq!(sig(9.996, 3), "10.0");
+    }
+
+    #[test]
+    fn typed_values_stay_short_and_exact() {
+        assert_eq!(typed(52000.0), "52000");
+        assert_eq!(typed(0.1), "0.1");
+        assert_eq!(typed(1e300), "1e300");
+        assert_eq!(typed(1e-9), "0.000000001");
+        assert_eq!(typed(1.234567890123e-12), "1.234567890123e-12");
+        assert_eq!(typed(-1.0 / 3.0), "-3.333333333333333e-1");
+        for x in [1e300, 1.0 / 3.0, 6.02214076e23, -2.5e-300] {
+            assert_eq!(typed(x).parse::<f64>().unwrap(), x);
+        }
     }
 
     #[test]

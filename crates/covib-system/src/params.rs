@@ -3,6 +3,7 @@
 
 use std::collections::HashMap;
 
+use covib_format::{sig, typed};
 use serde::Serialize;
 
 use crate::problem::{Problem, Problems, closest, hint};
@@ -131,8 +132,10 @@ impl Parameter {
     /// Checks `value` against the parameter's quantity (finite if none).
     pub fn check(&self, value: f64) -> Result<(), String> {
         match self.quantity {
-            Some(q) if !q.admits(value) => Err(format!("{}, got {value}", q.rule())),
-            None if !value.is_finite() => Err(format!("a value must be finite, got {value}")),
+            Some(q) if !q.admits(value) => Err(format!("{}, got {}", q.rule(), typed(value))),
+            None if !value.is_finite() => {
+                Err(format!("a value must be finite, got {}", typed(value)))
+            }
             _ => Ok(()),
         }
     }
@@ -159,12 +162,13 @@ impl Parameter {
             format!(" {}", self.unit)
         };
         let far = if value > hi && hi > 0.0 && value >= 2.0 * hi {
-            format!(" ({:.2} times the upper bound)", value / hi)
+            format!(" ({} times the upper bound)", sig(value / hi, 4))
         } else if value < lo && value > 0.0 && lo >= 2.0 * value {
-            format!(" (the lower bound is {:.2} times it)", lo / value)
+            format!(" (the lower bound is {} times it)", sig(lo / value, 4))
         } else {
             String::new()
         };
+        let (value, lo, hi) = (typed(value), typed(lo), typed(hi));
         Some(format!(
             "`{}` = {value}{unit} is outside its bounds [{lo}, {hi}]{unit}{far}; results there are \
              extrapolations of the model the bounds were set for",
