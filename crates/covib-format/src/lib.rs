@@ -72,7 +72,8 @@ pub fn sig(x: f64, digits: usize) -> String {
         return format!("{x}");
     }
     let digits = digits.max(1);
-    let mag = x.abs().log10().floor() as i32;
+    // The magnitude after rounding: 9.996 to 3 digits is 10.0, not 10.00.
+    let mag = round_sig(x, digits).abs().log10().floor() as i32;
     if !(-4..=9).contains(&mag) {
         return format!("{:.*e}", digits - 1, x);
     }
@@ -143,7 +144,14 @@ mod tests {
 
     #[test]
     fn round_sig_is_the_number_sig_prints() {
-        for (x, d) in [(30.812, 3), (0.000123456, 4), (-987654.321, 5), (1.5, 1)] {
+        // (Where `x` has more integer digits than `digits`, sig keeps them all.)
+        for (x, d) in [
+            (30.812, 3),
+            (0.000123456, 4),
+            (-9876.54321, 6),
+            (1.5, 1),
+            (9.996, 3),
+        ] {
             let r = round_sig(x, d);
             assert_eq!(r, sig(x, d).parse::<f64>().unwrap(), "{x} {d}");
         }
