@@ -1,0 +1,220 @@
+//! The typed getters of the reader: tables with their allowed keys, strings, names,
+//! numbers, booleans, and numeric fields (a number or an expression over the parameters).
+
+use super::*;
+
+impl Reader<'_> {
+    pub(super) fn pos(&self, span: &Option<std::ops::Range<usize>>) -> Option<Position> {
+        span.as_ref().map(|s| position(self.source, s.start))
+    }
+
+    pub(super) fn problem(&mut self, at: Option<Position>, entry: &str, message: String) {
+        self.problems.push(Problem {
+            at,
+            entry: entry.to_string(),
+            message,
+        });
+    }
+
+    /// `node` as a table whose keys are among `allowed`.
+    pub(super) fn table<'n>(
+        &mut self,
+        node: &'n Node,
+        entry: &str,
+        allowed: &[&str],
+    ) -> Option<Table<'n>> {
+        let t = self.entries(node, entry)?;
+        for (k, _) in t.entries {
+            if !allowed.contains(&k.name.as_str()) {
+                let at = self.pos(&k.span);
+                self.problem(
+                    at,
+                    entry,
+                    format!(
+                        "unknown key `{}`{} (the keys are {})",
+                        k.name,
+                        hint(closest(&k.name, allowed.iter().copied())),
+                        allowed.join(", ")
+                    ),
+                );
+            }
+        }
+        Some(t)
+    }
+
+    /// `node` as a table with any keys, each given once.
+    pub(super) fn entries<'n>(&mut self, node: &'n Node, entry: &str) -> Option<Table<'n>> {
+        let Value::Table(entries) = &node.value else {
+            let at = self.pos(&node.span);
+            self.problem(
+                at,
+                entry,
+                format!("must be a table, got {}", node.value.kind()),
+            );
+            return None;
+        };
+        for (i, (k, _)) in entries.iter().enumerate() {
+            if entries[..i].iter().any(|(o, _)| o.name == k.name) {
+                let at = self.pos(&k.span);
+                self.problem(
+                    at,
+                    entry,
+                    format!("key `{}` is given more than once", k.name),
+                );
+            }
+        }
+        Some(Table {
+            entries,
+            at: self.pos(&node.span),
+        })
+    }
+
+    pub(super) fn require<'n>(
+        &mut self,
+        t: &Table<'n>,
+        key: &str,
+        entry: &str,
+    ) -> Option<&'n Node> {
+        let v = t.get(key);
+        if v.is_none() {
+            self.problem(t.at, entry, format!("the required key `{key}` is missing"));
+        }
+        v
+    }
+
+    pub(super) fn string(&mut self, node: &Node, entry: &str, key: &str) -> Option<String> {
+        match &node.value {
+            Value::Str(s) => Some(s.clone()),
+            v => {
+                let at = self.pos(&node.span);
+                self.problem(
+                    at,
+                    entry,
+                    format!("`{key}` must be a string, got {}", v.kind()),
+                );
+                None
+            }
+        }
+    }
+
+    pub(super) fn name(&mut self, t: &Table<'_>, entry: &str) -> Option<String> {
+        let node = self.require(t, "name", entry)?;
+        let s = self.string(node, entry, "name")?;
+        if !valid_name(&s) {
+            let at = self.pos(&node.span);
+            self.problem(
+                at,
+                entry,
+                format!("name `{s}` must be letters, digits and `_` only (and not empty)"),
+            );
+            return None;
+        }
+        Some(s)
+    }
+
+    pub(super) fn number(&mut self, node: &Node, entry: &str, key: &str) -> Option<f64> {
+        match node.value {
+            Value::Number(v) => Some(v),
+            ref v => {
+                let at = self.pos(&node.span);
+                self.problem(
+                    at,
+                    entry,
+                    format!("`{key}` must be a number, got {}", v.kind()),
+                );
+                None
+            }
+        }
+    }
+
+    pub(super) fn boolean(&mut self, node: &Node, entry: &str, key: &str) -> Option<bool> {
+        match node.value {
+            Value::Bool(v) => Some(v),
+            ref v => {
+                let at = self.pos(&node.span);
+                self.problem(
+                    at,
+                    entry,
+                    format!("`{key}` must be true or false, got {}", v.kind()),
+                );
+                None
+            }
+        }
+    }
+
+    /// A numeric field: a number, or a string expression over the parameters.
+    pub(super) fn field(&mut self, node: &Node, entry: &str, key: &str) -> Option<Field> {
+        let at = self.pos(&node.span);
+        let expr = match &node.value {
+            Value::Number(v) => Expr::constant(*v),
+            Value::Str(text) => {
+                let params = &self.params;
+                match Expr::compile(text, &|n| params.index(n), &|n| {
+                    params.closest(n).map(str::to_string)
+                }) {
+                    Ok(e) => e,
+                    Err(e) => {
+                        self.problem(at, entry, format!("`{key}` = \"{text}\": {e}"));
+                        return None;
+                    }
+                }
+            }
+            v => {
+                self.problem(
+                    at,
+                    entry,
+                    format!(
+                        "`{key}` must be a number or an expression string, got {}",
+                        v.kind()
+                    ),
+                );
+                return None;
+            }
+        };
+        Some(Field {
+            expr,
+            key: key.to_string(),
+            at,
+        })
+    }
+
+    /// An array of exactly three numeric fields.
+    pub(super) fn vec3(&mut self, node: &Node, entry: &str, key: &str) -> Option<[Field; 3]> {
+        let Value::Array(items) = &node.value else {
+            let at = self.pos(&node.span);
+            self.problem(
+                at,
+                entry,
+                format!(
+                    "`{key}` must be an array of 3 numbers, got {}",
+                    node.value.kind()
+                ),
+            );
+            return None;
+        };
+        if items.len() != 3 {
+            let at = self.pos(&node.span);
+            self.problem(
+                at,
+                entry,
+                format!("`{key}` must have 3 entries, got {}", items.len()),
+            );
+            return None;
+        }
+        let f: Vec<Option<Field>> = items
+            .iter()
+            .enumerate()
+            .map(|(i, n)| self.field(n, entry, &format!("{key}[{i}]")))
+            .collect();
+        let [a, b, c]: [Option<Field>; 3] = f.try_into().ok()?;
+        Some([a?, b?, c?])
+    }
+
+    pub(super) fn zeros(key: &str) -> [Field; 3] {
+        std::array::from_fn(|i| Field {
+            expr: Expr::constant(0.0),
+            key: format!("{key}[{i}]"),
+            at: None,
+        })
+    }
+}
