@@ -188,10 +188,12 @@ impl Analyzer {
     }
 }
 
-/// `γ_i` and `λ_i` in one call (a fresh [`Analyzer`]; reuse one in a loop instead).
+/// `γ_i` and `λ_i` by the fast path in one call (a fresh [`Analyzer`]; reuse one in a loop
+/// instead). The reference path is [`crate::StateSpace::coupling_coefficients`] and
+/// [`crate::StateSpace::attenuation_coefficients`].
 ///
 /// # Errors
 /// As [`Analyzer::analyze`].
-pub fn analyze(asm: &Assembly, basis: &str, sprung: &[&str]) -> Result<Coefficients> {
+pub fn fast_coefficients(asm: &Assembly, basis: &str, sprung: &[&str]) -> Result<Coefficients> {
     Analyzer::new().analyze(asm, basis, sprung)
 }

@@ -103,20 +103,17 @@
 #![warn(missing_docs)]
 
 mod analyzer;
-mod bartels_stewart;
 mod complex_lu;
-mod dense;
 mod error;
 mod layout;
+mod linalg;
 mod lyapunov;
 mod modes;
-mod schur;
 mod simd;
 mod state_space;
-mod symmetric;
 mod transfer;
 
-pub use analyzer::{Analyzer, Coefficients, analyze};
+pub use analyzer::{Analyzer, Coefficients, fast_coefficients};
 pub use error::{CouplingError, Result};
 pub use lyapunov::{
     LyapunovWorkspace, RESIDUAL_FACTOR, inspection_matrix, inspection_norm, spectral_norm_spd,

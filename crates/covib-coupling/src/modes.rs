@@ -4,9 +4,9 @@
 use nalgebra::{DMatrix, DVector, Schur};
 use num_complex::Complex64;
 
-use crate::bartels_stewart;
 use crate::complex_lu::ComplexLu;
 use crate::error::{CouplingError, Result};
+use crate::linalg::schur;
 use crate::lyapunov::reference_iteration_cap;
 use crate::state_space::StateSpace;
 
@@ -54,7 +54,7 @@ impl StateSpace {
             }
         }
         let mut eigs = Vec::with_capacity(n);
-        bartels_stewart::for_each_eigenvalue(t.as_slice(), n, |s| eigs.push(s));
+        schur::for_each_eigenvalue(t.as_slice(), n, |s| eigs.push(s));
         let tol = f64::EPSILON.sqrt();
         let mut modes = Vec::new();
         for s in eigs {

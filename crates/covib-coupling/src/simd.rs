@@ -1,7 +1,6 @@
 //! Run-time selection of the fast path's instruction set.
 //!
-//! The kernels of the fast path ([`crate::schur`], [`crate::bartels_stewart`],
-//! [`crate::dense`], [`crate::symmetric`]) write every multiply-add as `f64::mul_add`, a
+//! The kernels of the fast path (the modules of [`crate::linalg`]) write every multiply-add as `f64::mul_add`, a
 //! fused operation with one rounding. Each kernel is compiled twice, once for the target's
 //! baseline and once with AVX2 and FMA enabled, and [`has_avx2_fma`] picks the second on
 //! CPUs that have them (x86-64 since 2013). Both compile the same operations in the same

@@ -4,7 +4,7 @@
 mod common;
 
 use common::{kronecker_lyapunov, max_eig, random_layout, rel, truck, two_mass};
-use covib_coupling::{Analyzer, StateSpace, analyze};
+use covib_coupling::{Analyzer, StateSpace, fast_coefficients};
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 use rand::SeedableRng;
@@ -71,7 +71,7 @@ fn two_mass_gamma_and_lambda_by_hand() {
         oscillator_h_norm((c1 + c2) / m1, (k1 + k2) / m1).max(oscillator_h_norm(c2 / m2, k2 / m2));
     let lambda = h_coupled / h_decoupled;
     let l_ref = ss.attenuation_coefficients().unwrap();
-    let l_fast = analyze(&asm, "chassis", &["sprung"]).unwrap();
+    let l_fast = fast_coefficients(&asm, "chassis", &["sprung"]).unwrap();
     assert!(
         (l_ref[0] - lambda).abs() < 1e-10 * lambda,
         "{} vs {lambda}",

@@ -1,141 +1,80 @@
-//! A real Schur kernel for small dense matrices: Householder reduction to upper Hessenberg
-//! form, then Francis double-shift QR (a port of LAPACK's `dlahqr` with `wantt = true` and
-//! optional accumulation of the orthogonal factor; the 2x2 blocks are not standardized, see
-//! [`hqr`]), on contiguous column-major storage. The iteration is capped; exceeding the cap
-//! is reported, never looped on.
+//! The real Schur form of a small dense matrix in upper Hessenberg form
+//! ([`super::hessenberg`]): Francis double-shift QR, a port of LAPACK's `dlahqr` with
+//! `wantt = true` and optional accumulation of the orthogonal factor, on contiguous
+//! column-major storage. The 2x2 blocks are not standardized (see the end of [`hqr`]). The
+//! iteration is capped; exceeding the cap is reported, never looped on. Also here: reading
+//! the block structure and the eigenvalues off the quasi-triangular result.
 
 // Index loops mirror the textbook (LAPACK) formulation of these kernels.
 #![allow(clippy::needless_range_loop)]
 
-/// `x` with the sign of `y` (Fortran `SIGN`).
-#[inline(always)]
-fn sign(x: f64, y: f64) -> f64 {
-    if y >= 0.0 { x.abs() } else { -x.abs() }
-}
+use num_complex::Complex64;
 
-/// `sqrt(a² + b² + c²)`, without the cost of `hypot` unless over- or underflow threatens.
+use super::householder::{reflect2, reflect3, reflector3};
+
+/// Size of the diagonal block of `t` that starts at `i` (1 or 2), or `None` if `t` is not
+/// quasi-triangular there (two consecutive nonzero subdiagonal entries).
 #[inline(always)]
-fn norm3(a: f64, b: f64, c: f64) -> f64 {
-    let m = a.abs().max(b.abs()).max(c.abs());
-    if m > 1e-150 && m < 1e150 {
-        (a * a + b * b + c * c).sqrt()
+pub(crate) fn block_size(t: &[f64], n: usize, i: usize) -> Option<usize> {
+    if i + 1 < n && t[i * n + i + 1] != 0.0 {
+        if i + 2 < n && t[(i + 1) * n + i + 2] != 0.0 {
+            None
+        } else {
+            Some(2)
+        }
     } else {
-        a.hypot(b).hypot(c)
+        Some(1)
     }
 }
 
-/// Applies the 3-element reflector `I − τ v vᵀ`, `v = (1, v2, v3)`, to `(a0, a1, a2)`, with
-/// `(t1, t2, t3) = τ v`: the update of one row or column in the double-shift sweep.
+/// Checks that `t` is quasi-upper-triangular: zero below the first subdiagonal and no two
+/// consecutive nonzero subdiagonal entries.
+pub(crate) fn is_quasi_triangular(t: &[f64], n: usize) -> bool {
+    for j in 0..n {
+        for i in j + 2..n {
+            if t[j * n + i] != 0.0 {
+                return false;
+            }
+        }
+    }
+    let mut i = 0;
+    while i < n {
+        match block_size(t, n, i) {
+            Some(s) => i += s,
+            None => return false,
+        }
+    }
+    true
+}
+
+/// Calls `f` with every eigenvalue of the quasi-triangular `t` (a 2x2 block gives a pair).
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn reflect3(a0: &mut f64, a1: &mut f64, a2: &mut f64, v2: f64, v3: f64, t1: f64, t2: f64, t3: f64) {
-    let sum = v3.mul_add(*a2, v2.mul_add(*a1, *a0));
-    *a0 = (-sum).mul_add(t1, *a0);
-    *a1 = (-sum).mul_add(t2, *a1);
-    *a2 = (-sum).mul_add(t3, *a2);
-}
-
-/// `sqrt(α² + ‖x‖²)`, the norm of a Householder column `(α, x)`: the plain sum of squares,
-/// unless it over- or underflows, then a scaled sum (as LAPACK's `dnrm2`). Returns the
-/// norm and whether `x` is zero.
-#[inline(always)]
-pub(crate) fn column_norm(alpha: f64, x: &[f64]) -> (f64, bool) {
-    let xx: f64 = x.iter().map(|v| v * v).sum();
-    if xx == 0.0 && x.iter().all(|v| *v == 0.0) {
-        return (alpha.abs(), true);
-    }
-    let ss = alpha * alpha + xx;
-    if ss.is_finite() && ss > 1e-290 && xx > 1e-290 {
-        return (ss.sqrt(), false);
-    }
-    let scale = x.iter().fold(alpha.abs(), |m, v| m.max(v.abs()));
-    let sum: f64 = std::iter::once(alpha)
-        .chain(x.iter().copied())
-        .map(|v| (v / scale) * (v / scale))
-        .sum();
-    (scale * sum.sqrt(), false)
-}
-
-crate::simd::dispatch! {
-    /// Reduces the `n x n` column-major `a` in place to upper Hessenberg form by Householder
-    /// similarity transforms (entries below the subdiagonal are set to zero). `v` needs `n`
-    /// entries, `w` needs `n` entries.
-    pub(crate) fn hessenberg(a: &mut [f64], n: usize, v: &mut [f64], w: &mut [f64], q: Option<&mut [f64]>) = hessenberg_impl;
-}
-
-/// The body of [`hessenberg`].
-#[inline(always)]
-fn hessenberg_impl(
-    a: &mut [f64],
-    n: usize,
-    v: &mut [f64],
-    w: &mut [f64],
-    mut q: Option<&mut [f64]>,
-) {
-    if n < 3 {
-        return;
-    }
-    for k in 0..n - 2 {
-        // Householder vector for a[k+1.., k]
-        let m = n - k - 1;
-        let col = &a[k * n + k + 1..k * n + n];
-        let alpha = col[0];
-        let (norm, x_is_zero) = column_norm(alpha, &col[1..]);
-        if x_is_zero {
-            continue;
-        }
-        let beta = -sign(norm, alpha);
-        let tau = (beta - alpha) / beta;
-        let scal = 1.0 / (alpha - beta);
-        let v = &mut v[..m];
-        v[0] = 1.0;
-        for (vi, ci) in v[1..].iter_mut().zip(&col[1..]) {
-            *vi = ci * scal;
-        }
-        a[k * n + k + 1] = beta;
-        for i in k + 2..n {
-            a[k * n + i] = 0.0;
-        }
-        // left: A[k+1.., j] -= tau v (vᵀ A[k+1.., j]) for j > k
-        for j in k + 1..n {
-            let c = &mut a[j * n + k + 1..j * n + n];
-            let s = tau * crate::bartels_stewart::dot(c, v);
-            for (ci, vi) in c.iter_mut().zip(v.iter()) {
-                *ci = (-s).mul_add(*vi, *ci);
+pub(crate) fn for_each_eigenvalue(t: &[f64], n: usize, mut f: impl FnMut(Complex64)) {
+    let mut i = 0;
+    while i < n {
+        if block_size(t, n, i) == Some(2) {
+            let (a, b, c, d) = (
+                t[i * n + i],
+                t[(i + 1) * n + i],
+                t[i * n + i + 1],
+                t[(i + 1) * n + i + 1],
+            );
+            let half_tr = 0.5 * (a + d);
+            let p = 0.5 * (a - d);
+            let disc = p * p + b * c;
+            if disc >= 0.0 {
+                let r = disc.sqrt();
+                f(Complex64::new(half_tr + r, 0.0));
+                f(Complex64::new(half_tr - r, 0.0));
+            } else {
+                let r = (-disc).sqrt();
+                f(Complex64::new(half_tr, r));
+                f(Complex64::new(half_tr, -r));
             }
-        }
-        // right: A[.., k+1..] -= tau (A[.., k+1..] v) vᵀ
-        let w = &mut w[..n];
-        w.fill(0.0);
-        for (jj, vj) in v.iter().enumerate() {
-            let c = &a[(k + 1 + jj) * n..(k + 2 + jj) * n];
-            for (wi, ci) in w.iter_mut().zip(c) {
-                *wi = ci.mul_add(*vj, *wi);
-            }
-        }
-        for (jj, vj) in v.iter().enumerate() {
-            let f = tau * vj;
-            let c = &mut a[(k + 1 + jj) * n..(k + 2 + jj) * n];
-            for (ci, wi) in c.iter_mut().zip(w.iter()) {
-                *ci = (-f).mul_add(*wi, *ci);
-            }
-        }
-        if let Some(q) = q.as_deref_mut() {
-            // Q ← Q (I - τ v vᵀ) on columns k+1..
-            w.fill(0.0);
-            for (jj, vj) in v.iter().enumerate() {
-                let c = &q[(k + 1 + jj) * n..(k + 2 + jj) * n];
-                for (wi, ci) in w.iter_mut().zip(c) {
-                    *wi = ci.mul_add(*vj, *wi);
-                }
-            }
-            for (jj, vj) in v.iter().enumerate() {
-                let f = tau * vj;
-                let c = &mut q[(k + 1 + jj) * n..(k + 2 + jj) * n];
-                for (ci, wi) in c.iter_mut().zip(w.iter()) {
-                    *ci = (-f).mul_add(*wi, *ci);
-                }
-            }
+            i += 2;
+        } else {
+            f(Complex64::new(t[i * n + i], 0.0));
+            i += 1;
         }
     }
 }
@@ -310,26 +249,7 @@ fn hqr_impl(h: &mut [f64], n: usize, max_iter: usize, mut z: Option<&mut [f64]>)
                         *vj = h[idx(k + jj, k - 1)];
                     }
                 }
-                // dlarfg(nr, v[0], v[1..nr])
-                let alpha = v[0];
-                let x2 = if nr == 3 { v[2] } else { 0.0 };
-                let t1;
-                if v[1] == 0.0 && x2 == 0.0 {
-                    t1 = 0.0;
-                } else {
-                    let beta = -sign(norm3(alpha, v[1], x2), alpha);
-                    // one division: with r = 1/(β(α-β)), τ = (β-α)/β = -(α-β)² r and the
-                    // scale 1/(α-β) = β r (shortens the sweep's serial dependency chain)
-                    let amb = alpha - beta;
-                    let r = 1.0 / (beta * amb);
-                    t1 = -(amb * amb) * r;
-                    let sc = beta * r;
-                    v[1] *= sc;
-                    if nr == 3 {
-                        v[2] *= sc;
-                    }
-                    v[0] = beta;
-                }
+                let t1 = reflector3(&mut v, nr);
                 if k > m {
                     h[idx(k, k - 1)] = v[0];
                     h[idx(k + 1, k - 1)] = 0.0;
@@ -373,21 +293,20 @@ fn hqr_impl(h: &mut [f64], n: usize, max_iter: usize, mut z: Option<&mut [f64]>)
                         }
                     }
                 } else if nr == 2 {
-                    for j in k..=i2 {
-                        let sum = v2.mul_add(h[idx(k + 1, j)], h[idx(k, j)]);
-                        h[idx(k, j)] = (-sum).mul_add(t1, h[idx(k, j)]);
-                        h[idx(k + 1, j)] = (-sum).mul_add(t2, h[idx(k + 1, j)]);
+                    for col in h[idx(0, k)..idx(0, i2 + 1)].chunks_exact_mut(n) {
+                        let [c0, c1] = &mut col[k..k + 2] else {
+                            unreachable!()
+                        };
+                        reflect2(c0, c1, v2, t1, t2);
                     }
-                    for j in i1..=i {
-                        let sum = v2.mul_add(h[idx(j, k + 1)], h[idx(j, k)]);
-                        h[idx(j, k)] = (-sum).mul_add(t1, h[idx(j, k)]);
-                        h[idx(j, k + 1)] = (-sum).mul_add(t2, h[idx(j, k + 1)]);
+                    let (ck, ck1) = h.split_at_mut(idx(0, k + 1));
+                    for (a0, a1) in ck[idx(i1, k)..=idx(i, k)].iter_mut().zip(&mut ck1[i1..=i]) {
+                        reflect2(a0, a1, v2, t1, t2);
                     }
                     if let Some(z) = z.as_deref_mut() {
-                        for j in 0..n {
-                            let sum = v2.mul_add(z[idx(j, k + 1)], z[idx(j, k)]);
-                            z[idx(j, k)] = (-sum).mul_add(t1, z[idx(j, k)]);
-                            z[idx(j, k + 1)] = (-sum).mul_add(t2, z[idx(j, k + 1)]);
+                        let (zk, zk1) = z.split_at_mut(idx(0, k + 1));
+                        for (a0, a1) in zk[idx(0, k)..].iter_mut().zip(&mut zk1[..n]) {
+                            reflect2(a0, a1, v2, t1, t2);
                         }
                     }
                 }
@@ -401,7 +320,7 @@ fn hqr_impl(h: &mut [f64], n: usize, max_iter: usize, mut z: Option<&mut [f64]>)
         // of these unbalanced state matrices strongly non-normal, and Bartels-Stewart on
         // the standardized form then loses up to three digits (seen on a lightly damped
         // 6x6 body block: residual 2000x larger, ‖H‖₂ off by 1e-9). The eigenvalues of a
-        // 2x2 block are computed from it directly (`bartels_stewart::for_each_eigenvalue`).
+        // 2x2 block are computed from it directly ([`for_each_eigenvalue`]).
         kdefl = 0;
         i_opt = l.checked_sub(1);
     }

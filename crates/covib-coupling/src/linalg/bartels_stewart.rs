@@ -1,82 +1,19 @@
-//! Bartels-Stewart back substitution for `Tᵀ X + X T = C` with `T` in real Schur form.
+//! Bartels-Stewart back substitution for `Tᵀ X + X T = C` with `T` in real Schur form
+//! (Bartels & Stewart, "Solution of the matrix equation AX + XB = C", CACM 15, 1972), and the
+//! residual of a solution.
 //!
 //! If `D = U T Uᵀ` (real Schur form, `U` orthogonal, `T` quasi-upper-triangular with 1x1 and
 //! 2x2 diagonal blocks) and `H = U X Uᵀ`, then
 //! `Dᵀ H + H D = G` holds exactly when `Tᵀ X + X T = Uᵀ G U`. The diagonal blocks are solved
 //! through their small Kronecker systems, the rest by block back substitution. All matrices
-//! here are dense column-major slices of an `n x n` matrix.
+//! here are dense column-major slices of an `n x n` matrix; the solver and the residual
+//! write only into the buffers they are given.
 
 // Index loops mirror the textbook (LAPACK) formulation of these kernels.
 #![allow(clippy::needless_range_loop)]
 
-use num_complex::Complex64;
-
-/// Size of the diagonal block of `t` that starts at `i` (1 or 2), or `None` if `t` is not
-/// quasi-triangular there (two consecutive nonzero subdiagonal entries).
-#[inline(always)]
-fn block_size(t: &[f64], n: usize, i: usize) -> Option<usize> {
-    if i + 1 < n && t[i * n + i + 1] != 0.0 {
-        if i + 2 < n && t[(i + 1) * n + i + 2] != 0.0 {
-            None
-        } else {
-            Some(2)
-        }
-    } else {
-        Some(1)
-    }
-}
-
-/// Checks that `t` is quasi-upper-triangular: zero below the first subdiagonal and no two
-/// consecutive nonzero subdiagonal entries.
-pub(crate) fn is_quasi_triangular(t: &[f64], n: usize) -> bool {
-    for j in 0..n {
-        for i in j + 2..n {
-            if t[j * n + i] != 0.0 {
-                return false;
-            }
-        }
-    }
-    let mut i = 0;
-    while i < n {
-        match block_size(t, n, i) {
-            Some(s) => i += s,
-            None => return false,
-        }
-    }
-    true
-}
-
-/// Calls `f` with every eigenvalue of the quasi-triangular `t` (a 2x2 block gives a pair).
-#[inline(always)]
-pub(crate) fn for_each_eigenvalue(t: &[f64], n: usize, mut f: impl FnMut(Complex64)) {
-    let mut i = 0;
-    while i < n {
-        if block_size(t, n, i) == Some(2) {
-            let (a, b, c, d) = (
-                t[i * n + i],
-                t[(i + 1) * n + i],
-                t[i * n + i + 1],
-                t[(i + 1) * n + i + 1],
-            );
-            let half_tr = 0.5 * (a + d);
-            let p = 0.5 * (a - d);
-            let disc = p * p + b * c;
-            if disc >= 0.0 {
-                let r = disc.sqrt();
-                f(Complex64::new(half_tr + r, 0.0));
-                f(Complex64::new(half_tr - r, 0.0));
-            } else {
-                let r = (-disc).sqrt();
-                f(Complex64::new(half_tr, r));
-                f(Complex64::new(half_tr, -r));
-            }
-            i += 2;
-        } else {
-            f(Complex64::new(t[i * n + i], 0.0));
-            i += 1;
-        }
-    }
-}
+use super::dense::dot;
+use super::schur::block_size;
 
 /// Gaussian elimination with partial pivoting on a fixed-size system; a pivot below `smin`
 /// is replaced by `smin` (as LAPACK's `dlasy2` does).
@@ -185,16 +122,18 @@ fn small_sylvester(
 
 /// Solves `Tᵀ X + X T + I = 0` for the symmetric `X` (written to `x`, `n x n`), `T`
 /// quasi-upper-triangular in `t`. Returns `false` if `t` is not quasi-triangular. Cost
-/// about `n³` flops; no allocation.
-#[cfg_attr(not(test), allow(dead_code))]
+/// about `n³` flops. Allocates its `n x n` workspace: for the tests only (the fast path
+/// calls [`solve_with_rhs`] with its own buffers).
+#[cfg(test)]
 pub(crate) fn solve(t: &[f64], n: usize, x: &mut [f64]) -> bool {
     let mut tt = vec![0.0; n * n];
     solve_impl(t, n, x, &mut tt, |i, j| if i == j { -1.0 } else { 0.0 })
 }
 
 crate::simd::dispatch! {
-    /// Solves `Tᵀ X + X T = C` for a symmetric right-hand side `c` (`n x n`, column-major);
-    /// `tt` is workspace of `n * n` entries.
+    /// Solves `Tᵀ X + X T = C` for a symmetric right-hand side `c` (`n x n`, column-major)
+    /// into `x`; `tt` is workspace of `n * n` entries, which holds `Tᵀ` on return. Returns
+    /// `false` if `t` is not quasi-triangular.
     pub(crate) fn solve_with_rhs(t: &[f64], n: usize, c: &[f64], x: &mut [f64], tt: &mut [f64]) -> bool = solve_with_rhs_impl;
 }
 
@@ -319,45 +258,19 @@ fn symmetric_diagonal_block(t: &[f64], n: usize, l0: usize, q: usize, r: &[f64; 
     [y[0], 0.0, y[1], y[2]]
 }
 
-/// Dot product with four independent accumulators (lets the compiler use SIMD lanes).
-#[inline(always)]
-pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let n = a.len().min(b.len());
-    let (a, b) = (&a[..n], &b[..n]);
-    let mut acc = [0.0_f64; 4];
-    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
-    let (ra, rb) = (ca.remainder(), cb.remainder());
-    for (x, y) in ca.zip(cb) {
-        acc[0] = x[0].mul_add(y[0], acc[0]);
-        acc[1] = x[1].mul_add(y[1], acc[1]);
-        acc[2] = x[2].mul_add(y[2], acc[2]);
-        acc[3] = x[3].mul_add(y[3], acc[3]);
-    }
-    let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
-    for (x, y) in ra.iter().zip(rb) {
-        s = x.mul_add(*y, s);
-    }
-    s
-}
-
-/// Frobenius norm of a dense slice.
-#[inline(always)]
-pub(crate) fn frobenius(a: &[f64]) -> f64 {
-    a.iter().map(|v| v * v).sum::<f64>().sqrt()
-}
-
 crate::simd::dispatch! {
     /// `‖Tᵀ X + X T − C‖_F` for quasi-triangular `t` (entries below the first subdiagonal are
     /// zero), symmetric `x` and `c`. With `P = Tᵀ X`, `X T = (Tᵀ X)ᵀ = Pᵀ` because `X = Xᵀ`, so
-    /// the residual is `‖P + Pᵀ − C‖_F` and only `P` is formed (`n³` flops, no allocation).
-    /// The tests' independent check of [`residual_tiled`].
+    /// the residual is `‖P + Pᵀ − C‖_F`: each entry of `P` is a dot product along a
+    /// quasi-triangular row of `T` (`n³` flops). The tests' independent check of
+    /// [`residual_tiled`].
     #[cfg(test)]
     pub(crate) fn residual_with_rhs(t: &[f64], n: usize, x: &[f64], c: &[f64]) -> f64 = residual_with_rhs_impl;
 }
 
 crate::simd::dispatch! {
     /// `‖P + Pᵀ − C‖_F` for `P = Tᵀ X` formed in `p` by the register-tiled product of
-    /// [`crate::dense`] from `tt = Tᵀ` (as [`solve_with_rhs`] leaves it) and the symmetric
+    /// [`super::dense`] from `tt = Tᵀ` (as [`solve_with_rhs`] leaves it) and the symmetric
     /// `x`: the residual `‖Tᵀ X + X T − C‖_F` of [`residual_with_rhs`], computed without
     /// the dot products along the quasi-triangular rows (twice the flops, three times
     /// faster at 18 states).
@@ -368,7 +281,7 @@ crate::simd::dispatch! {
 #[inline(always)]
 fn residual_tiled_impl(tt: &[f64], n: usize, x: &[f64], c: &[f64], p: &mut [f64]) -> f64 {
     // gemm_nt forms A Bᵀ: with A = Tᵀ and B = X (= Xᵀ) that is Tᵀ X
-    crate::dense::gemm_nt_impl(p, tt, x, n, false);
+    super::dense::gemm_nt_impl(p, tt, x, n, false);
     let mut acc = 0.0;
     for j in 0..n {
         for i in 0..=j {

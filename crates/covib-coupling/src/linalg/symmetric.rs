@@ -5,9 +5,12 @@
 // Index loops mirror the textbook (LAPACK) formulation of these kernels.
 #![allow(clippy::needless_range_loop)]
 
+use super::householder::reflector;
+
 crate::simd::dispatch! {
     /// Largest eigenvalue of the symmetric `n x n` column-major `a` (destroyed). `v`, `p`, `d`,
-    /// `e` need `n` entries each. No allocation. Accurate to a few ulps of `‖a‖₂`.
+    /// `e` need `n` entries each. No allocation. The error is of the order of `n·ε·‖a‖₂`, the
+    /// backward error of the tridiagonalization.
     pub(crate) fn max_eigenvalue(a: &mut [f64], n: usize, v: &mut [f64], p: &mut [f64], d: &mut [f64], e: &mut [f64]) -> f64 = max_eigenvalue_impl;
 }
 
@@ -27,21 +30,13 @@ fn max_eigenvalue_impl(
     // Tridiagonalize: T = Qᵀ A Q, diagonal d, subdiagonal e.
     for k in 0..n.saturating_sub(2) {
         let m = n - k - 1;
-        let alpha = a[k * n + k + 1];
-        let (norm, x_is_zero) = crate::schur::column_norm(alpha, &a[k * n + k + 2..k * n + n]);
         d[k] = a[k * n + k];
-        if x_is_zero {
+        let alpha = a[k * n + k + 1];
+        let Some((beta, tau)) = reflector(alpha, &a[k * n + k + 2..k * n + n], v) else {
             e[k] = alpha;
             continue;
-        }
-        let beta = if alpha >= 0.0 { -norm } else { norm };
-        let tau = (beta - alpha) / beta;
-        let scal = 1.0 / (alpha - beta);
-        let v = &mut v[..m];
-        v[0] = 1.0;
-        for (i, vi) in v.iter_mut().enumerate().skip(1) {
-            *vi = a[k * n + k + 1 + i] * scal;
-        }
+        };
+        let v = &v[..m];
         e[k] = beta;
         // p = tau A22 v
         let p = &mut p[..m];

@@ -1,7 +1,35 @@
-//! Small dense products for the fast path: `C = A Bᵀ` on `n x n` column-major slices,
-//! register-tiled (4 x 4 tiles of `C`, the sum over `k` kept in registers). Each entry is
-//! summed over `k` in ascending order whatever the tile, so the result does not depend on
-//! where a tile boundary falls.
+//! Small dense helpers of the fast path on column-major slices: the dot product and the
+//! Frobenius norm, and the product `C = A Bᵀ` of `n x n` matrices, register-tiled (4 x 4
+//! tiles of `C`, the sum over `k` kept in registers). Each entry of the product is summed
+//! over `k` in ascending order whatever the tile, so the result does not depend on where a
+//! tile boundary falls.
+
+/// Dot product with four independent accumulators (lets the compiler use SIMD lanes).
+#[inline(always)]
+pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let mut acc = [0.0_f64; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        acc[0] = x[0].mul_add(y[0], acc[0]);
+        acc[1] = x[1].mul_add(y[1], acc[1]);
+        acc[2] = x[2].mul_add(y[2], acc[2]);
+        acc[3] = x[3].mul_add(y[3], acc[3]);
+    }
+    let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    for (x, y) in ra.iter().zip(rb) {
+        s = x.mul_add(*y, s);
+    }
+    s
+}
+
+/// Frobenius norm of a dense slice.
+#[inline(always)]
+pub(crate) fn frobenius(a: &[f64]) -> f64 {
+    a.iter().map(|v| v * v).sum::<f64>().sqrt()
+}
 
 crate::simd::dispatch! {
     /// `C = A Bᵀ` (`n x n`, column-major). With `upper_only`, only the tiles on or above the
@@ -63,6 +91,23 @@ pub(crate) fn gemm_nt_impl(c: &mut [f64], a: &[f64], b: &[f64], n: usize, upper_
 mod tests {
     use super::*;
     use nalgebra::DMatrix;
+
+    #[test]
+    fn dot_and_frobenius_match_the_plain_sums() {
+        // integer-valued entries: every partial sum is exact, whatever the order
+        for n in 0..=13 {
+            let a: Vec<f64> = (0..n).map(|i| (i as f64) - 4.0).collect();
+            let b: Vec<f64> = (0..n).map(|i| (3 * i % 5) as f64 + 0.5).collect();
+            let want: f64 = a.iter().zip(&b).map(|(x, y)| x * y).sum();
+            assert_eq!(dot(&a, &b), want, "n = {n}");
+            // the shorter slice sets the length
+            assert_eq!(dot(&a, &b[..n / 2]), dot(&a[..n / 2], &b[..n / 2]));
+        }
+        // ‖(3, 4)‖ = 5, ‖(1, 2, 2)‖ = 3
+        assert_eq!(frobenius(&[3.0, 4.0]), 5.0);
+        assert_eq!(frobenius(&[1.0, -2.0, 2.0]), 3.0);
+        assert_eq!(frobenius(&[]), 0.0);
+    }
 
     #[test]
     fn matches_nalgebra_for_every_tile_remainder() {

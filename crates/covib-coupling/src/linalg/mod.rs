@@ -1,0 +1,23 @@
+//! The dense kernels of the fast path, on contiguous column-major `n x n` slices, one
+//! algorithm per module (in reading order):
+//!
+//! - [`dense`]: dot products, Frobenius norms and the register-tiled product `C = A Bᵀ`;
+//! - [`householder`]: Householder reflectors, their construction and application;
+//! - [`balancing`]: the diagonal power-of-two similarity that equalizes row and column norms;
+//! - [`components`]: the split of a matrix into exactly decoupled subsystems;
+//! - [`hessenberg`]: the orthogonal reduction to upper Hessenberg form;
+//! - [`schur`]: Francis double-shift QR to the real Schur form, and reading its eigenvalues;
+//! - [`bartels_stewart`]: the back substitution for `Tᵀ X + X T = C` with `T` quasi-triangular;
+//! - [`symmetric`]: the largest eigenvalue of a symmetric matrix.
+//!
+//! [`crate::lyapunov`] puts them together. Each kernel that matters for speed is compiled
+//! twice and picked at run time ([`crate::simd`]), with the same bits either way.
+
+pub(crate) mod balancing;
+pub(crate) mod bartels_stewart;
+pub(crate) mod components;
+pub(crate) mod dense;
+pub(crate) mod hessenberg;
+pub(crate) mod householder;
+pub(crate) mod schur;
+pub(crate) mod symmetric;
