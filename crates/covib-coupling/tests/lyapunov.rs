@@ -2,8 +2,9 @@
 
 mod common;
 
-use common::{kronecker_lyapunov, max_eig, random_hurwitz, rel};
+use common::{random_hurwitz, rel};
 use covib_coupling::{LyapunovWorkspace, inspection_matrix, inspection_norm};
+use covib_testkit::{kronecker_lyapunov, max_eig};
 use nalgebra::DMatrix;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;

@@ -3,8 +3,9 @@
 
 mod common;
 
-use common::{kronecker_lyapunov, max_eig, random_layout, rel, truck, two_mass};
+use common::{random_layout, rel, truck, two_mass};
 use covib_coupling::{Analyzer, StateSpace, fast_coefficients};
+use covib_testkit::{kronecker_lyapunov, max_eig};
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 use rand::SeedableRng;

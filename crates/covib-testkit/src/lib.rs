@@ -17,16 +17,27 @@ use nalgebra::DMatrix;
 /// Hurwitz). A test helper: the panic is the test failing.
 pub fn kronecker_lyapunov(d: &DMatrix<f64>) -> DMatrix<f64> {
     let n = d.nrows();
+    kronecker_lyapunov_rhs(d, &(-DMatrix::<f64>::identity(n, n)))
+}
+
+/// `X` solving `Dᵀ X + X D = C` through its Kronecker form
+/// `(I ⊗ Dᵀ + Dᵀ ⊗ I) vec X = vec C`, by dense LU.
+///
+/// # Panics
+/// As [`kronecker_lyapunov`], and if `D` is not square or `C` not of its size.
+pub fn kronecker_lyapunov_rhs(d: &DMatrix<f64>, c: &DMatrix<f64>) -> DMatrix<f64> {
+    let n = d.nrows();
     assert_eq!(n, d.ncols(), "D must be square");
+    assert_eq!(c.shape(), (n, n), "C must be the size of D");
     let i = DMatrix::<f64>::identity(n, n);
     let dt = d.transpose();
     let op = i.kronecker(&dt) + dt.kronecker(&i);
-    let rhs = DMatrix::from_fn(n * n, 1, |k, _| if k % (n + 1) == 0 { -1.0 } else { 0.0 });
-    let h = op
+    let rhs = DMatrix::from_column_slice(n * n, 1, c.as_slice());
+    let x = op
         .lu()
         .solve(&rhs)
         .expect("the Lyapunov operator of a Hurwitz D is nonsingular");
-    DMatrix::from_column_slice(n, n, h.as_slice())
+    DMatrix::from_column_slice(n, n, x.as_slice())
 }
 
 /// The largest eigenvalue of the symmetric part of `h` (nalgebra's symmetric eigen solver).

@@ -6,6 +6,7 @@
 //! `(I⊗Dᵀ + Dᵀ⊗I) vec(H) = −vec(I)` (dense LU, no Schur form), to 1e-11 relative.
 
 use covib_coupling::LyapunovWorkspace;
+use covib_testkit::kronecker_norm;
 use covib_vehicle::{Params, TruckAnalyzer, analysis::state_space, analyze, registry};
 use nalgebra::DMatrix;
 use proptest::prelude::*;
@@ -18,16 +19,6 @@ fn config(u: &[f64]) -> Params {
             .unwrap();
     }
     p
-}
-
-fn kronecker_norm(d: &DMatrix<f64>) -> f64 {
-    let n = d.nrows();
-    let i = DMatrix::<f64>::identity(n, n);
-    let dt = d.transpose();
-    let op = i.kronecker(&dt) + dt.kronecker(&i);
-    let rhs = DMatrix::from_fn(n * n, 1, |k, _| if k % (n + 1) == 0 { -1.0 } else { 0.0 });
-    let h = DMatrix::from_column_slice(n, n, op.lu().solve(&rhs).unwrap().as_slice());
-    ((&h + h.transpose()) * 0.5).symmetric_eigenvalues().max()
 }
 
 proptest! {

@@ -309,3 +309,105 @@ fn residual_with_rhs_impl(t: &[f64], n: usize, x: &[f64], c: &[f64]) -> f64 {
     }
     acc.sqrt()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::linalg::{hessenberg::hessenberg, schur::hqr};
+    use covib_testkit::{dense_hurwitz, kronecker_lyapunov_rhs};
+    use nalgebra::DMatrix;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// The real Schur form `T` of a seeded Hurwitz matrix, by the own kernels.
+    fn schur_t(n: usize, seed: u64) -> DMatrix<f64> {
+        let mut t = dense_hurwitz(n, seed).as_slice().to_vec();
+        let (mut v, mut w) = (vec![0.0; n], vec![0.0; n]);
+        hessenberg(&mut t, n, &mut v, &mut w, None);
+        assert!(hqr(&mut t, n, 30 * n.max(10), None));
+        DMatrix::from_column_slice(n, n, &t)
+    }
+
+    /// `X` against the Kronecker-form solve of `Tᵀ X + X T = C` (dense LU, no back
+    /// substitution), for seeded symmetric `C`, on quasi-triangular `T` of several sizes with
+    /// both 1x1 and 2x2 blocks; and the two residual forms against each other.
+    #[test]
+    fn solution_matches_the_kronecker_solve() {
+        let mut rng = ChaCha8Rng::seed_from_u64(1972);
+        for n in [1usize, 2, 3, 4, 5, 8, 13, 20] {
+            let t = schur_t(n, 100 + n as u64);
+            let g = DMatrix::from_fn(n, n, |_, _| rng.random_range(-1.0..1.0));
+            let c = &g + g.transpose();
+            let mut x = vec![0.0; n * n];
+            let mut tt = vec![0.0; n * n];
+            assert!(solve_with_rhs(
+                t.as_slice(),
+                n,
+                c.as_slice(),
+                &mut x,
+                &mut tt
+            ));
+            let x = DMatrix::from_column_slice(n, n, &x);
+            let want = kronecker_lyapunov_rhs(&t, &c);
+            let err = (&x - &want).norm() / want.norm();
+            assert!(err < 1e-13, "n = {n}: relative error {err:e}");
+            assert_eq!(x, x.transpose(), "X is kept exactly symmetric");
+            // tt holds Tᵀ on return
+            assert_eq!(DMatrix::from_column_slice(n, n, &tt), t.transpose());
+            // both residual forms: small, and equal to the residual formed by nalgebra
+            let direct = (t.transpose() * &x + &x * &t - &c).norm();
+            let dots = residual_with_rhs(t.as_slice(), n, x.as_slice(), c.as_slice());
+            let mut p = vec![0.0; n * n];
+            let tiled = residual_tiled(&tt, n, x.as_slice(), c.as_slice(), &mut p);
+            let scale = t.norm() * x.norm() + c.norm();
+            assert!(direct < 4.0 * n as f64 * f64::EPSILON * scale, "n = {n}");
+            for r in [dots, tiled] {
+                assert!(
+                    (r - direct).abs() <= 1e-3 * direct + 1e-16 * scale,
+                    "n = {n}"
+                );
+            }
+        }
+    }
+
+    /// `T = diag(t_i)` gives `x_ij = c_ij / (t_i + t_j)`; and eq 29's right-hand side `−I`
+    /// through [`solve`].
+    #[test]
+    fn diagonal_closed_form() {
+        let d = [-1.0, -0.25, -3.0];
+        let t = DMatrix::from_diagonal(&nalgebra::DVector::from_row_slice(&d));
+        let c = DMatrix::from_fn(3, 3, |i, j| 1.0 + (i + j) as f64);
+        let mut x = vec![0.0; 9];
+        let mut tt = vec![0.0; 9];
+        assert!(solve_with_rhs(
+            t.as_slice(),
+            3,
+            c.as_slice(),
+            &mut x,
+            &mut tt
+        ));
+        for j in 0..3 {
+            for i in 0..3 {
+                let want = c[(i, j)] / (d[i] + d[j]);
+                assert!(
+                    (x[j * 3 + i] - want).abs() <= 1e-16 * want.abs(),
+                    "({i}, {j})"
+                );
+            }
+        }
+        let mut x = vec![0.0; 9];
+        assert!(solve(t.as_slice(), 3, &mut x));
+        for i in 0..3 {
+            assert_eq!(x[i * 3 + i], -1.0 / (2.0 * d[i]));
+        }
+    }
+
+    #[test]
+    fn a_matrix_that_is_not_quasi_triangular_is_refused() {
+        let mut t = DMatrix::<f64>::identity(3, 3) * -1.0;
+        t[(1, 0)] = 1.0;
+        t[(2, 1)] = 1.0;
+        let mut x = vec![0.0; 9];
+        assert!(!solve(t.as_slice(), 3, &mut x));
+    }
+}

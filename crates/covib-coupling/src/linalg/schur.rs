@@ -326,3 +326,160 @@ fn hqr_impl(h: &mut [f64], n: usize, max_iter: usize, mut z: Option<&mut [f64]>)
     }
     true
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::linalg::hessenberg::hessenberg;
+    use nalgebra::DMatrix;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// `(T, U)` of `a` by the own kernels: Hessenberg reduction and Francis QR, `U`
+    /// accumulated from the identity.
+    fn schur_of(a: &DMatrix<f64>) -> (DMatrix<f64>, DMatrix<f64>) {
+        let n = a.nrows();
+        let mut t = a.as_slice().to_vec();
+        let mut u = DMatrix::<f64>::identity(n, n);
+        let (mut v, mut w) = (vec![0.0; n], vec![0.0; n]);
+        hessenberg(&mut t, n, &mut v, &mut w, Some(u.as_mut_slice()));
+        assert!(hqr(&mut t, n, 30 * n.max(10), Some(u.as_mut_slice())));
+        (DMatrix::from_column_slice(n, n, &t), u)
+    }
+
+    fn eigenvalues(t: &DMatrix<f64>) -> Vec<Complex64> {
+        let mut out = Vec::new();
+        for_each_eigenvalue(t.as_slice(), t.nrows(), |s| out.push(s));
+        out
+    }
+
+    /// Every eigenvalue of `want` is within `tol` of one of `got`, each used once.
+    fn same_spectrum(got: &[Complex64], want: &[Complex64], tol: f64) -> bool {
+        let mut free = vec![true; got.len()];
+        got.len() == want.len()
+            && want.iter().all(|w| {
+                let best = (0..got.len())
+                    .filter(|&k| free[k])
+                    .min_by(|&a, &b| (got[a] - w).norm().total_cmp(&(got[b] - w).norm()));
+                match best {
+                    Some(k) if (got[k] - w).norm() <= tol => {
+                        free[k] = false;
+                        true
+                    }
+                    _ => false,
+                }
+            })
+    }
+
+    /// On seeded random matrices of several sizes and scales: `T` quasi-triangular, `U`
+    /// orthogonal, `U T Uᵀ = A` to a small multiple of `n ε ‖A‖`, the same `T` with and
+    /// without `U`, and the eigenvalues those of nalgebra's Schur form (an independent
+    /// implementation) to `1e-10 ‖A‖`.
+    #[test]
+    fn schur_form_is_an_orthogonal_similarity_with_nalgebras_eigenvalues() {
+        let mut rng = ChaCha8Rng::seed_from_u64(1968);
+        for n in [1usize, 2, 3, 4, 6, 9, 12, 18, 25, 36] {
+            for scale in [1e-4, 1.0, 1e6] {
+                let a = DMatrix::from_fn(n, n, |_, _| rng.random_range(-1.0..1.0) * scale);
+                let (t, u) = schur_of(&a);
+                assert!(is_quasi_triangular(t.as_slice(), n), "n = {n}");
+                let eps = n as f64 * f64::EPSILON;
+                let orth = (u.transpose() * &u - DMatrix::identity(n, n)).norm();
+                assert!(orth < 8.0 * eps, "n = {n}: ‖UᵀU − I‖ = {orth:e}");
+                let back = (&u * &t * u.transpose() - &a).norm() / a.norm();
+                assert!(back < 16.0 * eps, "n = {n}: ‖UTUᵀ − A‖/‖A‖ = {back:e}");
+                let mut t_only = a.as_slice().to_vec();
+                let (mut v, mut w) = (vec![0.0; n], vec![0.0; n]);
+                hessenberg(&mut t_only, n, &mut v, &mut w, None);
+                assert!(hqr(&mut t_only, n, 30 * n.max(10), None));
+                assert_eq!(&t_only[..], t.as_slice(), "n = {n}");
+                let theirs = nalgebra::Schur::new(a.clone()).complex_eigenvalues();
+                let theirs: Vec<Complex64> = theirs.iter().copied().collect();
+                let ours = eigenvalues(&t);
+                assert!(
+                    same_spectrum(&ours, &theirs, 1e-10 * a.norm()),
+                    "n = {n}: {ours:?} vs {theirs:?}"
+                );
+            }
+        }
+    }
+
+    /// A matrix with a known spectrum, `V diag(blocks) V⁻¹` with the real 2x2 blocks
+    /// `[a, b; −b, a]` (eigenvalues `a ± ib`) and real eigenvalues, `V` well conditioned.
+    #[test]
+    fn eigenvalues_of_a_constructed_spectrum() {
+        let want = [
+            Complex64::new(-0.5, 3.0),
+            Complex64::new(-0.5, -3.0),
+            Complex64::new(-2.0, 0.0),
+            Complex64::new(-1e-3, 40.0),
+            Complex64::new(-1e-3, -40.0),
+            Complex64::new(-7.0, 0.0),
+        ];
+        let mut block = DMatrix::<f64>::zeros(6, 6);
+        block
+            .view_mut((0, 0), (2, 2))
+            .copy_from(&DMatrix::from_row_slice(2, 2, &[-0.5, 3.0, -3.0, -0.5]));
+        block[(2, 2)] = -2.0;
+        block
+            .view_mut((3, 3), (2, 2))
+            .copy_from(&DMatrix::from_row_slice(2, 2, &[-1e-3, 40.0, -40.0, -1e-3]));
+        block[(5, 5)] = -7.0;
+        let v = DMatrix::from_fn(6, 6, |i, j| {
+            if i == j {
+                2.0
+            } else {
+                0.1 * (i + 2 * j) as f64 / 6.0
+            }
+        });
+        let a = &v * block * v.clone().try_inverse().unwrap();
+        let (t, _) = schur_of(&a);
+        let got = eigenvalues(&t);
+        assert!(same_spectrum(&got, &want, 1e-12 * a.norm()), "{got:?}");
+    }
+
+    #[test]
+    fn block_structure_and_two_by_two_eigenvalues() {
+        // [a, b; c, d] with (a − d)² + 4bc < 0: s = (a + d)/2 ± i √(−(a − d)²/4 − bc)
+        let t = DMatrix::from_row_slice(3, 3, &[1.0, 4.0, 0.5, -2.0, 3.0, 1.0, 0.0, 0.0, -5.0]);
+        assert!(is_quasi_triangular(t.as_slice(), 3));
+        assert_eq!(block_size(t.as_slice(), 3, 0), Some(2));
+        assert_eq!(block_size(t.as_slice(), 3, 2), Some(1));
+        let s = eigenvalues(&t);
+        let im = (8.0_f64 - 1.0).sqrt();
+        assert_eq!(s.len(), 3);
+        assert!((s[0] - Complex64::new(2.0, im)).norm() < 1e-15);
+        assert!((s[1] - Complex64::new(2.0, -im)).norm() < 1e-15);
+        assert_eq!(s[2], Complex64::new(-5.0, 0.0));
+        // a real pair inside a 2x2 block: [2, 1; 1, 2] has 3 and 1
+        let t = DMatrix::from_row_slice(2, 2, &[2.0, 1.0, 1.0, 2.0]);
+        assert_eq!(
+            eigenvalues(&t),
+            vec![Complex64::new(3.0, 0.0), Complex64::new(1.0, 0.0)]
+        );
+        // two consecutive subdiagonal entries, or an entry below the subdiagonal
+        let mut h = DMatrix::<f64>::identity(3, 3);
+        h[(1, 0)] = 1.0;
+        h[(2, 1)] = 1.0;
+        assert!(!is_quasi_triangular(h.as_slice(), 3));
+        assert_eq!(block_size(h.as_slice(), 3, 0), None);
+        let mut h = DMatrix::<f64>::identity(3, 3);
+        h[(2, 0)] = 1e-300;
+        assert!(!is_quasi_triangular(h.as_slice(), 3));
+    }
+
+    #[test]
+    fn iteration_cap_is_reported() {
+        let a = covib_testkit::dense_hurwitz(8, 3);
+        let mut t = a.as_slice().to_vec();
+        let (mut v, mut w) = (vec![0.0; 8], vec![0.0; 8]);
+        hessenberg(&mut t, 8, &mut v, &mut w, None);
+        let h = t.clone();
+        assert!(!hqr(&mut t, 8, 0, None));
+        t.copy_from_slice(&h);
+        assert!(hqr(&mut t, 8, 300, None));
+        // 0x0 and 1x1 need no iteration at all
+        assert!(hqr(&mut [], 0, 0, None));
+        assert!(hqr(&mut [4.0], 1, 0, None));
+    }
+}

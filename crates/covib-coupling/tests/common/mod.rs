@@ -1,4 +1,5 @@
-//! Test systems built directly as `Assembly` values, and an independent Lyapunov solve.
+//! Test systems built directly as `Assembly` values (the independent Lyapunov solve is
+//! covib-testkit's Kronecker form).
 #![allow(dead_code)]
 
 use covib_mount::{Assembly, BodyBlock};
@@ -121,28 +122,6 @@ pub fn random_layout(rng: &mut ChaCha8Rng, nb: usize, sprung: &[usize]) -> Assem
         }
     }
     asm
-}
-
-/// `H` from the Kronecker form `(I⊗Dᵀ + Dᵀ⊗I) vec(H) = -vec(I)` by dense LU (an algorithm
-/// independent of Bartels-Stewart).
-pub fn kronecker_lyapunov(d: &DMatrix<f64>) -> DMatrix<f64> {
-    let n = d.nrows();
-    let i = DMatrix::<f64>::identity(n, n);
-    let dt = d.transpose();
-    let op = i.kronecker(&dt) + dt.kronecker(&i);
-    let rhs =
-        -DMatrix::<f64>::identity(n, n).reshape_generic(nalgebra::Dyn(n * n), nalgebra::Dyn(1));
-    let h = op
-        .lu()
-        .solve(&rhs)
-        .expect("Lyapunov operator is nonsingular for Hurwitz D");
-    h.reshape_generic(nalgebra::Dyn(n), nalgebra::Dyn(n))
-}
-
-/// Largest eigenvalue of a symmetric matrix by nalgebra's symmetric eigen solver.
-pub fn max_eig(h: &DMatrix<f64>) -> f64 {
-    let hs = (h + h.transpose()) * 0.5;
-    hs.symmetric_eigenvalues().max()
 }
 
 /// The 18-state truck of MODEL.md §3 at baseline: chassis (basis, on 4 ground suspensions),
