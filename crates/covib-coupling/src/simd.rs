@@ -1,12 +1,15 @@
 //! Run-time selection of the fast path's instruction set.
 //!
-//! The kernels of the fast path (the modules of [`crate::linalg`]) write every multiply-add as `f64::mul_add`, a
-//! fused operation with one rounding. Each kernel is compiled twice, once for the target's
-//! baseline and once with AVX2 and FMA enabled, and [`has_avx2_fma`] picks the second on
-//! CPUs that have them (x86-64 since 2013). Both compile the same operations in the same
-//! order, so the results are the same to the bit: on a CPU without FMA, `mul_add` is the C
-//! library's correctly rounded `fma`, only slower (about ten times, for the fast path).
-//! Elsewhere (aarch64, ...) `mul_add` is a native instruction and there is one build.
+//! The kernels of the fast path (the modules of [`crate::linalg`]) write the multiply-adds
+//! of their inner loops as `f64::mul_add`, a fused operation with one rounding; their other
+//! products and sums are plain operations, which the compiler never fuses (Rust does not
+//! contract floating-point expressions). Each kernel is compiled twice, once for the
+//! target's baseline and once with AVX2 and FMA enabled, and [`has_avx2_fma`] picks the
+//! second on CPUs that have them (x86-64 since 2013). Both compile the same operations in
+//! the same order, so the results are the same to the bit: on a CPU without FMA, `mul_add`
+//! is the C library's correctly rounded `fma`, only slower (about ten times, for the fast
+//! path). Elsewhere (aarch64, ...) `mul_add` is a native instruction and there is one
+//! build.
 
 #[cfg(test)]
 thread_local! {
