@@ -1,16 +1,15 @@
 //! The fast path for design studies: `γ_i` and `λ_i` of an assembly with a reusable
 //! workspace.
 //!
-//! Removing coupling `i` leaves `D_coupled − A_i` block diagonal after reordering the states:
-//! the sprung body `S_i` interacts with the basis only (anything else is rejected as
-//! [`crate::CouplingError::UncoveredInteraction`]), so its rows and columns decouple from the
-//! rest. The Lyapunov solution of a block-diagonal matrix is block diagonal, hence
-//! `‖H(D_coupled − A_i)‖₂ = max(‖H(D_Si)‖₂, ‖H(D_rest)‖₂)` with `D_rest` the principal
-//! submatrix of `D_coupled` without the states of `S_i`. Each `‖H‖₂` comes from the crate's
-//! own small-matrix Schur kernel (after balancing) and Bartels-Stewart, applied to each
-//! exactly decoupled subsystem of the matrix on its own (the same argument once more: a
-//! vehicle symmetric left to right has its roll motions decoupled from bounce and pitch);
-//! see [`crate::LyapunovWorkspace`].
+//! `D_coupled` is built directly from the assembly (every block, so interactions between
+//! sprung bodies too), and `λ_i` takes `‖H‖₂` of the whole `D_coupled − A_i`: the matrix
+//! with the blocks `(S_i, B)` and `(B, S_i)` cleared. The fast Lyapunov path splits every
+//! matrix into its exactly decoupled subsystems ([`crate::LyapunovWorkspace`]), so when
+//! `S_i` interacts with the basis only, `D_coupled − A_i` falls apart into `S_i` and the
+//! rest (and further, such as the roll and the bounce-pitch motions of a vehicle that is
+//! symmetric left to right), each solved on its own, and `‖H‖₂` is the largest of their
+//! norms; when `S_i` interacts with another sprung body, the blocks stay joined, as they
+//! must.
 
 // Index loops mirror the textbook (LAPACK) formulation of these kernels.
 #![allow(clippy::needless_range_loop)]
@@ -34,13 +33,19 @@ pub struct Coefficients {
 /// size it allocates nothing.
 #[derive(Debug, Clone, Default)]
 pub struct Analyzer {
+    /// The basis and the sprung bodies as state positions.
     slots: Vec<Slot>,
+    /// `D_coupled`, column-major.
     d: Vec<f64>,
+    /// `D_coupled − A_i` of the coupling in hand.
+    d_removed: Vec<f64>,
+    /// `M_r⁻¹` of the body in hand.
     minv: Vec<f64>,
+    /// Cholesky factor for `minv`.
     work: Vec<f64>,
+    /// `0..n_states`.
     idx_all: Vec<usize>,
-    idx_one: Vec<usize>,
-    idx_rest: Vec<usize>,
+    /// The Lyapunov solver's buffers.
     lyap: LyapunovWorkspace,
 }
 
@@ -111,22 +116,26 @@ impl Analyzer {
         let cap = default_iteration_cap(ns);
         let h_full = self.lyap.norm_of_submatrix(d, ns, &self.idx_all, cap)?;
         for s in &self.slots[1..] {
-            let states = s.state_offset..s.state_offset + 2 * s.ndof;
-            self.idx_one.clear();
-            self.idx_one.extend(states.clone());
-            self.idx_rest.clear();
-            self.idx_rest
-                .extend((0..ns).filter(|i| !states.contains(i)));
-            let h_s = self.lyap.norm_of_submatrix(d, ns, &self.idx_one, cap)?;
-            let h_rest = self.lyap.norm_of_submatrix(d, ns, &self.idx_rest, cap)?;
-            out.lambda.push(h_full / h_s.max(h_rest));
+            // D_coupled − A_i: the blocks (S_i, B) and (B, S_i) cleared (eq 25)
+            let removed = &mut self.d_removed[..ns * ns];
+            removed.copy_from_slice(d);
+            for (r, c) in [(s, &basis_slot), (&basis_slot, s)] {
+                for j in c.state_offset..c.state_offset + 2 * c.ndof {
+                    removed[j * ns + r.state_offset..j * ns + r.state_offset + r.ndof].fill(0.0);
+                }
+            }
+            let h = self
+                .lyap
+                .norm_of_submatrix(removed, ns, &self.idx_all, cap)?;
+            out.lambda.push(h_full / h);
         }
         Ok(())
     }
 
     /// Builds `D_coupled` directly: block `(r, s)` of the velocity rows is
-    /// `-M_r⁻¹ [C_global(r, s), K_global(r, s)]` for `r = s` or a (basis, sprung) pair,
-    /// which is `D_r` on the diagonal (eqs 18-19) and `A_rs` off it (eqs 20-21).
+    /// `-M_r⁻¹ [C_global(r, s), K_global(r, s)]`, which is `D_r` on the diagonal (eqs 18-19)
+    /// and `A_rs` off it (eqs 20-21); an off-diagonal block whose `C` and `K` blocks are zero
+    /// is skipped (it stays zero).
     fn build_d(&mut self, asm: &Assembly) -> Result<()> {
         let ndof_total = asm.m.nrows();
         let ndof: usize = self.slots.iter().map(|s| s.ndof).sum();
@@ -135,6 +144,7 @@ impl Analyzer {
         self.idx_all.extend(0..ns);
         if self.d.len() < ns * ns {
             self.d.resize(ns * ns, 0.0);
+            self.d_removed.resize(ns * ns, 0.0);
         }
         let nmax = self.slots.iter().map(|s| s.ndof).max().unwrap_or(0);
         if self.minv.len() < nmax * nmax {
@@ -160,7 +170,13 @@ impl Analyzer {
                 });
             }
             for (si, s) in self.slots.iter().enumerate() {
-                if !(ri == si || ri == 0 || si == 0) {
+                let zero = |g: &[f64]| {
+                    (0..s.ndof).all(|jj| {
+                        let col = (s.dof_offset + jj) * ndof_total + r.dof_offset;
+                        g[col..col + nr].iter().all(|v| *v == 0.0)
+                    })
+                };
+                if ri != si && zero(c) && zero(k) {
                     continue;
                 }
                 for jj in 0..s.ndof {

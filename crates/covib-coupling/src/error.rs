@@ -1,6 +1,43 @@
-//! The crate's error type.
+//! The crate's error type, and how its messages print numbers: six significant digits
+//! ([`sig`], [`sig_complex`]), so that an eigenvalue of `1e300` reads `1e300`, not three
+//! hundred digits.
 
 use num_complex::Complex64;
+
+/// `x` with six significant digits, trailing zeros dropped: plain notation for
+/// `1e-3 ≤ |x| < 1e6` (`-2.12857`, `16.5612`), scientific otherwise (`2.27057e13`,
+/// `1e300`); `0`, `NaN`, `inf` and `-inf` as such.
+pub(crate) fn sig(x: f64) -> String {
+    if !x.is_finite() || x == 0.0 {
+        return format!("{x}");
+    }
+    let exp = x.abs().log10().floor();
+    if (-3.0..6.0).contains(&exp) {
+        let decimals = (5.0 - exp) as usize;
+        let s = format!("{x:.decimals$}");
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    } else {
+        let s = format!("{x:.5e}");
+        let (mantissa, exponent) = s.split_once('e').expect("scientific notation");
+        let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
+        format!("{mantissa}e{exponent}")
+    }
+}
+
+/// `z` as `re + im i` (or `re − im i`), each part by [`sig`]; a real `z` as its real part.
+pub(crate) fn sig_complex(z: &Complex64) -> String {
+    if z.im == 0.0 {
+        sig(z.re)
+    } else if z.im < 0.0 {
+        format!("{} - {}i", sig(z.re), sig(-z.im))
+    } else {
+        format!("{} + {}i", sig(z.re), sig(z.im))
+    }
+}
 
 /// Everything that can go wrong in the coupling analysis.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -35,7 +72,8 @@ pub enum CouplingError {
     },
     /// A matrix entry is NaN or infinite.
     #[error(
-        "matrix {matrix} has a non-finite entry {value} at ({row}, {col}); all entries must be finite"
+        "matrix {matrix} has a non-finite entry {} at ({row}, {col}); all entries must be finite",
+        sig(*.value)
     )]
     NonFinite {
         /// Which matrix.
@@ -79,27 +117,14 @@ pub enum CouplingError {
     },
     /// The mass matrix couples two bodies (an off-diagonal block is nonzero).
     #[error(
-        "the mass matrix couples bodies '{a}' and '{b}' (largest entry {magnitude:e}); M must be block diagonal, bodies interact through C and K only"
+        "the mass matrix couples bodies '{a}' and '{b}' (largest entry {}); M must be block diagonal, bodies interact through C and K only",
+        sig(*.magnitude)
     )]
     MassCoupling {
         /// First body.
         a: String,
         /// Second body.
         b: String,
-        /// Largest absolute entry of the offending block.
-        magnitude: f64,
-    },
-    /// Two bodies interact through `C` or `K`, but they are not a listed (basis, sprung) pair.
-    #[error(
-        "bodies '{a}' and '{b}' interact through {matrix} (largest entry {magnitude:e}), but no listed coupling covers the pair; only the basis and a sprung body may interact, otherwise D_uncoupled + ΣA_i would not be the whole system"
-    )]
-    UncoveredInteraction {
-        /// First body.
-        a: String,
-        /// Second body.
-        b: String,
-        /// `"C"` or `"K"`.
-        matrix: &'static str,
         /// Largest absolute entry of the offending block.
         magnitude: f64,
     },
@@ -111,15 +136,19 @@ pub enum CouplingError {
         /// Columns found.
         cols: usize,
     },
-    /// The state matrix is not Hurwitz (within the margin), so `H` does not exist.
+    /// The state matrix is not Hurwitz, so `H` does not exist: an eigenvalue `s` has a
+    /// damping ratio `−Re(s)/|s|` of at most `√ε` (see the crate docs, "Stability").
     #[error(
-        "state matrix is not Hurwitz: eigenvalue {eigenvalue} has real part {re:e}, but every real part must be below -√ε·max|s| = {margin:e}",
-        re = eigenvalue.re
+        "state matrix is not Hurwitz: eigenvalue {} has real part {}, but every eigenvalue s needs Re(s) < -√ε·|s| = {} (a damping ratio above √ε ≈ 1.5e-8; below that a mode cannot be told from an undamped one)",
+        sig_complex(.eigenvalue),
+        sig(.eigenvalue.re),
+        sig(*.margin)
     )]
     NotHurwitz {
-        /// The eigenvalue with the largest real part.
+        /// The eigenvalue with the smallest damping ratio (an unstable one has a negative
+        /// ratio; for a conjugate pair the member with `Im s > 0`).
         eigenvalue: Complex64,
-        /// The margin `-√ε·max|s|` it had to be below.
+        /// The bound `−√ε·|s|` its real part had to be below.
         margin: f64,
     },
     /// The real Schur (or symmetric eigen) iteration did not converge within its cap.
@@ -133,7 +162,11 @@ pub enum CouplingError {
         max_iterations: usize,
     },
     /// The Lyapunov solution does not satisfy its equation to working accuracy.
-    #[error("Lyapunov residual ‖DᵀH + HD + I‖_F = {residual:e} exceeds the bound {bound:e}")]
+    #[error(
+        "Lyapunov residual ‖DᵀH + HD + I‖_F = {} exceeds the bound {}",
+        sig(*.residual),
+        sig(*.bound)
+    )]
     LyapunovResidual {
         /// The residual found.
         residual: f64,
@@ -141,13 +174,16 @@ pub enum CouplingError {
         bound: f64,
     },
     /// A complex frequency `s` or a frequency in Hz is NaN or infinite.
-    #[error("frequency must be finite, got {value}")]
+    #[error("frequency must be finite, got {}", sig_complex(.value))]
     NonFiniteFrequency {
         /// The value found (for a frequency in Hz the imaginary part is zero).
         value: Complex64,
     },
     /// `sI - D` is singular (to working precision) at the requested `s`.
-    #[error("sI - D is singular at s = {s}: s is (numerically) an eigenvalue of the state matrix")]
+    #[error(
+        "sI - D is singular at s = {}: s is (numerically) an eigenvalue of the state matrix",
+        sig_complex(.s)
+    )]
     SingularAtS {
         /// The complex frequency.
         s: Complex64,
@@ -156,3 +192,88 @@ pub enum CouplingError {
 
 /// The crate's result type.
 pub type Result<T> = std::result::Result<T, CouplingError>;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn six_significant_digits() {
+        assert_eq!(sig(-2.128562656566423), "-2.12856");
+        assert_eq!(sig(16.561243785611754), "16.5612");
+        assert_eq!(sig(338341.8185090706), "338342");
+        assert_eq!(sig(2.2705740000001e13), "2.27057e13");
+        assert_eq!(sig(1e300), "1e300");
+        assert_eq!(sig(-4.2627047932719744e-6), "-4.2627e-6");
+        assert_eq!(sig(0.001), "0.001");
+        assert_eq!(sig(1.0), "1");
+        assert_eq!(sig(0.0), "0");
+        assert_eq!(sig(f64::NAN), "NaN");
+        assert_eq!(sig(f64::NEG_INFINITY), "-inf");
+        assert_eq!(sig(f64::MIN_POSITIVE), "2.22507e-308");
+        // every finite value prints with at most six significant digits
+        for x in [
+            1.0 / 3.0,
+            2.0 / 3.0 * 1e5,
+            999_999.7,
+            9.999_996e-4,
+            -7.77e-300,
+            1.7e308,
+        ] {
+            let s = sig(x);
+            let digits = s
+                .split('e')
+                .next()
+                .unwrap()
+                .chars()
+                .filter(char::is_ascii_digit)
+                .collect::<String>();
+            let significant = digits.trim_start_matches('0');
+            assert!(significant.len() <= 7, "{x}: {s}");
+            let back: f64 = s.parse().unwrap();
+            assert!((back - x).abs() <= 5e-6 * x.abs(), "{x}: {s}");
+        }
+        assert_eq!(
+            sig_complex(&Complex64::new(-2.128562656566423, 16.561243785611754)),
+            "-2.12856 + 16.5612i"
+        );
+        assert_eq!(sig_complex(&Complex64::new(0.0, -2.0)), "0 - 2i");
+        assert_eq!(sig_complex(&Complex64::new(1e300, 0.0)), "1e300");
+    }
+
+    #[test]
+    fn messages_print_bounded_numbers() {
+        let e = CouplingError::NotHurwitz {
+            eigenvalue: Complex64::new(1e300, 1.0 / 3.0),
+            margin: -f64::EPSILON.sqrt() * 1e300,
+        };
+        let msg = e.to_string();
+        assert!(
+            msg.contains("eigenvalue 1e300 + 0.333333i has real part 1e300"),
+            "{msg}"
+        );
+        assert!(msg.contains("= -1.49012e292"), "{msg}");
+        let e = CouplingError::LyapunovResidual {
+            residual: 1.0 / 7.0,
+            bound: 2.0e-13 / 3.0,
+        };
+        assert_eq!(
+            e.to_string(),
+            "Lyapunov residual ‖DᵀH + HD + I‖_F = 0.142857 exceeds the bound 6.66667e-14"
+        );
+        let e = CouplingError::SingularAtS {
+            s: Complex64::new(0.0, 2.0 * std::f64::consts::PI),
+        };
+        assert!(e.to_string().contains("s = 0 + 6.28319i"), "{e}");
+        let e = CouplingError::MassCoupling {
+            a: "a".into(),
+            b: "b".into(),
+            magnitude: 0.1 + 0.2,
+        };
+        assert!(e.to_string().contains("(largest entry 0.3)"), "{e}");
+        let e = CouplingError::NonFiniteFrequency {
+            value: Complex64::new(f64::NAN, 1.0),
+        };
+        assert_eq!(e.to_string(), "frequency must be finite, got NaN + 1i");
+    }
+}

@@ -124,8 +124,8 @@ fn find_body(asm: &Assembly, name: &str) -> Result<usize> {
 }
 
 /// Resolves `basis` and `sprung` into `slots` (basis first, then the sprung bodies in the
-/// given order), checking that every body is listed exactly once and that every pair of
-/// bodies interacting through `C` or `K` is a (basis, sprung) pair. Reuses `slots`.
+/// given order), checking the assembly and that every body is listed exactly once. Any two
+/// bodies may interact through `C` and `K` (see the crate docs). Reuses `slots`.
 pub(crate) fn resolve(
     asm: &Assembly,
     basis: &str,
@@ -161,25 +161,6 @@ pub(crate) fn resolve(
         return Err(CouplingError::UnlistedBody {
             name: b.1.name.clone(),
         });
-    }
-    // Interactions between two sprung bodies are not covered by any coupling (B, S_i).
-    for (name, mat) in [("C", &asm.c), ("K", &asm.k)] {
-        let scale = max_abs(mat);
-        for (i, si) in slots.iter().enumerate().skip(1) {
-            for sj in slots.iter().skip(i + 1) {
-                let ri = si.dof_offset..si.dof_offset + si.ndof;
-                let rj = sj.dof_offset..sj.dof_offset + sj.ndof;
-                let mag = block_max(mat, ri.clone(), rj.clone()).max(block_max(mat, rj, ri));
-                if mag > ZERO_BLOCK_RTOL * scale {
-                    return Err(CouplingError::UncoveredInteraction {
-                        a: asm.bodies[si.body].name.clone(),
-                        b: asm.bodies[sj.body].name.clone(),
-                        matrix: name,
-                        magnitude: mag,
-                    });
-                }
-            }
-        }
     }
     Ok(())
 }

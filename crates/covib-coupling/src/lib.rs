@@ -16,15 +16,16 @@
 //! - Interaction matrix (eqs 20-21): `A_rs = [ M_r⁻¹C_rs , M_r⁻¹K_rs ; 0 , 0 ]`, with the
 //!   paper-sign coupling blocks `C_rs = −C(r, s)`, `K_rs = −K(r, s)` of the global matrices.
 //! - `A_i` holds `A_{Si,B}` in block `(S_i, B)` and `A_{B,Si}` in block `(B, S_i)` (eq 25);
-//!   `D_uncoupled = blockdiag(D_b)` (eq 24); `D_coupled = D_uncoupled + Σ_i A_i` (eq 23),
-//!   which is exactly `[ −M⁻¹C , −M⁻¹K ; I , 0 ]` after reordering the states.
+//!   `D_uncoupled = blockdiag(D_b)` (eq 24); `D_coupled` is the first-order form of the whole
+//!   system, exactly `[ −M⁻¹C , −M⁻¹K ; I , 0 ]` after reordering the states: eq 23's
+//!   `D_uncoupled + Σ_i A_i`, plus the blocks `A_rs` between two sprung bodies that
+//!   interact (see "Interactions between sprung bodies").
 //! - Coupling coefficient (eq 26): `γ_i = ‖A_i‖_F / ‖D_coupled‖_F`.
 //! - Inspection matrix (eqs 27, 29): `H(D) = ∫₀^∞ exp(Dᵀt) exp(Dt) dt`, the solution of
 //!   `DᵀH + HD + I = 0`, by Bartels-Stewart on the real Schur form. It exists only for a
-//!   Hurwitz `D`; the test is `max Re(s) < −√ε·max|s|`, so that an undamped system (whose
-//!   eigenvalues are imaginary up to round-off) is always [`CouplingError::NotHurwitz`].
-//!   Every solve's residual is checked: `‖DᵀH + HD + I‖_F ≤ 64·n·ε·‖D‖_F·‖H‖_F` (the fast
-//!   path checks the equivalent quasi-triangular equation).
+//!   Hurwitz `D`; see "Stability" for how that is judged. Every solve's residual is checked:
+//!   `‖DᵀH + HD + I‖_F ≤ 64·n·ε·‖D‖_F·‖H‖_F` (the fast path checks the equivalent
+//!   quasi-triangular equation).
 //! - Attenuation coefficient (eqs 28, 30):
 //!   `λ_i = ‖H(D_coupled)‖₂ / ‖H(D_coupled − A_i)‖₂`, `‖H‖₂` the largest eigenvalue of the
 //!   SPD `H`. In `D_coupled − A_i` the mounts of coupling `i` stay in both bodies' own
@@ -38,34 +39,55 @@
 //!   the Schur complement
 //!   `G_B→B = (sI − D_B − Σ_i A_{B,Si} (sI − D_Si)⁻¹ A_{Si,B})⁻¹ B_B`, and the paper's
 //!   eqs 66-67, which as printed invert the singular `A_{Si,B}`, are implemented in their
-//!   correct form `G_B→Si = (sI − D_Si)⁻¹ A_{Si,B} G_B→B` ([`StateSpace::basis_transfer`]).
+//!   correct form `G_B→Si = (sI − D_Si)⁻¹ A_{Si,B} G_B→B` ([`StateSpace::basis_transfer`];
+//!   sprung bodies that interact with each other enter these sums as one block).
 //! - Modes: eigenvalues `s` of `D_coupled`. `|Im s| > √ε·|s|` is an oscillatory pair (one
 //!   entry, natural frequency `|s|/2π` Hz, damping ratio `−Re s/|s|`, mode shape); any
 //!   other eigenvalue is real (one entry each, corner frequency `|s|/2π`, damping ratio 1,
 //!   time constant `1/|s|`, not oscillatory). Sorted by frequency ([`StateSpace::modes`]).
 //!
-//! **Choice** (this crate): every body of the assembly must be listed (basis or sprung), and
-//! two sprung bodies must not interact. An interaction that no coupling `(B, S_i)` covers
-//! would be in no `A_i`, so `D_uncoupled + Σ A_i` would not be the whole system; it is the
-//! typed error [`CouplingError::UncoveredInteraction`] rather than a silently wrong number.
+//! Every body of the assembly must be listed (basis or sprung).
+//!
+//! # Interactions between sprung bodies
+//!
+//! **Choice** (this crate): two sprung bodies may interact through `C` and `K` (a mount
+//! between them). Coupling `i` is the pair `(B, S_i)` and `A_i` holds only the blocks
+//! between the basis and `S_i`; an interaction between `S_i` and `S_j` belongs to no
+//! coupling, so it is part of `D_coupled` and stays in every `D_coupled − A_i`. `λ_i` is then
+//! computed on the whole `D_coupled − A_i`, which falls apart into independent blocks exactly
+//! when `S_i` touches the basis only (the fast path finds such blocks and solves them one
+//! by one, see below). Earlier versions refused such systems; there is no error for them
+//! any more.
+//!
+//! # Stability
+//!
+//! `H(D)` exists only if every eigenvalue of `D` has a negative real part. **Rule** (this
+//! crate): every computed eigenvalue `s` must have `Re(s) < −√ε·|s|`, that is a damping
+//! ratio `−Re(s)/|s|` above `√ε ≈ 1.5e-8`, each eigenvalue judged on its own scale;
+//! otherwise the solve is [`CouplingError::NotHurwitz`], naming the eigenvalue with the
+//! smallest damping ratio. In floating point the real part of an undamped mode is round-off,
+//! observed below `1e3·ε·|s|` after balancing even when the eigenvalues spread over many
+//! decades, so an undamped system is always an error; a real structure's smallest damping
+//! ratio is orders of magnitude above `√ε`, and a mode at the limit still leaves about half
+//! the digits of `H`. A test against the largest eigenvalue (`Re(s) < −√ε·max|s|`, the rule
+//! before) rejected clearly stable systems: a mode with damping ratio 0.13 next to an
+//! overdamped eigenvalue of `−2.3e13`.
 //!
 //! # Two paths
 //!
 //! [`StateSpace`] builds the matrices by the equations above and computes λ by the reference
 //! path ([`inspection_matrix`]: nalgebra's real Schur form with an iteration cap, then
-//! Bartels-Stewart; full-size solves of `D_coupled − A_i`). [`Analyzer`] is the fast path for
-//! design studies: removing coupling `i` leaves `D_coupled − A_i` block diagonal after
-//! reordering (the states of `S_i`, and the rest), whose `H` is block diagonal, so
-//! `‖H(D_coupled − A_i)‖₂` is the larger of the two blocks' norms; each norm comes from the
-//! crate's own small-matrix Schur kernel (Hessenberg reduction and Francis double-shift QR
-//! on contiguous storage), with a reusable workspace. The same argument is applied once
-//! more, generally: the fast path first splits any `D` into the connected components of its
-//! zero pattern (exactly decoupled subsystems; in a vehicle that is symmetric left to right,
-//! the roll motions decouple from bounce and pitch) and solves them one by one, with the
-//! Hurwitz margin taken over all eigenvalues. Both paths balance `D` first (a
-//! diagonal power-of-two similarity, see [`LyapunovWorkspace`]): SI state matrices are badly
-//! scaled, and unbalanced solves were off by up to 8e-8 on truck matrices. Tests hold the
-//! two paths to `1e-10` relative and to an independent Kronecker solve.
+//! Bartels-Stewart; full-size solves of `D_coupled − A_i`). [`Analyzer`] (and the one-call
+//! [`fast_coefficients`]) is the fast path for design studies, with a reusable workspace:
+//! every `D` is first split into the connected components of its zero pattern (exactly
+//! decoupled subsystems: `S_i` and the rest in `D_coupled − A_i` when `S_i` touches only
+//! the basis; in a vehicle that is symmetric left to right, also the roll motions), each
+//! solved on its own by the crate's own small-matrix kernels (Hessenberg reduction and
+//! Francis double-shift QR on contiguous storage), `‖H‖₂` being the largest of the blocks'
+//! norms. Both paths balance `D` first (a diagonal power-of-two similarity): SI state
+//! matrices are badly scaled, and unbalanced solves were off by up to 8e-8 on truck
+//! matrices. Tests hold the two paths to `1e-10` relative and to an independent Kronecker
+//! solve.
 //!
 //! Units are whatever the assembly uses (SI in this project); γ and λ depend on them.
 //!

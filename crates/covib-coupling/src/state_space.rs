@@ -47,8 +47,8 @@ impl StateBody {
 }
 
 /// The state matrices of a multi-supported system with one basis and sprung bodies:
-/// `D_uncoupled` (eq 24), the couplings' `A_i` (eq 25), `D_coupled` (eq 23) and the input
-/// matrix `B` (eq 61).
+/// `D_uncoupled` (eq 24), the couplings' `A_i` (eq 25), `D_coupled` (eq 23, with the
+/// interactions between sprung bodies) and the input matrix `B` (eq 61).
 #[derive(Debug, Clone, PartialEq)]
 pub struct StateSpace {
     bodies: Vec<StateBody>,
@@ -94,9 +94,8 @@ impl StateSpace {
     /// [`CouplingError::NonFinite`], [`CouplingError::MassCoupling`] for a malformed assembly;
     /// [`CouplingError::UnknownBody`], [`CouplingError::DuplicateBody`],
     /// [`CouplingError::UnlistedBody`] for bad names;
-    /// [`CouplingError::UncoveredInteraction`] if two sprung bodies interact (choice: no
-    /// coupling `(B, S_i)` would hold that interaction, so `D_uncoupled + ΣA_i` would not be
-    /// the whole system); [`CouplingError::MassNotPositiveDefinite`].
+    /// [`CouplingError::MassNotPositiveDefinite`]. Sprung bodies may interact with each
+    /// other (see the crate docs).
     pub fn new(asm: &Assembly, basis: &str, sprung: &[&str]) -> Result<Self> {
         let mut slots = Vec::new();
         resolve(asm, basis, sprung, &mut slots)?;
@@ -135,28 +134,44 @@ impl StateSpace {
                 .copy_from(&m_inv[k]);
         }
         // A_rs = [M_r⁻¹ C_rs, M_r⁻¹ K_rs; 0, 0] (eqs 20-21) with the paper-sign coupling
-        // blocks C_rs = -C_global(r, s), K_rs = -K_global(r, s); A_i (eq 25).
-        let mut a = Vec::with_capacity(bodies.len().saturating_sub(1));
-        for si in 1..bodies.len() {
-            let mut ai = DMatrix::zeros(ns, ns);
-            for (r, s) in [(si, 0), (0, si)] {
-                let (br, bs) = (&bodies[r], &bodies[s]);
-                let c_rs = -block(&asm.c, br, bs);
-                let k_rs = -block(&asm.k, br, bs);
-                ai.view_mut((br.state_offset, bs.state_offset), (br.ndof, bs.ndof))
-                    .copy_from(&(&m_inv[r] * c_rs));
-                ai.view_mut(
+        // blocks C_rs = -C_global(r, s), K_rs = -K_global(r, s), written into block (r, s)
+        // of `target`
+        let put_interaction = |target: &mut DMatrix<f64>, r: usize, s: usize| {
+            let (br, bs) = (&bodies[r], &bodies[s]);
+            let c_rs = -block(&asm.c, br, bs);
+            let k_rs = -block(&asm.k, br, bs);
+            target
+                .view_mut((br.state_offset, bs.state_offset), (br.ndof, bs.ndof))
+                .copy_from(&(&m_inv[r] * c_rs));
+            target
+                .view_mut(
                     (br.state_offset, bs.state_offset + bs.ndof),
                     (br.ndof, bs.ndof),
                 )
                 .copy_from(&(&m_inv[r] * k_rs));
-            }
+        };
+        // A_i holds A_{Si,B} and A_{B,Si} (eq 25)
+        let mut a = Vec::with_capacity(bodies.len().saturating_sub(1));
+        for si in 1..bodies.len() {
+            let mut ai = DMatrix::zeros(ns, ns);
+            put_interaction(&mut ai, si, 0);
+            put_interaction(&mut ai, 0, si);
             a.push(ai);
         }
-        // D_coupled = D_uncoupled + Σ A_i (eq 23)
+        // D_coupled = D_uncoupled + Σ A_i (eq 23), plus the interactions between two sprung
+        // bodies, which belong to no coupling (B, S_i)
         let mut d_coupled = d_uncoupled.clone();
         for ai in &a {
             d_coupled += ai;
+        }
+        for r in 1..bodies.len() {
+            for s in (1..bodies.len()).filter(|&s| s != r) {
+                let (br, bs) = (&bodies[r], &bodies[s]);
+                let zero = |m: &DMatrix<f64>| block(m, br, bs).iter().all(|v| *v == 0.0);
+                if !(zero(&asm.c) && zero(&asm.k)) {
+                    put_interaction(&mut d_coupled, r, s);
+                }
+            }
         }
         Ok(Self {
             bodies,
@@ -188,7 +203,9 @@ impl StateSpace {
         &self.d_uncoupled
     }
 
-    /// `D_coupled = D_uncoupled + Σ_i A_i` (eq 23).
+    /// `D_coupled`, the first-order form of the whole system: `D_uncoupled + Σ_i A_i`
+    /// (eq 23) plus the blocks `A_rs` between two sprung bodies that interact (which no
+    /// `A_i` holds).
     pub fn d_coupled(&self) -> &DMatrix<f64> {
         &self.d_coupled
     }
@@ -221,8 +238,8 @@ impl StateSpace {
     }
 
     /// The interaction matrix `A_rs` of listed body `r` driven by listed body `s` (eqs
-    /// 20-21); `None` if `r == s` or an index is out of range. Zero unless one of them is
-    /// the basis.
+    /// 20-21), the block `(r, s)` of `D_coupled`; `None` if `r == s` or an index is out of
+    /// range. Zero when no mount joins the two bodies.
     pub fn interaction_matrix(&self, r: usize, s: usize) -> Option<DMatrix<f64>> {
         if r == s {
             return None;
@@ -244,7 +261,8 @@ impl StateSpace {
 
     /// Attenuation coefficients `λ_i = ‖H(D_coupled)‖₂ / ‖H(D_coupled − A_i)‖₂` (eq 28,
     /// kept as written: see the crate docs), by the reference path: full-size
-    /// [`crate::inspection_matrix`] solves on nalgebra's Schur form.
+    /// [`crate::inspection_matrix`] solves on nalgebra's Schur form. `D_coupled − A_i`
+    /// keeps every interaction between sprung bodies.
     ///
     /// # Errors
     /// As [`crate::inspection_matrix`], for `D_coupled` or any `D_coupled − A_i`.

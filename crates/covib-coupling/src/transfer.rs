@@ -1,5 +1,6 @@
 //! Transfer functions `G(s) = (sI - D_coupled)⁻¹ B` (paper eqs 63-64) and the block forms
-//! for excitation of the basis (eq 65, and eqs 66-67 corrected as MODEL.md §2 says).
+//! for excitation of the basis (eq 65, and eqs 66-67 corrected as MODEL.md §2 says; sprung
+//! bodies that interact with each other are taken together as one block).
 
 use nalgebra::DMatrix;
 use num_complex::Complex64;
@@ -42,13 +43,47 @@ fn to_complex(m: &DMatrix<f64>) -> DMatrix<Complex64> {
 /// The response of the system to forces on the basis only (paper eqs 65-67, corrected):
 /// `G_B→B = (sI - D_B - Σ_i A_{B,Si} (sI - D_Si)⁻¹ A_{Si,B})⁻¹ B_B` (eq 65, a Schur
 /// complement) and `G_B→Si = (sI - D_Si)⁻¹ A_{Si,B} G_B→B` (the correct form of eqs 66-67:
-/// as printed they invert the singular `A_{Si,B}`).
+/// as printed they invert the singular `A_{Si,B}`). Sprung bodies that interact with each
+/// other form one group `S_g` in these sums, `D_Sg` being `D_coupled` on all their states
+/// (with the interaction blocks) and `A_{Sg,B}`, `A_{B,Sg}` their stacked blocks.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BasisTransfer {
     /// `G_B→B`: basis states (`2 n_B` rows) per basis force (`n_B` columns).
     pub basis: DMatrix<Complex64>,
     /// `G_B→Si` for each sprung body: its states (`2 n_Si` rows) per basis force.
     pub sprung: Vec<DMatrix<Complex64>>,
+}
+
+/// The sprung bodies (listed indices from 1) in groups of bodies joined by interactions
+/// (connected through nonzero blocks of `D_coupled`), each group ascending, the groups in
+/// the order of their first body.
+fn sprung_groups(ss: &StateSpace) -> Vec<Vec<usize>> {
+    let nb = ss.bodies().len();
+    let mut group: Vec<usize> = (0..nb).collect();
+    for r in 1..nb {
+        for s in r + 1..nb {
+            let joined = [(r, s), (s, r)].iter().any(|&(a, b)| {
+                ss.interaction_matrix(a, b)
+                    .is_some_and(|m| m.iter().any(|v| *v != 0.0))
+            });
+            if joined {
+                // relabel the later group with the earlier one
+                let (keep, drop) = (group[r].min(group[s]), group[r].max(group[s]));
+                group
+                    .iter_mut()
+                    .filter(|g| **g == drop)
+                    .for_each(|g| *g = keep);
+            }
+        }
+    }
+    let mut groups: Vec<Vec<usize>> = Vec::new();
+    for k in 1..nb {
+        match groups.iter_mut().find(|g| group[g[0]] == group[k]) {
+            Some(g) => g.push(k),
+            None => groups.push(vec![k]),
+        }
+    }
+    groups
 }
 
 impl StateSpace {
@@ -90,16 +125,30 @@ impl StateSpace {
         let basis = &bodies[0];
         let nb = 2 * basis.ndof;
         let d_b = self.state_matrix(0).expect("the basis exists");
-        // Z = sI - D_B - Σ A_{B,Si} (sI - D_Si)⁻¹ A_{Si,B}
+        // Z = sI - D_B - Σ_g A_{B,Sg} (sI - D_Sg)⁻¹ A_{Sg,B}
         let mut z = shifted(s, &d_b)?;
-        let mut ys = Vec::with_capacity(bodies.len() - 1);
-        for k in 1..bodies.len() {
-            let d_s = self.state_matrix(k).expect("listed body");
-            let a_sb = to_complex(&self.interaction_matrix(k, 0).expect("listed body"));
-            let a_bs = to_complex(&self.interaction_matrix(0, k).expect("listed body"));
-            // Y = (sI - D_Si)⁻¹ A_{Si,B}
-            let y = solve_shifted(s, &d_s, a_sb)?;
-            z -= &a_bs * &y;
+        let groups = sprung_groups(self);
+        let mut ys = Vec::with_capacity(groups.len());
+        for g in &groups {
+            let (d_g, a_gb, a_bg) = if let [k] = g[..] {
+                (
+                    self.state_matrix(k).expect("listed body"),
+                    self.interaction_matrix(k, 0).expect("listed body"),
+                    self.interaction_matrix(0, k).expect("listed body"),
+                )
+            } else {
+                let states: Vec<usize> = g.iter().flat_map(|&k| bodies[k].states()).collect();
+                let d = self.d_coupled();
+                let basis_states: Vec<usize> = basis.states().collect();
+                (
+                    d.select_rows(&states).select_columns(&states),
+                    d.select_rows(&states).select_columns(&basis_states),
+                    d.select_rows(&basis_states).select_columns(&states),
+                )
+            };
+            // Y = (sI - D_Sg)⁻¹ A_{Sg,B}
+            let y = solve_shifted(s, &d_g, to_complex(&a_gb))?;
+            z -= &to_complex(&a_bg) * &y;
             ys.push(y);
         }
         let lu = ComplexLu::new(z, None);
@@ -113,7 +162,16 @@ impl StateSpace {
                 .into_owned(),
         );
         lu.solve_in_place(&mut g_bb);
-        let sprung = ys.iter().map(|y| y * &g_bb).collect();
+        let mut sprung = vec![DMatrix::zeros(0, 0); bodies.len() - 1];
+        for (g, y) in groups.iter().zip(&ys) {
+            let gy = y * &g_bb;
+            let mut row = 0;
+            for &k in g {
+                let rows = 2 * bodies[k].ndof;
+                sprung[k - 1] = gy.rows(row, rows).into_owned();
+                row += rows;
+            }
+        }
         Ok(BasisTransfer {
             basis: g_bb,
             sprung,

@@ -3,11 +3,12 @@
 
 mod common;
 
-use common::{assembly, random_layout, two_mass};
+use common::{assembly, random_layout, truck_with, two_mass};
 use covib_coupling::{
     Analyzer, CouplingError, LyapunovWorkspace, StateSpace, inspection_matrix, inspection_norm,
     spectral_norm_spd,
 };
+use covib_testkit::kronecker_norm;
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 use rand::SeedableRng;
@@ -128,26 +129,6 @@ fn mass_errors() {
 }
 
 #[test]
-fn uncovered_interaction() {
-    // a mount between the two sprung bodies: no coupling (basis, S_i) holds it
-    let mut rng = ChaCha8Rng::seed_from_u64(5);
-    let mut asm = random_layout(&mut rng, 2, &[1, 1]);
-    common::add_mount(&mut asm, 1, &[1.0], Some((2, &[1.0])), 10.0, 0.0);
-    let e = both(&asm, "basis", &["s0", "s1"]);
-    assert!(
-        matches!(e, CouplingError::UncoveredInteraction { ref a, ref b, matrix: "K", .. } if a == "s0" && b == "s1"),
-        "{e}"
-    );
-    // with the basis being a different body the same mounts are uncovered too
-    let asm = random_layout(&mut rng, 2, &[1, 1]);
-    let e = both(&asm, "s0", &["basis", "s1"]);
-    assert!(
-        matches!(e, CouplingError::UncoveredInteraction { matrix: "C", .. }),
-        "{e}"
-    );
-}
-
-#[test]
 fn not_square() {
     for d in [DMatrix::<f64>::zeros(2, 3), DMatrix::<f64>::zeros(0, 0)] {
         let (r, c) = d.shape();
@@ -184,7 +165,31 @@ fn not_hurwitz() {
         .analyze(&asm, "chassis", &["sprung"])
         .unwrap_err();
     assert!(matches!(e, CouplingError::NotHurwitz { .. }), "{e}");
-    // an unstable matrix: the eigenvalue with the largest real part is named
+    // the undamped truck, at baseline and with the front cab mounts 1000 km out (an
+    // eigenvalue spread of six decades): both paths name an eigenvalue on the axis
+    for front_cab_x in [0.977, 1e6] {
+        let asm = truck_with(front_cab_x, 0.0);
+        let ss = StateSpace::new(&asm, "chassis", &["cab", "carriage"]).unwrap();
+        for e in [
+            ss.attenuation_coefficients().unwrap_err(),
+            Analyzer::new()
+                .analyze(&asm, "chassis", &["cab", "carriage"])
+                .unwrap_err(),
+            inspection_matrix(ss.d_coupled()).unwrap_err(),
+            LyapunovWorkspace::new()
+                .inspection_norm(ss.d_coupled())
+                .unwrap_err(),
+        ] {
+            assert!(
+                matches!(e, CouplingError::NotHurwitz { eigenvalue, margin }
+                    if eigenvalue.im > 1.0 && eigenvalue.re.abs() < 1e-12 * eigenvalue.im
+                        && (margin + f64::EPSILON.sqrt() * eigenvalue.norm()).abs() <= 1e-15 * margin.abs()),
+                "lever {front_cab_x}: {e}"
+            );
+        }
+    }
+    // an unstable matrix: the eigenvalue with the smallest damping ratio (here the one
+    // with a positive real part) is named
     let d = DMatrix::from_row_slice(3, 3, &[-1.0, 0.0, 0.0, 0.0, 0.5, 0.0, 0.0, 0.0, -3.0]);
     let e = inspection_matrix(&d).unwrap_err();
     assert!(
@@ -196,29 +201,103 @@ fn not_hurwitz() {
         matches!(e, CouplingError::NotHurwitz { eigenvalue, .. } if (eigenvalue - Complex64::new(0.5, 0.0)).norm() < 1e-15),
         "{e}"
     );
-    assert!(e.to_string().contains("not Hurwitz"));
-    // decoupled subsystems share one margin, -√ε·max|s| over all eigenvalues: a lightly
-    // damped pair (-1e-3 ± i) beside a fast block (-2e9) is not Hurwitz for the whole
-    // matrix, though it would pass on its own; the fast path, which solves the blocks
-    // separately, must say so like the reference path
-    let d = DMatrix::from_row_slice(3, 3, &[-1e-3, 0.0, 1.0, 0.0, -2e9, 0.0, -1.0, 0.0, -1e-3]);
-    for e in [
-        inspection_matrix(&d).unwrap_err(),
-        LyapunovWorkspace::new().inspection_norm(&d).unwrap_err(),
-    ] {
-        assert!(
-            matches!(e, CouplingError::NotHurwitz { eigenvalue, margin }
-                if (eigenvalue.re + 1e-3).abs() < 1e-12 && margin < -20.0),
-            "{e}"
-        );
-    }
-    let pair = DMatrix::from_row_slice(2, 2, &[-1e-3, 1.0, -1.0, -1e-3]);
-    assert!(LyapunovWorkspace::new().inspection_norm(&pair).is_ok());
-    // the zero matrix (max|s| = 0, margin 0) is not Hurwitz either
+    assert!(
+        e.to_string()
+            .contains("not Hurwitz: eigenvalue 0.5 has real part 0.5"),
+        "{e}"
+    );
+    // the zero matrix (every eigenvalue 0) is not Hurwitz either
     assert!(matches!(
         inspection_matrix(&DMatrix::zeros(2, 2)),
         Err(CouplingError::NotHurwitz { .. })
     ));
+}
+
+/// Each eigenvalue is judged on its own scale: a lightly damped pair (−1e-3 ± i, damping
+/// ratio 1e-3) beside a fast block (−2e9) is stable, though `Re(s) < −√ε·max|s|` (the rule
+/// before) called it unstable; on both paths, whether or not they split the blocks, with the
+/// Kronecker solve's `‖H‖₂`.
+#[test]
+fn stiff_but_stable_systems_pass() {
+    let d = DMatrix::from_row_slice(3, 3, &[-1e-3, 0.0, 1.0, 0.0, -2e9, 0.0, -1.0, 0.0, -1e-3]);
+    let want = kronecker_norm(&d);
+    // the pair's H is (1/(2·1e-3))·I: ‖H‖₂ = 500
+    assert!((want - 500.0).abs() < 1e-9);
+    for got in [
+        inspection_norm(&d).unwrap(),
+        LyapunovWorkspace::new().inspection_norm(&d).unwrap(),
+    ] {
+        assert!((got - want).abs() <= 1e-12 * want, "{got} vs {want}");
+    }
+    // the truck with its front cab mounts 10 km out: an overdamped eigenvalue of about
+    // −2e9 (old margin −34) beside modes with real parts near −2; H of D_coupled against
+    // the Kronecker solve, and λ by both paths
+    let asm = truck_with(1e4, 1.0);
+    let ss = StateSpace::new(&asm, "chassis", &["cab", "carriage"]).unwrap();
+    let want = kronecker_norm(ss.d_coupled());
+    let fast = LyapunovWorkspace::new()
+        .inspection_norm(ss.d_coupled())
+        .unwrap();
+    assert!((fast - want).abs() <= 1e-9 * want, "{fast} vs {want}");
+    let reference = ss.attenuation_coefficients().unwrap();
+    let fast = Analyzer::new()
+        .analyze(&asm, "chassis", &["cab", "carriage"])
+        .unwrap();
+    for (f, r) in fast.lambda.iter().zip(&reference) {
+        assert!((f - r).abs() <= 1e-8 * r, "{f} vs {r}");
+    }
+    // 1000 km out (an overdamped eigenvalue of −2.3e13, old margin −3.4e5, next to a mode
+    // with real part −2.13): stable on both paths. The spread of thirteen decades costs
+    // digits (the condition estimate ε·max|s|/min|Re s| is about 2e-3; the paths agree to
+    // about 1e-6 in H and 1e-4 in λ), and the tolerances say so.
+    let asm = truck_with(1e6, 1.0);
+    let ss = StateSpace::new(&asm, "chassis", &["cab", "carriage"]).unwrap();
+    let want = kronecker_norm(ss.d_coupled());
+    let fast = LyapunovWorkspace::new()
+        .inspection_norm(ss.d_coupled())
+        .unwrap();
+    assert!((fast - want).abs() <= 1e-5 * want, "{fast} vs {want}");
+    let reference = ss.attenuation_coefficients().unwrap();
+    let fast = Analyzer::new()
+        .analyze(&asm, "chassis", &["cab", "carriage"])
+        .unwrap();
+    for (f, r) in fast.lambda.iter().zip(&reference) {
+        assert!((f - r).abs() <= 1e-3 * r, "{f} vs {r}");
+    }
+}
+
+#[test]
+fn error_messages_print_six_significant_digits() {
+    // a stiffness of 1e300 in the cab mounts of the two-mass system: whatever fails, no
+    // number in the message has more than six significant digits
+    let asm = two_mass(300.0, 50.0, 2.0e4, 900.0, 1e300, 150.0);
+    let e = Analyzer::new()
+        .analyze(&asm, "chassis", &["sprung"])
+        .unwrap_err();
+    let msg = e.to_string();
+    for word in msg.split(|c: char| c.is_whitespace() || c == ',' || c == '(' || c == ')') {
+        let digits: String = word
+            .trim_start_matches(['-', '+'])
+            .split('e')
+            .next()
+            .unwrap()
+            .chars()
+            .filter(char::is_ascii_digit)
+            .collect();
+        assert!(
+            digits.trim_start_matches('0').len() <= 6,
+            "{word:?} in {msg}"
+        );
+    }
+    assert!(msg.len() < 300, "{msg}");
+    // an unstable eigenvalue of 1e300 prints as such
+    let d = DMatrix::from_row_slice(2, 2, &[1e300, 0.0, 0.0, -1.0]);
+    let e = inspection_matrix(&d).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("eigenvalue 1e300 has real part 1e300"),
+        "{e}"
+    );
 }
 
 #[test]

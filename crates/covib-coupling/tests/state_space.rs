@@ -3,9 +3,9 @@
 
 mod common;
 
-use common::{random_layout, rel, truck, two_mass};
+use common::{add_mount, random_layout, rel, truck, two_mass};
 use covib_coupling::{Analyzer, StateSpace, fast_coefficients};
-use covib_testkit::{kronecker_lyapunov, max_eig};
+use covib_testkit::{kronecker_lyapunov, kronecker_norm, max_eig};
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 use rand::SeedableRng;
@@ -414,4 +414,101 @@ fn accessors_follow_the_paper_blocks() {
         ),
         (2..4, 2..3, 3..4, 1..2)
     );
+}
+
+/// A basis with three sprung bodies, of which `s0` and `s1` are joined by three mounts of
+/// their own (random rows, stiffness and damping as `random_layout`'s).
+fn interacting_layout(seed: u64) -> covib_mount::Assembly {
+    use rand::Rng;
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut asm = random_layout(&mut rng, 3, &[2, 3, 2]);
+    for _ in 0..3 {
+        let e0: Vec<f64> = (0..2).map(|_| rng.random_range(-1.0..1.0)).collect();
+        let e1: Vec<f64> = (0..3).map(|_| rng.random_range(-1.0..1.0)).collect();
+        let k = rng.random_range(1.0..20.0);
+        let c = k * rng.random_range(0.05..0.3);
+        add_mount(&mut asm, 1, &e0, Some((2, &e1)), k, c);
+    }
+    asm
+}
+
+/// Interactions between two sprung bodies belong to `D_coupled` and stay in every
+/// `D_coupled − A_i`: the first-order form, eq 23 with the interaction blocks, `γ` and `λ`
+/// by both paths against Kronecker solves of the whole `D_coupled − A_i`, and the block
+/// forms of the transfer functions against the direct solve.
+#[test]
+fn interacting_sprung_bodies() {
+    let sprung = ["s0", "s1", "s2"];
+    let mut analyzer = Analyzer::new();
+    for seed in 0..4 {
+        let asm = interacting_layout(seed);
+        let ss = StateSpace::new(&asm, "basis", &sprung).unwrap();
+        let (f, perm) = first_order_form(&asm, &ss);
+        let ns = f.nrows();
+        let reordered = DMatrix::from_fn(ns, ns, |i, j| f[(perm[i], perm[j])]);
+        assert!(rel(ss.d_coupled(), &reordered) < 1e-14);
+        // D_coupled = D_uncoupled + Σ A_i + A_{s0,s1} + A_{s1,s0}, the last two nonzero
+        let mut sum = ss.d_uncoupled().clone();
+        for i in 0..ss.n_couplings() {
+            sum += ss.a(i).unwrap();
+        }
+        for (r, c) in [(1, 2), (2, 1)] {
+            let block = ss.interaction_matrix(r, c).unwrap();
+            assert!(block.norm() > 0.0);
+            let (br, bc) = (&ss.bodies()[r], &ss.bodies()[c]);
+            sum.view_mut((br.state_offset, bc.state_offset), block.shape())
+                .copy_from(&block);
+        }
+        assert_eq!(&sum, ss.d_coupled());
+        assert_eq!(ss.interaction_matrix(1, 3).unwrap().norm(), 0.0);
+        // γ and λ: both paths against Kronecker solves of D_coupled and D_coupled − A_i
+        let gamma = ss.coupling_coefficients();
+        let lambda = ss.attenuation_coefficients().unwrap();
+        let fast = analyzer.analyze(&asm, "basis", &sprung).unwrap();
+        let d = ss.d_coupled();
+        let h = kronecker_norm(d);
+        for i in 0..3 {
+            let removed = d - ss.a(i).unwrap();
+            let want = h / kronecker_norm(&removed);
+            assert!(
+                (lambda[i] - want).abs() <= 1e-10 * want,
+                "seed {seed}, λ_{i}"
+            );
+            assert!(
+                (fast.lambda[i] - want).abs() <= 1e-10 * want,
+                "seed {seed}, λ_{i}"
+            );
+            assert!((fast.gamma[i] - gamma[i]).abs() <= 1e-13 * gamma[i]);
+            let want_gamma = ss.a(i).unwrap().norm() / d.norm();
+            assert!((gamma[i] - want_gamma).abs() <= 1e-15 * want_gamma);
+        }
+        // for s0 (and s1), D_coupled − A_i does not split into S_i and the rest: the norm
+        // of the split blocks would be a different number
+        let b = &ss.bodies()[1];
+        let states: Vec<usize> = b.states().collect();
+        let rest: Vec<usize> = (0..ns).filter(|i| !states.contains(i)).collect();
+        let removed = d - ss.a(0).unwrap();
+        let split = kronecker_norm(&removed.select_rows(&states).select_columns(&states)).max(
+            kronecker_norm(&removed.select_rows(&rest).select_columns(&rest)),
+        );
+        let whole = kronecker_norm(&removed);
+        assert!((split - whole).abs() > 1e-6 * whole, "seed {seed}");
+        // the block forms of the transfer functions, s0 and s1 taken together
+        for s in [Complex64::new(0.0, 2.3), Complex64::new(-0.4, 1.1)] {
+            let g = ss.transfer(s).unwrap();
+            let blocks = ss.basis_transfer(s).unwrap();
+            let b0 = &ss.bodies()[0];
+            let cols = b0.inputs();
+            let direct = g.view((b0.state_offset, cols.start), (2 * b0.ndof, b0.ndof));
+            assert!((&blocks.basis - direct).norm() <= 1e-10 * direct.norm());
+            for (k, gs) in blocks.sprung.iter().enumerate() {
+                let bk = &ss.bodies()[k + 1];
+                let direct = g.view((bk.state_offset, cols.start), (2 * bk.ndof, b0.ndof));
+                assert!(
+                    (gs - direct).norm() <= 1e-10 * direct.norm(),
+                    "body {k} at {s}"
+                );
+            }
+        }
+    }
 }

@@ -128,6 +128,12 @@ pub fn random_layout(rng: &mut ChaCha8Rng, nb: usize, sprung: &[usize]) -> Assem
 /// cab (4 mounts), carriage (8 mounts), each with DOFs (z, α, β); all mounts vertical, a
 /// spring at plan point (x, y) relative to a body's CoG has row (1, y, -x).
 pub fn truck() -> Assembly {
+    truck_with(0.977, 1.0)
+}
+
+/// [`truck`] with the front cab mounts at `x = front_cab_x` from the cab's CoG (baseline
+/// 0.977 m; the parameter `l11`) and every damping coefficient times `damping`.
+pub fn truck_with(front_cab_x: f64, damping: f64) -> Assembly {
     let m = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![
         3500.0, 800.0, 20000.0, 2280.0, 314.0, 478.0, 10000.0, 1257.0, 1519.0,
     ]));
@@ -145,15 +151,22 @@ pub fn truck() -> Assembly {
         (-l2, l4, 1552200.0, 24000.0),
         (-l2, -l4, 1552200.0, 24000.0),
     ] {
-        add_mount(&mut asm, 0, &row(x, y), None, k, c);
+        add_mount(&mut asm, 0, &row(x, y), None, k, c * damping);
     }
     for (x, y, k, c) in [
-        (0.977, 0.8, 48000.0, 5300.0),
-        (0.977, -0.8, 48000.0, 5300.0),
+        (front_cab_x, 0.8, 48000.0, 5300.0),
+        (front_cab_x, -0.8, 48000.0, 5300.0),
         (-0.977, 0.8, 30000.0, 6100.0),
         (-0.977, -0.8, 30000.0, 6100.0),
     ] {
-        add_mount(&mut asm, 1, &row(x, y), Some((0, &row(l5 + x, y))), k, c);
+        add_mount(
+            &mut asm,
+            1,
+            &row(x, y),
+            Some((0, &row(l5 + x, y))),
+            k,
+            c * damping,
+        );
     }
     for (x, y) in [
         (2.0, 1.0),
@@ -171,7 +184,7 @@ pub fn truck() -> Assembly {
             &row(x, y),
             Some((0, &row(-l6 + x, y))),
             4.83e6,
-            1300.0,
+            1300.0 * damping,
         );
     }
     asm
