@@ -29,24 +29,26 @@ pub struct Coefficients {
     pub lambda: Vec<f64>,
 }
 
-/// Reusable workspace for [`Analyzer::analyze`]: after the first call with a given system
-/// size it allocates nothing.
+/// Reusable workspace for [`Analyzer::analyze`] and [`Analyzer::analyze_batch`]: after the
+/// first call with a given system size (and batch size) it allocates nothing.
 #[derive(Debug, Clone, Default)]
 pub struct Analyzer {
     /// The basis and the sprung bodies as state positions.
     slots: Vec<Slot>,
     /// `D_coupled`, column-major.
-    d: Vec<f64>,
+    pub(crate) d: Vec<f64>,
     /// `D_coupled − A_i` of the coupling in hand.
-    d_removed: Vec<f64>,
+    pub(crate) d_removed: Vec<f64>,
     /// `M_r⁻¹` of the body in hand.
     minv: Vec<f64>,
     /// Cholesky factor for `minv`.
     work: Vec<f64>,
     /// `0..n_states`.
-    idx_all: Vec<usize>,
+    pub(crate) idx_all: Vec<usize>,
     /// The Lyapunov solver's buffers.
-    lyap: LyapunovWorkspace,
+    pub(crate) lyap: LyapunovWorkspace,
+    /// The buffers of [`Analyzer::analyze_batch`].
+    pub(crate) batch: crate::batch::BatchWorkspace,
 }
 
 impl Analyzer {
@@ -93,13 +95,41 @@ impl Analyzer {
         sprung: &[&str],
         out: &mut Coefficients,
     ) -> Result<()> {
+        self.prepare(asm, basis, sprung)?;
+        self.gamma_into(&mut out.gamma);
+        out.lambda.clear();
+        let ns = self.n_states();
+        let cap = default_iteration_cap(ns);
+        let h_full = self
+            .lyap
+            .norm_of_submatrix(&self.d[..ns * ns], ns, &self.idx_all, cap)?;
+        for i in 0..self.n_couplings() {
+            self.build_removed(i);
+            let h =
+                self.lyap
+                    .norm_of_submatrix(&self.d_removed[..ns * ns], ns, &self.idx_all, cap)?;
+            out.lambda.push(h_full / h);
+        }
+        Ok(())
+    }
+
+    /// Checks the assembly, resolves the bodies and builds `D_coupled`.
+    pub(crate) fn prepare(&mut self, asm: &Assembly, basis: &str, sprung: &[&str]) -> Result<()> {
         resolve(asm, basis, sprung, &mut self.slots)?;
-        self.build_d(asm)?;
+        self.build_d(asm)
+    }
+
+    /// Number of couplings of the prepared system.
+    pub(crate) fn n_couplings(&self) -> usize {
+        self.slots.len() - 1
+    }
+
+    /// `γ_i = ‖A_i‖_F / ‖D_coupled‖_F` of the prepared system into `gamma` (eq 26).
+    pub(crate) fn gamma_into(&self, gamma: &mut Vec<f64>) {
         let ns = self.n_states();
         let d = &self.d[..ns * ns];
         let d_norm2: f64 = d.iter().map(|v| v * v).sum();
-        out.gamma.clear();
-        out.lambda.clear();
+        gamma.clear();
         let basis_slot = self.slots[0];
         for s in &self.slots[1..] {
             // A_i holds the blocks (S_i, B) and (B, S_i) of D_coupled (eq 25)
@@ -111,25 +141,33 @@ impl Analyzer {
                     }
                 }
             }
-            out.gamma.push((a2 / d_norm2).sqrt());
+            gamma.push((a2 / d_norm2).sqrt());
         }
-        let cap = default_iteration_cap(ns);
-        let h_full = self.lyap.norm_of_submatrix(d, ns, &self.idx_all, cap)?;
-        for s in &self.slots[1..] {
-            // D_coupled − A_i: the blocks (S_i, B) and (B, S_i) cleared (eq 25)
-            let removed = &mut self.d_removed[..ns * ns];
-            removed.copy_from_slice(d);
-            for (r, c) in [(s, &basis_slot), (&basis_slot, s)] {
-                for j in c.state_offset..c.state_offset + 2 * c.ndof {
-                    removed[j * ns + r.state_offset..j * ns + r.state_offset + r.ndof].fill(0.0);
-                }
+    }
+
+    /// `D_coupled − A_i` of the prepared system into `d_removed`: the blocks `(S_i, B)` and
+    /// `(B, S_i)` cleared (eq 25).
+    pub(crate) fn build_removed(&mut self, i: usize) {
+        let ns = self.n_states();
+        let (basis_slot, s) = (self.slots[0], self.slots[i + 1]);
+        let removed = &mut self.d_removed[..ns * ns];
+        removed.copy_from_slice(&self.d[..ns * ns]);
+        for (r, c) in [(&s, &basis_slot), (&basis_slot, &s)] {
+            for j in c.state_offset..c.state_offset + 2 * c.ndof {
+                removed[j * ns + r.state_offset..j * ns + r.state_offset + r.ndof].fill(0.0);
             }
-            let h = self
-                .lyap
-                .norm_of_submatrix(removed, ns, &self.idx_all, cap)?;
-            out.lambda.push(h_full / h);
         }
-        Ok(())
+    }
+
+    /// Matrix `t` of the prepared system: `D_coupled` for `t = 0`, else `D_coupled − A_t`
+    /// (built by [`Analyzer::build_removed`]).
+    pub(crate) fn matrix(&self, t: usize) -> &[f64] {
+        let ns = self.n_states();
+        if t == 0 {
+            &self.d[..ns * ns]
+        } else {
+            &self.d_removed[..ns * ns]
+        }
     }
 
     /// Builds `D_coupled` directly: block `(r, s)` of the velocity rows is

@@ -125,6 +125,7 @@
 #![warn(missing_docs)]
 
 mod analyzer;
+mod batch;
 mod complex_lu;
 mod error;
 mod layout;

@@ -8,7 +8,8 @@
 //! - [`hessenberg`]: the orthogonal reduction to upper Hessenberg form;
 //! - [`schur`]: Francis double-shift QR to the real Schur form, and reading its eigenvalues;
 //! - [`bartels_stewart`]: the back substitution for `Tᵀ X + X T = C` with `T` quasi-triangular;
-//! - [`symmetric`]: the largest eigenvalue of a symmetric matrix.
+//! - [`symmetric`]: the largest eigenvalue of a symmetric matrix;
+//! - [`lanes`]: kernels on several matrices of one size at once, one per SIMD lane.
 //!
 //! [`crate::lyapunov`] puts them together. Each kernel that matters for speed is compiled
 //! twice and picked at run time ([`crate::simd`]), with the same bits either way.
@@ -19,5 +20,6 @@ pub(crate) mod components;
 pub(crate) mod dense;
 pub(crate) mod hessenberg;
 pub(crate) mod householder;
+pub(crate) mod lanes;
 pub(crate) mod schur;
 pub(crate) mod symmetric;

@@ -24,8 +24,29 @@ fn max_eigenvalue_impl(
     d: &mut [f64],
     e: &mut [f64],
 ) -> f64 {
+    tridiagonalize_impl(a, n, v, p, d, e);
+    max_eigenvalue_tridiagonal_impl(&d[..n], &e[..n])
+}
+
+crate::simd::dispatch! {
+    /// Householder tridiagonalization `T = Qᵀ A Q` of the symmetric `n x n` column-major `a`
+    /// (destroyed): the diagonal of `T` to `d[..n]`, its subdiagonal to `e[..n − 1]`. `v`
+    /// and `p` are workspace of `n` entries.
+    pub(crate) fn tridiagonalize(a: &mut [f64], n: usize, v: &mut [f64], p: &mut [f64], d: &mut [f64], e: &mut [f64]) = tridiagonalize_impl;
+}
+
+/// The body of [`tridiagonalize`].
+#[inline(always)]
+fn tridiagonalize_impl(
+    a: &mut [f64],
+    n: usize,
+    v: &mut [f64],
+    p: &mut [f64],
+    d: &mut [f64],
+    e: &mut [f64],
+) {
     if n == 0 {
-        return 0.0;
+        return;
     }
     // Tridiagonalize: T = Qᵀ A Q, diagonal d, subdiagonal e.
     for k in 0..n.saturating_sub(2) {
@@ -69,6 +90,49 @@ fn max_eigenvalue_impl(
         e[n - 2] = a[(n - 2) * n + n - 1];
     }
     d[n - 1] = a[(n - 1) * n + n - 1];
+}
+
+/// The largest eigenvalue of the symmetric tridiagonal matrix with diagonal `d` and
+/// subdiagonal `e[..n − 1]` (`n = d.len()`, `e` at least `n` long).
+pub(crate) fn max_eigenvalue_tridiagonal(d: &[f64], e: &[f64]) -> f64 {
+    max_eigenvalue_tridiagonal_impl(d, e)
+}
+
+/// The number of eigenvalues below `x` of the symmetric tridiagonal matrix with diagonal
+/// `d` and subdiagonal `e[..n − 1]`: the negative pivots of `T − xI = L D Lᵀ` (Sylvester's
+/// law of inertia; a zero pivot is replaced by `−pivmin`, as in LAPACK's `dstebz`).
+pub(crate) fn count_below(d: &[f64], e: &[f64], x: f64) -> usize {
+    let n = d.len();
+    if n == 0 {
+        return 0;
+    }
+    let scale = d
+        .iter()
+        .chain(&e[..n - 1])
+        .fold(0.0_f64, |m, v| m.max(v.abs()));
+    let pivmin = f64::MIN_POSITIVE * scale.max(1.0);
+    let mut q = d[0] - x;
+    if q.abs() < pivmin {
+        q = -pivmin;
+    }
+    let mut count = (q < 0.0) as usize;
+    for i in 1..n {
+        q = d[i] - x - e[i - 1] * e[i - 1] / q;
+        if q.abs() < pivmin {
+            q = -pivmin;
+        }
+        count += (q < 0.0) as usize;
+    }
+    count
+}
+
+/// The body of [`max_eigenvalue_tridiagonal`].
+#[inline(always)]
+fn max_eigenvalue_tridiagonal_impl(d: &[f64], e: &[f64]) -> f64 {
+    let n = d.len();
+    if n == 0 {
+        return 0.0;
+    }
     if n == 1 {
         return d[0];
     }
@@ -270,6 +334,23 @@ mod tests {
             // diagonal and identity matrices (no reflections needed)
             check(&DMatrix::from_diagonal(&diag));
             check(&DMatrix::identity(n, n));
+            // the inertia: eigenvalues below a few points, against nalgebra's eigenvalues
+            let sym = &g + g.transpose();
+            let eigs = sym.clone().symmetric_eigenvalues();
+            let mut buf = sym.as_slice().to_vec();
+            let (mut v, mut p, mut d, mut e) =
+                (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+            tridiagonalize(&mut buf, n, &mut v, &mut p, &mut d, &mut e);
+            for x in [-0.7, -0.1, 0.0, 0.3, 1.1] {
+                // skip points within round-off of an eigenvalue
+                if eigs.iter().any(|s| (s - x).abs() < 1e-9) {
+                    continue;
+                }
+                let want = eigs.iter().filter(|s| **s < x).count();
+                assert_eq!(count_below(&d, &e, x), want, "n = {n}, x = {x}");
+            }
+            let top = max_eigenvalue_tridiagonal(&d, &e);
+            assert!((top - eigs.max()).abs() <= 1e-13 * eigs.abs().max());
         }
     }
 }

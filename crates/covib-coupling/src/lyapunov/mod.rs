@@ -21,6 +21,7 @@
 pub(crate) mod fast;
 pub(crate) mod hurwitz;
 pub(crate) mod reference;
+pub(crate) mod sign;
 #[cfg(test)]
 mod timing;
 

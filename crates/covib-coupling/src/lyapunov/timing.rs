@@ -10,10 +10,12 @@ use super::LyapunovWorkspace;
 use crate::linalg::balancing::balance_slice;
 use crate::linalg::{bartels_stewart, hessenberg, schur, symmetric};
 
-/// Minimum over twenty rounds of the mean wall time per call.
+/// Minimum over 300 short rounds of the mean wall time per call: on a loaded machine
+/// some rounds run without being preempted, and the minimum keeps those.
 fn time(label: &str, reps: usize, mut f: impl FnMut()) {
+    let reps = (reps / 20).max(1);
     let mut best = f64::INFINITY;
-    for _ in 0..20 {
+    for _ in 0..300 {
         let t0 = Instant::now();
         for _ in 0..reps {
             f();
@@ -97,5 +99,53 @@ fn kernel_timing() {
         time(&format!("{n}: whole"), 2000, || {
             std::hint::black_box(ws.norm_of_submatrix(&src, n, &idx, 300).unwrap());
         });
+    }
+}
+
+/// The batched sign-function solver on [`crate::linalg::lanes::LANES`] truck-like
+/// matrices of 18, 12 and 6 states (tuning only, as above: `... -- --ignored --nocapture
+/// sign_timing`).
+#[test]
+#[ignore]
+fn sign_timing() {
+    use super::sign::{Outcome, SignBatch, balanced};
+    use crate::linalg::lanes::LANES;
+    for n in [18usize, 12, 6] {
+        let packed: Vec<(Vec<f64>, Vec<f64>)> = (0..LANES)
+            .map(|k| {
+                let mut d = state_matrix(n / 2);
+                d[(0, 1)] *= 1.0 + 0.01 * k as f64;
+                balanced(&d)
+            })
+            .collect();
+        let problems: Vec<(&[f64], &[f64])> =
+            packed.iter().map(|(d, s)| (&d[..], &s[..])).collect();
+        let mut batch = SignBatch::default();
+        let mut out = [Outcome::Empty; LANES];
+        time(&format!("{n}: sign batch of {LANES}"), 200, || {
+            batch.solve(n, &problems, &mut out)
+        });
+        use crate::linalg::lanes::{Lane, gauss_jordan_inverse, gemm_nt};
+        let mut a = vec![[0.0; LANES]; n * n];
+        for (l, (d, _)) in packed.iter().enumerate() {
+            for (x, v) in a.iter_mut().zip(d) {
+                x[l] = *v;
+            }
+        }
+        let (mut inv, mut c) = (a.clone(), a.clone());
+        let mut piv = vec![[0usize; LANES]; n];
+        let mut work: Vec<Lane> = vec![[0.0; LANES]; 4 * n];
+        let (mut ld, mut ok) = ([0.0; LANES], [true; LANES]);
+        time(&format!("{n}: Gauss-Jordan of {LANES}"), 2000, || {
+            inv.copy_from_slice(&a);
+            gauss_jordan_inverse(&mut inv, n, &mut piv, &mut work, &mut ld, &mut ok);
+        });
+        time(&format!("{n}: product of {LANES}"), 2000, || {
+            gemm_nt(&mut c, &a, &inv, n, false)
+        });
+        time(&format!("{n}: symmetric product of {LANES}"), 2000, || {
+            gemm_nt(&mut c, &a, &inv, n, true)
+        });
+        assert!(out.iter().all(|o| matches!(o, Outcome::Norm(_))), "{out:?}");
     }
 }

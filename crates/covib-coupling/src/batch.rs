@@ -1,0 +1,217 @@
+//! Many designs at once: [`Analyzer::analyze_batch`], the fast path for design studies.
+//!
+//! Every design is prepared as by [`Analyzer::analyze`] (its `D_coupled`, its `γ_i`, its
+//! matrices `D_coupled − A_i`), every matrix is split into its exactly decoupled subsystems
+//! and each subsystem balanced; the subsystems are then grouped by size, and each group
+//! is solved [`LANES`] at a time by the sign-function solver of [`crate::lyapunov`], one
+//! subsystem per SIMD lane. A matrix one of whose subsystems the sign solver hands back
+//! (not converged, residual above its bound, stability not proved) is solved whole by the
+//! Schur path of [`Analyzer::analyze`], which also gives the error where there is one. A
+//! design's results depend on that design only, not on the others in the batch.
+
+use covib_mount::Assembly;
+
+use crate::analyzer::{Analyzer, Coefficients};
+use crate::error::Result;
+use crate::linalg::balancing::balance_slice;
+use crate::linalg::components::Components;
+use crate::linalg::lanes::LANES;
+use crate::lyapunov::default_iteration_cap;
+use crate::lyapunov::sign::{Outcome, SignBatch};
+
+/// One subsystem waiting for the sign solver.
+#[derive(Debug, Clone, Copy)]
+struct Problem {
+    /// The matrix (index into `BatchWorkspace::matrices`) it belongs to.
+    matrix: usize,
+    /// Start of its balanced matrix (`m²` entries) and then its scale factors (`m`) in
+    /// `BatchWorkspace::data`.
+    offset: usize,
+}
+
+/// One matrix (`D_coupled` or a `D_coupled − A_i`) of one design.
+#[derive(Debug, Clone, Copy)]
+struct MatrixSlot {
+    /// The design.
+    design: usize,
+    /// `0` for `D_coupled`, `i + 1` for `D_coupled − A_i`.
+    which: usize,
+    /// The largest `‖H‖₂` of its subsystems so far.
+    norm: f64,
+    /// Whether a subsystem went back to the Schur path.
+    fallback: bool,
+}
+
+/// The buffers of [`Analyzer::analyze_batch`].
+#[derive(Debug, Clone, Default)]
+pub(crate) struct BatchWorkspace {
+    /// The subsystems, all sizes.
+    problems: Vec<Problem>,
+    /// Balanced subsystem matrices and their scale factors.
+    data: Vec<f64>,
+    /// The matrices of all prepared designs.
+    matrices: Vec<MatrixSlot>,
+    /// The problems (indices into `problems`) of each size.
+    by_size: Vec<Vec<usize>>,
+    /// Whether each design was prepared (its assembly and names are valid).
+    prepared: Vec<bool>,
+    /// The split of one matrix.
+    components: Components,
+    /// The sign-function solver.
+    sign: SignBatch,
+}
+
+impl Analyzer {
+    /// `γ_i` and `λ_i` of every assembly of `asms` (basis `basis`, sprung bodies `sprung`,
+    /// the same names for all), into `out[k]` for `asms[k]`: the batched fast path for
+    /// design studies.
+    ///
+    /// `out` is resized to `asms.len()`; an entry that holds `Ok` coefficients is reused
+    /// (its vectors keep their capacity). `γ_i` are the same numbers as
+    /// [`Analyzer::analyze`]'s; `λ_i` come from the sign-function solver where every
+    /// check passes (agreeing with `analyze` to about `1e-13` relative) and from
+    /// `analyze`'s own Schur path otherwise, so the errors are `analyze`'s. A design's
+    /// results do not depend on the other designs of the batch, nor on their order.
+    pub fn analyze_batch(
+        &mut self,
+        asms: &[Assembly],
+        basis: &str,
+        sprung: &[&str],
+        out: &mut Vec<Result<Coefficients>>,
+    ) {
+        out.truncate(asms.len());
+        while out.len() < asms.len() {
+            out.push(Ok(Coefficients::default()));
+        }
+        let mut ws = std::mem::take(&mut self.batch);
+        ws.problems.clear();
+        ws.data.clear();
+        ws.matrices.clear();
+        ws.prepared.clear();
+        for bucket in &mut ws.by_size {
+            bucket.clear();
+        }
+        // prepare every design and queue its subsystems
+        for (k, asm) in asms.iter().enumerate() {
+            if let Err(e) = self.prepare(asm, basis, sprung) {
+                out[k] = Err(e);
+                ws.prepared.push(false);
+                continue;
+            }
+            ws.prepared.push(true);
+            if out[k].is_err() {
+                out[k] = Ok(Coefficients::default());
+            }
+            if let Ok(c) = &mut out[k] {
+                self.gamma_into(&mut c.gamma);
+                c.lambda.clear();
+            }
+            let ns = self.n_states();
+            for which in 0..=self.n_couplings() {
+                if which > 0 {
+                    self.build_removed(which - 1);
+                }
+                let matrix = ws.matrices.len();
+                ws.matrices.push(MatrixSlot {
+                    design: k,
+                    which,
+                    norm: 0.0,
+                    fallback: false,
+                });
+                let src = self.matrix(which);
+                ws.components.split(src, ns, &self.idx_all);
+                for c in 0..ws.components.len() {
+                    let members = ws.components.members(c);
+                    let m = members.len();
+                    let offset = ws.data.len();
+                    for &j in members {
+                        for &i in members {
+                            ws.data.push(src[j * ns + i]);
+                        }
+                    }
+                    ws.data.resize(offset + m * m + m, 0.0);
+                    let (t, s) = ws.data[offset..].split_at_mut(m * m);
+                    balance_slice(t, m, s);
+                    if ws.by_size.len() <= m {
+                        ws.by_size.resize(m + 1, Vec::new());
+                    }
+                    ws.by_size[m].push(ws.problems.len());
+                    ws.problems.push(Problem { matrix, offset });
+                }
+            }
+        }
+        // the sign solver, LANES subsystems of one size at a time
+        let mut outcome = [Outcome::Empty; LANES];
+        for m in 1..ws.by_size.len() {
+            let bucket = std::mem::take(&mut ws.by_size[m]);
+            for chunk in bucket.chunks(LANES) {
+                let mut problems: [(&[f64], &[f64]); LANES] = [(&[], &[]); LANES];
+                for (slot, &p) in problems.iter_mut().zip(chunk) {
+                    let o = ws.problems[p].offset;
+                    *slot = (&ws.data[o..o + m * m], &ws.data[o + m * m..o + m * m + m]);
+                }
+                ws.sign.solve(m, &problems[..chunk.len()], &mut outcome);
+                for (&p, result) in chunk.iter().zip(&outcome) {
+                    let slot = &mut ws.matrices[ws.problems[p].matrix];
+                    match *result {
+                        Outcome::Norm(h) => slot.norm = slot.norm.max(h),
+                        _ => slot.fallback = true,
+                    }
+                }
+            }
+            ws.by_size[m] = bucket;
+        }
+        // the matrices the sign solver handed back, whole, by the Schur path; then λ
+        let mut first = 0;
+        while first < ws.matrices.len() {
+            let design = ws.matrices[first].design;
+            let count = sprung.len() + 1;
+            let slots = first..first + count;
+            first += count;
+            if ws.matrices[slots.start..slots.end]
+                .iter()
+                .any(|m| m.fallback)
+            {
+                // rebuild this design's matrices and solve the handed-back ones
+                self.prepare(&asms[design], basis, sprung)
+                    .expect("prepared once already");
+                let ns = self.n_states();
+                let cap = default_iteration_cap(ns);
+                for idx in slots.clone() {
+                    let slot = ws.matrices[idx];
+                    if !slot.fallback {
+                        continue;
+                    }
+                    if slot.which > 0 {
+                        self.build_removed(slot.which - 1);
+                    }
+                    let src = if slot.which == 0 {
+                        &self.d[..ns * ns]
+                    } else {
+                        &self.d_removed[..ns * ns]
+                    };
+                    match self.lyap.norm_of_submatrix(src, ns, &self.idx_all, cap) {
+                        Ok(h) => {
+                            ws.matrices[idx].norm = h;
+                            ws.matrices[idx].fallback = false;
+                        }
+                        Err(e) => {
+                            // the first failing matrix in the order of `analyze`
+                            out[design] = Err(e);
+                            break;
+                        }
+                    }
+                }
+            }
+            if let Ok(c) = &mut out[design] {
+                let h_full = ws.matrices[slots.start].norm;
+                c.lambda.extend(
+                    ws.matrices[slots.start + 1..slots.end]
+                        .iter()
+                        .map(|m| h_full / m.norm),
+                );
+            }
+        }
+        self.batch = ws;
+    }
+}

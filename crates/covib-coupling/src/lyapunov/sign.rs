@@ -1,0 +1,482 @@
+//! The batched fast path: `‖H(D)‖₂` of [`LANES`] balanced matrices of one size at once, by
+//! the matrix sign function, every step a dense product or inverse whose control flow does
+//! not depend on the data, so that the matrices run in the lanes of one SIMD register.
+//!
+//! **Sign function** (Roberts 1980; Byers 1987, "Solving the algebraic Riccati equation
+//! with the matrix sign function"). With `D = S D' S⁻¹` balanced and `H' = S H S`,
+//! `A X + X Aᵀ + Q = 0` for `A = D'ᵀ`, `Q = S²` is eq 29 for `X = H'`. Then
+//! `Z = [A, Q; 0, −Aᵀ] = T diag(A, −Aᵀ) T⁻¹` with `T = [I, X; 0, I]`, so for a Hurwitz `A`
+//! `sign(Z) = [−I, 2X; 0, I]`. Newton's iteration `Z ← (c Z + (c Z)⁻¹)/2` keeps the block
+//! form: `A ← (c A + A⁻¹/c)/2` and `Q ← (c Q + A⁻¹ Q A⁻ᵀ/c)/2`, and converges to
+//! `A → −I`, `Q → 2X`. The scale is `c = |det A|^(−1/n)` (determinant scaling) until the
+//! relative change of `A` drops below `1e-2`, then 1; the iteration stops when the change
+//! `δ` satisfies `δ² ≤ 1e-3·ε` (the next one would be below round-off) or `δ ≤ 100ε`. One
+//! step costs an inverse (Gauss-Jordan, `n³` multiply-adds) and two products (`1.5 n³`);
+//! truck matrices take about 11 steps at 18 states.
+//!
+//! **Checks**, per lane, on the original equation: with `P' = H' D'`, the residual
+//! `R' = P' + P'ᵀ + S²` must meet `‖R'‖_F ≤ 64·n·ε·(‖D'‖_F ‖H'‖_F + ‖S²‖_F)` (the bound of
+//! the Schur path), and the stability rule of [`super::hurwitz`] (every eigenvalue with a
+//! damping ratio above `sin δ = √ε`) is *proved* from `H` itself, without eigenvalues:
+//! rotating the spectrum by `δ`, `e^{iδ} D` is Hurwitz exactly when every eigenvalue of `D`
+//! has a damping ratio above `sin δ`, and by Lyapunov's theorem it is Hurwitz if some
+//! `P ≻ 0` makes `(e^{iδ}D)ᴴ P + P e^{iδ}D ≺ 0`. With `P = H` that matrix is
+//! `cos δ (−I + R) + i sin δ K`, `R = DᵀH + HD + I` and `K = HD − DᵀH` skew, which is
+//! negative definite when `sin δ ‖K‖₂ < cos δ (1 − ‖R‖₂)`; the check asks for
+//! `√ε ‖K‖_F/√2 < (1 − ‖R‖_F)/2` (`‖K‖₂ ≤ ‖K‖_F/√2` for a skew `K`; the factor 2 covers
+//! the rounding of `R` and `K`) and for `H ≻ 0` (no eigenvalue of its tridiagonal form
+//! below `16·n·ε·‖H‖₂`). For a normal `D`, `‖K‖₂ ≈ 1/ζ_min`: the check fails only near
+//! the rule's limit. A lane that does not converge within [`MAX_STEPS`] or fails a check
+//! is reported as [`Outcome::Fallback`], and the caller solves it by the Schur path, which
+//! gives the exact verdict of the rule (and the error).
+
+use super::RESIDUAL_FACTOR;
+use crate::linalg::lanes::{LANES, Lane, gauss_jordan_inverse, gemm_nt};
+use crate::linalg::symmetric;
+
+/// The iteration cap per lane.
+pub(crate) const MAX_STEPS: usize = 64;
+
+/// What became of one lane.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Outcome {
+    /// `‖H(D)‖₂`, every check passed.
+    Norm(f64),
+    /// Not converged, or a check failed: solve this one by the Schur path.
+    Fallback,
+    /// An unused lane.
+    Empty,
+}
+
+/// Reusable buffers of the batched sign-function solver (no allocation once grown).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct SignBatch {
+    /// `A_k`, starting from `D'ᵀ`.
+    a: Vec<Lane>,
+    /// `D'ᵀ`, for the residual.
+    a0: Vec<Lane>,
+    /// `A_k⁻¹`.
+    inv: Vec<Lane>,
+    /// `Q_k`, starting from `S²`.
+    q: Vec<Lane>,
+    /// `A_k⁻¹ Q_k`; later `H'`.
+    w: Vec<Lane>,
+    /// `A_k⁻¹ Q_k A_k⁻ᵀ`; later `P' = H' D'`.
+    qn: Vec<Lane>,
+    /// `Q` of each lane at its convergence.
+    q_done: Vec<Lane>,
+    /// Pivot rows of the Gauss-Jordan inverse.
+    piv: Vec<[usize; LANES]>,
+    /// Workspace of the Gauss-Jordan inverse.
+    gj_work: Vec<Lane>,
+    /// Balancing scale factors `s`.
+    s: Vec<Lane>,
+    /// `H` of one lane, for its tridiagonalization.
+    h: Vec<f64>,
+    /// Householder vector and product of the tridiagonalization.
+    v: Vec<f64>,
+    /// See `v`.
+    p: Vec<f64>,
+    /// Diagonal of the tridiagonal form of `H`.
+    diag: Vec<f64>,
+    /// Subdiagonal of the tridiagonal form of `H`.
+    offdiag: Vec<f64>,
+}
+
+impl SignBatch {
+    fn grow(&mut self, m: usize) {
+        let mm = m * m;
+        if self.a.len() < mm {
+            for b in [
+                &mut self.a,
+                &mut self.a0,
+                &mut self.inv,
+                &mut self.q,
+                &mut self.w,
+                &mut self.qn,
+                &mut self.q_done,
+            ] {
+                b.resize(mm, [0.0; LANES]);
+            }
+            self.h.resize(mm, 0.0);
+        }
+        if self.s.len() < m {
+            self.piv.resize(m, [0; LANES]);
+            self.gj_work.resize(4 * m, [0.0; LANES]);
+            self.s.resize(m, [1.0; LANES]);
+            for b in [&mut self.v, &mut self.p, &mut self.diag, &mut self.offdiag] {
+                b.resize(m, 0.0);
+            }
+        }
+    }
+
+    /// `‖H(D)‖₂` for up to [`LANES`] problems of size `m`: `problems[l] = (D', s)`, `D'` the
+    /// balanced `m x m` column-major matrix and `s` its scale factors (`D = S D' S⁻¹`).
+    /// `out[l]` receives the outcome of problem `l`, `Empty` beyond `problems.len()`. Each
+    /// lane's result depends on its own problem only.
+    pub(crate) fn solve(
+        &mut self,
+        m: usize,
+        problems: &[(&[f64], &[f64])],
+        out: &mut [Outcome; LANES],
+    ) {
+        assert!(problems.len() <= LANES && m > 0);
+        self.grow(m);
+        let mm = m * m;
+        // A = D'ᵀ, Q = S²; unused lanes −I and I (they converge at once)
+        for l in 0..LANES {
+            match problems.get(l) {
+                Some((d, s)) => {
+                    for j in 0..m {
+                        for i in 0..m {
+                            self.a[j * m + i][l] = d[i * m + j];
+                        }
+                        self.s[j][l] = s[j];
+                    }
+                }
+                None => {
+                    for j in 0..m {
+                        for i in 0..m {
+                            self.a[j * m + i][l] = if i == j { -1.0 } else { 0.0 };
+                        }
+                        self.s[j][l] = 1.0;
+                    }
+                }
+            }
+        }
+        self.a0[..mm].copy_from_slice(&self.a[..mm]);
+        for j in 0..m {
+            for i in 0..m {
+                self.q[j * m + i] = if i == j {
+                    std::array::from_fn(|l| self.s[i][l] * self.s[i][l])
+                } else {
+                    [0.0; LANES]
+                };
+            }
+        }
+        let mut scaled = [true; LANES];
+        let mut state = [Lane3::Running; LANES];
+        for _ in 0..MAX_STEPS {
+            self.inv[..mm].copy_from_slice(&self.a[..mm]);
+            let (mut log2_det, mut ok) = ([0.0; LANES], [true; LANES]);
+            gauss_jordan_inverse(
+                &mut self.inv,
+                m,
+                &mut self.piv,
+                &mut self.gj_work,
+                &mut log2_det,
+                &mut ok,
+            );
+            let c: Lane = std::array::from_fn(|l| {
+                if scaled[l] && ok[l] {
+                    (-log2_det[l] / m as f64).exp2()
+                } else {
+                    1.0
+                }
+            });
+            let half_c: Lane = std::array::from_fn(|l| 0.5 * c[l]);
+            let half_inv_c: Lane = std::array::from_fn(|l| 0.5 / c[l]);
+            let (diff2, norm2) = step_a(&mut self.a[..mm], &self.inv[..mm], half_c, half_inv_c);
+            gemm_nt(&mut self.w, &self.inv, &self.q, m, false);
+            gemm_nt(&mut self.qn, &self.w, &self.inv, m, true);
+            step_q(&mut self.q[..mm], &self.qn[..mm], half_c, half_inv_c);
+            let mut running = false;
+            for l in 0..LANES {
+                if state[l] != Lane3::Running {
+                    continue;
+                }
+                let delta = (diff2[l] / norm2[l]).sqrt();
+                if !ok[l] || !delta.is_finite() {
+                    state[l] = Lane3::Failed;
+                    continue;
+                }
+                if delta < 1e-2 {
+                    scaled[l] = false;
+                }
+                if delta * delta <= 1e-3 * f64::EPSILON || delta <= 100.0 * f64::EPSILON {
+                    state[l] = Lane3::Converged;
+                    for (dst, src) in self.q_done[..mm].iter_mut().zip(&self.q[..mm]) {
+                        dst[l] = src[l];
+                    }
+                } else {
+                    running = true;
+                }
+            }
+            if !running {
+                break;
+            }
+        }
+        self.check(m, problems.len(), &state, out);
+    }
+
+    /// The residual, the stability certificate and `‖H‖₂` of every converged lane.
+    fn check(&mut self, m: usize, used: usize, state: &[Lane3; LANES], out: &mut [Outcome; LANES]) {
+        let mm = m * m;
+        // H' = Q/2, P' = H' D' (D'ᵀ is a0: gemm_nt gives Σ_k H'[i,k] D'ᵀ[j,k])
+        for (h, q) in self.w[..mm].iter_mut().zip(&self.q_done[..mm]) {
+            *h = std::array::from_fn(|l| 0.5 * q[l]);
+        }
+        gemm_nt(&mut self.qn, &self.w, &self.a0, m, false);
+        let (mut r2_bal, mut r2, mut k2, mut h2, mut d2, mut s4) = (
+            [0.0; LANES],
+            [0.0; LANES],
+            [0.0; LANES],
+            [0.0; LANES],
+            [0.0; LANES],
+            [0.0; LANES],
+        );
+        for j in 0..m {
+            for i in 0..m {
+                let (p_ij, p_ji) = (self.qn[j * m + i], self.qn[i * m + j]);
+                let (h, d) = (self.w[j * m + i], self.a0[j * m + i]);
+                for l in 0..LANES {
+                    let s2 = if i == j {
+                        self.s[i][l] * self.s[i][l]
+                    } else {
+                        0.0
+                    };
+                    let r = p_ij[l] + p_ji[l] + s2;
+                    let k = p_ij[l] - p_ji[l];
+                    // to the original coordinates: entry (i, j) over s_i s_j (exact)
+                    let w = 1.0 / (self.s[i][l] * self.s[j][l]);
+                    r2_bal[l] += r * r;
+                    r2[l] += (r * w) * (r * w);
+                    k2[l] += (k * w) * (k * w);
+                    h2[l] += h[l] * h[l];
+                    d2[l] += d[l] * d[l];
+                    s4[l] += s2 * s2;
+                }
+            }
+        }
+        for l in 0..LANES {
+            if l >= used {
+                out[l] = Outcome::Empty;
+                continue;
+            }
+            out[l] = Outcome::Fallback;
+            if state[l] != Lane3::Converged {
+                continue;
+            }
+            let bound = RESIDUAL_FACTOR
+                * m as f64
+                * f64::EPSILON
+                * (d2[l].sqrt() * h2[l].sqrt() + s4[l].sqrt());
+            let residual_ok = r2_bal[l].sqrt() <= bound;
+            let certified = f64::EPSILON.sqrt() * (k2[l] * 0.5).sqrt() < 0.5 * (1.0 - r2[l].sqrt());
+            if !(residual_ok && certified) {
+                continue;
+            }
+            // H = S⁻¹ H' S⁻¹, its largest eigenvalue, and H ≻ 0
+            for j in 0..m {
+                for i in 0..m {
+                    self.h[j * m + i] = self.w[j * m + i][l] / (self.s[i][l] * self.s[j][l]);
+                }
+            }
+            symmetric::tridiagonalize(
+                &mut self.h,
+                m,
+                &mut self.v,
+                &mut self.p,
+                &mut self.diag,
+                &mut self.offdiag,
+            );
+            let (d, e) = (&self.diag[..m], &self.offdiag[..m]);
+            let top = symmetric::max_eigenvalue_tridiagonal(d, e);
+            let floor = 16.0 * m as f64 * f64::EPSILON * top;
+            if top.is_finite() && top > 0.0 && symmetric::count_below(d, e, floor) == 0 {
+                out[l] = Outcome::Norm(top);
+            }
+        }
+    }
+
+    /// Packs problem matrices for the tests: `D'` of lane `l` from column-major `d`.
+    #[cfg(test)]
+    fn lane_a0(&self, m: usize, l: usize) -> Vec<f64> {
+        let mut out = vec![0.0; m * m];
+        crate::linalg::lanes::unpack(&mut out, l, &self.a0[..m * m]);
+        out
+    }
+}
+
+/// Where a lane's iteration stands.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Lane3 {
+    Running,
+    Converged,
+    Failed,
+}
+
+crate::simd::dispatch! {
+    /// `A ← c/2 · A + 1/(2c) · A⁻¹` in every lane; returns `‖A_new − A‖_F²` and
+    /// `‖A_new‖_F²` per lane.
+    fn step_a(a: &mut [Lane], inv: &[Lane], half_c: Lane, half_inv_c: Lane) -> (Lane, Lane) = step_a_impl;
+}
+
+/// The body of [`step_a`].
+#[inline(always)]
+fn step_a_impl(a: &mut [Lane], inv: &[Lane], half_c: Lane, half_inv_c: Lane) -> (Lane, Lane) {
+    let (mut diff2, mut norm2) = ([0.0; LANES], [0.0; LANES]);
+    for (x, y) in a.iter_mut().zip(inv) {
+        let new: Lane = std::array::from_fn(|l| half_c[l].mul_add(x[l], half_inv_c[l] * y[l]));
+        for l in 0..LANES {
+            let d = new[l] - x[l];
+            diff2[l] = d.mul_add(d, diff2[l]);
+            norm2[l] = new[l].mul_add(new[l], norm2[l]);
+        }
+        *x = new;
+    }
+    (diff2, norm2)
+}
+
+crate::simd::dispatch! {
+    /// `Q ← c/2 · Q + 1/(2c) · A⁻¹ Q A⁻ᵀ` in every lane.
+    fn step_q(q: &mut [Lane], qn: &[Lane], half_c: Lane, half_inv_c: Lane) = step_q_impl;
+}
+
+/// The body of [`step_q`].
+#[inline(always)]
+fn step_q_impl(q: &mut [Lane], qn: &[Lane], half_c: Lane, half_inv_c: Lane) {
+    for (x, y) in q.iter_mut().zip(qn) {
+        *x = std::array::from_fn(|l| half_c[l].mul_add(x[l], half_inv_c[l] * y[l]));
+    }
+}
+
+/// Packs `D'` and `s` for [`SignBatch::solve`] from an unbalanced matrix (tests only).
+#[cfg(test)]
+pub(crate) fn balanced(d: &nalgebra::DMatrix<f64>) -> (Vec<f64>, Vec<f64>) {
+    let mut db = d.clone();
+    let s = crate::linalg::balancing::balance(&mut db);
+    (db.as_slice().to_vec(), s)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use covib_testkit::{dense_hurwitz, kronecker_norm};
+    use nalgebra::DMatrix;
+
+    fn solve_all(ds: &[DMatrix<f64>]) -> [Outcome; LANES] {
+        let m = ds[0].nrows();
+        let packed: Vec<(Vec<f64>, Vec<f64>)> = ds.iter().map(balanced).collect();
+        let problems: Vec<(&[f64], &[f64])> =
+            packed.iter().map(|(d, s)| (&d[..], &s[..])).collect();
+        let mut batch = SignBatch::default();
+        let mut out = [Outcome::Empty; LANES];
+        batch.solve(m, &problems, &mut out);
+        // the packed D'ᵀ is the transpose of what was handed in
+        for (l, (d, _)) in packed.iter().enumerate() {
+            let a0 = batch.lane_a0(m, l);
+            for j in 0..m {
+                for i in 0..m {
+                    assert_eq!(a0[j * m + i], d[i * m + j]);
+                }
+            }
+        }
+        out
+    }
+
+    /// A lightly damped second-order system `[−C, −K; I, 0]` with `K = diag(ω²)` and
+    /// `C = 2ζ diag(ω)` plus a small non-proportional part, `ω` over two decades.
+    fn oscillators(n: usize, zeta: f64) -> DMatrix<f64> {
+        let w: Vec<f64> = (0..n).map(|i| 3.0 * 1.6f64.powi(i as i32)).collect();
+        let mut d = DMatrix::zeros(2 * n, 2 * n);
+        for i in 0..n {
+            for j in 0..n {
+                let mix = if i == j {
+                    0.0
+                } else {
+                    0.1 * zeta * (w[i] * w[j]).sqrt()
+                };
+                d[(i, j)] = -(if i == j { 2.0 * zeta * w[i] } else { mix });
+            }
+            d[(i, n + i)] = -w[i] * w[i];
+            d[(n + i, i)] = 1.0;
+        }
+        d
+    }
+
+    #[test]
+    fn norms_match_the_kronecker_solve() {
+        for m in [1usize, 2, 5, 12, 18] {
+            let ds: Vec<DMatrix<f64>> = (0..LANES as u64)
+                .map(|k| dense_hurwitz(m, 40 + k))
+                .collect();
+            let out = solve_all(&ds);
+            for (l, d) in ds.iter().enumerate() {
+                let want = kronecker_norm(d);
+                let Outcome::Norm(got) = out[l] else {
+                    panic!("m = {m}, lane {l}: {:?}", out[l])
+                };
+                assert!(
+                    (got - want).abs() <= 1e-12 * want,
+                    "m = {m}: {got} vs {want}"
+                );
+            }
+        }
+        // lightly damped, badly scaled second-order systems (damping ratios 1e-3 to 0.3)
+        let ds: Vec<DMatrix<f64>> = [1e-3, 1e-2, 0.05, 0.3]
+            .iter()
+            .map(|&z| oscillators(6, z))
+            .collect();
+        let out = solve_all(&ds);
+        for (l, d) in ds.iter().enumerate() {
+            let want = kronecker_norm(d);
+            let Outcome::Norm(got) = out[l] else {
+                panic!("lane {l}: {:?}", out[l])
+            };
+            assert!(
+                (got - want).abs() <= 1e-11 * want,
+                "lane {l}: {got} vs {want}"
+            );
+        }
+    }
+
+    /// A lane's result is the same to the bit whatever its lane-mates are, including
+    /// lane-mates that pivot differently, converge later or fail.
+    #[test]
+    fn lanes_do_not_interact() {
+        let m = 12;
+        let target = oscillators(6, 0.02);
+        let alone = solve_all(std::slice::from_ref(&target))[0];
+        let mates = [
+            vec![
+                target.clone(),
+                dense_hurwitz(m, 1),
+                oscillators(6, 1e-3),
+                dense_hurwitz(m, 2),
+            ],
+            vec![dense_hurwitz(m, 3), target.clone(), DMatrix::identity(m, m)],
+            vec![oscillators(6, 0.3), oscillators(6, 0.0), target.clone()],
+        ];
+        for (k, ds) in mates.iter().enumerate() {
+            let pos = ds.iter().position(|d| d == &target).unwrap();
+            let got = solve_all(ds)[pos];
+            let (Outcome::Norm(a), Outcome::Norm(b)) = (alone, got) else {
+                panic!("{alone:?} {got:?}")
+            };
+            assert_eq!(a.to_bits(), b.to_bits(), "mates {k}");
+        }
+    }
+
+    /// Matrices the rule rejects go to the Schur path: undamped, damped below `√ε`,
+    /// unstable; and so does a stable one whose sign-function residual misses the bound
+    /// (the residual grows with the conditioning, here at a damping ratio of 1e-6). A
+    /// damping ratio of 1e-4 passes every check.
+    #[test]
+    fn fallback_near_and_beyond_the_limit() {
+        let out = solve_all(&[
+            oscillators(6, 0.0),
+            oscillators(6, 1e-9),
+            DMatrix::<f64>::identity(12, 12),
+            oscillators(6, 1e-4),
+        ]);
+        assert_eq!(out[..3], [Outcome::Fallback; 3]);
+        let Outcome::Norm(h) = out[3] else {
+            panic!("{:?}", out[3])
+        };
+        let want = kronecker_norm(&oscillators(6, 1e-4));
+        assert!((h - want).abs() <= 1e-9 * want, "{h} vs {want}");
+        let out = solve_all(&[oscillators(3, 1e-6)]);
+        assert_eq!(out[0], Outcome::Fallback);
+    }
+}
