@@ -1,5 +1,5 @@
-//! End-to-end tests of `covib params`, `covib analyze` and `covib sweep` against
-//! `shared/spec/CLI.md`.
+//! End-to-end tests of `covib params`, `covib analyze` and `covib sweep` against the CLI
+//! contract (README.md, "The `covib` command").
 
 use covib_tests::{assert_error, run, stdout, temp_file};
 use proptest::prelude::*;
@@ -30,7 +30,7 @@ fn baseline_analyze_json_has_every_key() {
         assert!(m["oscillatory"].is_boolean());
     }
     let params = v["parameters"].as_object().unwrap();
-    assert_eq!(params.len(), covib_vehicle::REGISTRY.len());
+    assert_eq!(params.len(), covib_vehicle::registry::all().len());
     assert_eq!(params["l1"].as_f64(), Some(3.2));
     // The claim C1 (paper §4.5): γ_car much larger than γ_cab.
     assert!(
@@ -45,12 +45,36 @@ fn analyze_table_is_for_people() {
     let t = stdout(&o);
     assert!(t.contains("chassis-cab") && t.contains("chassis-carriage"));
     assert!(t.contains("frequency Hz"));
-    // MODEL.md §2: 7 oscillatory pairs at baseline, one table row each.
-    let rows = t
+    // docs/MODEL.md §2: 7 oscillatory pairs at baseline, one table row each, in the table
+    // of D_coupled's modes (the whole system's damped modes follow in a table of their own).
+    let coupled = t
+        .split("modes of D_coupled")
+        .nth(1)
+        .and_then(|r| r.split("normal modes of the whole system").next())
+        .expect("a D_coupled section before the normal modes");
+    let rows = coupled
         .lines()
         .filter(|l| l.split("  ").any(|c| c.trim() == "oscillatory"))
         .count();
     assert_eq!(rows, 7);
+    // The energy grid: one row per normal mode of the 15-DOF truck, each with one dominant
+    // DOF marked.
+    let grid = t
+        .split("normal modes of the whole system")
+        .nth(1)
+        .and_then(|r| r.split("damped modes").next())
+        .unwrap();
+    let rows: Vec<&str> = grid
+        .lines()
+        .filter(|l| {
+            l.split_whitespace()
+                .next()
+                .is_some_and(|w| w.parse::<usize>().is_ok())
+        })
+        .collect();
+    assert_eq!(rows.len(), 15, "{grid}");
+    assert!(rows.iter().all(|l| l.matches('*').count() == 1), "{grid}");
+    assert!(t.contains("static state under gravity") && t.contains("cab_mount_1"));
 }
 
 #[test]
@@ -113,16 +137,42 @@ fn every_problem_of_a_config_is_listed() {
 }
 
 #[test]
-fn unstable_system_is_an_error_naming_the_eigenvalue() {
-    // Without any damping the system is conservative: no attenuation coefficient exists.
-    let zero: Vec<String> = covib_vehicle::REGISTRY
+fn undamped_system_keeps_its_modes_and_warns_that_lambda_is_undefined() {
+    // Without any damping the system is conservative: no attenuation coefficient exists,
+    // but the modes, γ and the static state do (docs/SYSTEM.md "Names and errors").
+    let zero: Vec<String> = covib_vehicle::registry::all()
         .iter()
         .filter(|s| s.name.starts_with("c_") && !s.name.starts_with("c_tyre"))
         .map(|s| format!("\"{}\": 0", s.name))
         .collect();
     let f = temp_file(&format!("{{{}}}", zero.join(",")));
-    let err = assert_error(&run(&["analyze", "--config", f.path().to_str().unwrap()]));
-    assert!(err.contains("eigenvalue"), "{err}");
+    let path = f.path().to_str().unwrap();
+    let o = run(&["analyze", "--config", path, "--format", "json"]);
+    assert!(o.status.success(), "{}", covib_tests::stderr(&o));
+    let err = covib_tests::stderr(&o);
+    assert!(
+        err.starts_with("warning: ") && err.contains("eigenvalue"),
+        "{err}"
+    );
+    assert!(
+        err.contains("c_cab1 = 0"),
+        "the warning names the changed values: {err}"
+    );
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert!(v["attenuation"]["cab"].is_null() && v["attenuation"]["carriage"].is_null());
+    assert!(v["coupling"]["cab"].as_f64().unwrap() > 0.0);
+    // Undamped: every mode of D_coupled is a pair on the imaginary axis.
+    let modes = v["modes"].as_array().unwrap();
+    assert_eq!(modes.len(), 9);
+    assert!(
+        modes
+            .iter()
+            .all(|m| m["damping_ratio"].as_f64().unwrap().abs() < 1e-9)
+    );
+    assert_eq!(v["normal_modes"].as_array().unwrap().len(), 15);
+    let t = run(&["analyze", "--config", path]);
+    assert!(t.status.success());
+    assert!(stdout(&t).contains("undefined"), "{}", stdout(&t));
 }
 
 #[test]
@@ -149,7 +199,7 @@ fn other_bad_inputs_are_errors() {
 fn params_lists_every_parameter_in_every_format() {
     let v = json(&["params", "--format", "json"]);
     let rows = v["parameters"].as_array().unwrap();
-    assert_eq!(rows.len(), covib_vehicle::REGISTRY.len());
+    assert_eq!(rows.len(), covib_vehicle::registry::all().len());
     assert_eq!(rows.iter().filter(|r| r["role"] == "design").count(), 52);
     assert_eq!(rows.iter().filter(|r| r["study"] == true).count(), 55);
     let l1 = rows.iter().find(|r| r["name"] == "l1").unwrap();
@@ -157,7 +207,10 @@ fn params_lists_every_parameter_in_every_format() {
     assert!((l1["lower"].as_f64().unwrap() - 2.88).abs() < 1e-12); // Table 1
     let csv = stdout(&run(&["params", "--format", "csv"]));
     assert!(csv.starts_with("name,meaning,unit,baseline,lower,upper,role,study\n"));
-    assert_eq!(csv.lines().count(), covib_vehicle::REGISTRY.len() + 1);
+    assert_eq!(
+        csv.lines().count(),
+        covib_vehicle::registry::all().len() + 1
+    );
     let table = stdout(&run(&["params"]));
     assert!(table.contains("k_sus4") && table.contains("N/m"));
 }
@@ -197,25 +250,76 @@ fn sweep_formats_agree() {
     assert_eq!(first, steps[0]["gamma_cab"].as_f64().unwrap());
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig { cases: 12, ..ProptestConfig::default() })]
+#[test]
+fn analyze_mode_fields_agree_with_their_eigenvalue() {
+    let v = json(&["analyze", "--format", "json"]);
+    let coords: Vec<(String, String)> = ["chassis", "cab", "carriage"]
+        .iter()
+        .flat_map(|b| ["bounce", "roll", "pitch"].map(|m| (b.to_string(), m.to_string())))
+        .collect();
+    for m in v["modes"].as_array().unwrap() {
+        let (re, im) = (
+            m["eigenvalue"]["re"].as_f64().unwrap(),
+            m["eigenvalue"]["im"].as_f64().unwrap(),
+        );
+        let r = re.hypot(im);
+        let oscillatory = m["oscillatory"].as_bool().unwrap();
+        // An oscillatory pair is listed once, by its eigenvalue with im > 0.
+        assert_eq!(oscillatory, im > 0.0, "{m}");
+        // MODEL.md §2: f = |s|/2π, ζ = −Re s/|s| (1 for a real, decaying eigenvalue).
+        let f = m["frequency_hz"].as_f64().unwrap();
+        assert!(
+            (f * 2.0 * std::f64::consts::PI / r - 1.0).abs() < 1e-12,
+            "{m}"
+        );
+        let zeta = m["damping_ratio"].as_f64().unwrap();
+        assert!((zeta - (-re / r)).abs() < 1e-12, "{m}");
+        // A time constant 1/|s| for real modes only.
+        match m.get("time_constant_s") {
+            Some(tc) => {
+                assert!(!oscillatory, "{m}");
+                assert!((tc.as_f64().unwrap() * r - 1.0).abs() < 1e-12, "{m}");
+            }
+            None => assert!(oscillatory, "a real mode has a time constant: {m}"),
+        }
+        let d = &m["dominant"];
+        let (body, motion) = (d["body"].as_str().unwrap(), d["motion"].as_str().unwrap());
+        assert!(
+            coords.iter().any(|(b, dof)| b == body && dof == motion),
+            "{body} {motion} is a coordinate of the truck"
+        );
+        let share = d["kinetic_energy_share"].as_f64().unwrap();
+        // The largest of nine shares that sum to 1: at least 1/9.
+        assert!(share > 1.0 / 9.0 - 1e-12 && share <= 1.0 + 1e-12, "{m}");
+    }
+}
 
-    /// Any configuration inside the study bounds analyzes without error (here through the
-    /// binary, for a random subset of six study variables at random in-bound values).
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 16, ..ProptestConfig::default() })]
+
+    /// Any configuration inside the study bounds, all 55 study variables at random values,
+    /// gives through the binary exactly the γ and λ the library computes for it.
     #[test]
-    fn any_config_inside_the_study_bounds_analyzes(
-        picks in proptest::collection::vec((0usize..55, 0.0f64..=1.0), 6)
+    fn binary_and_library_agree_on_any_config_inside_the_study_bounds(
+        u in proptest::collection::vec(0.0f64..=1.0, 55)
     ) {
         let study: Vec<_> = covib_vehicle::registry::study_variables().collect();
-        let entries: Vec<String> = picks
-            .iter()
-            .map(|&(i, u)| {
-                let s = study[i];
-                format!("\"{}\": {}", s.name, s.lower() + u * (s.upper() - s.lower()))
-            })
-            .collect();
-        let f = temp_file(&format!("{{{}}}", entries.join(",")));
+        prop_assert_eq!(study.len(), 55);
+        let mut params = covib_vehicle::Params::baseline();
+        let mut cfg = serde_json::Map::new();
+        for (s, u) in study.iter().zip(&u) {
+            let x = s.lower() + u * (s.upper() - s.lower());
+            params.set(&s.name, x).unwrap();
+            cfg.insert(s.name.to_string(), serde_json::json!(x));
+        }
+        let f = temp_file(&Value::Object(cfg).to_string());
         let o = run(&["analyze", "--config", f.path().to_str().unwrap(), "--format", "json"]);
         prop_assert!(o.status.success(), "{}", covib_tests::stderr(&o));
+        let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+        let c = covib_vehicle::analyze(&params).unwrap().coefficients;
+        prop_assert_eq!(v["coupling"]["cab"].as_f64(), Some(c.gamma_cab));
+        prop_assert_eq!(v["coupling"]["carriage"].as_f64(), Some(c.gamma_car));
+        prop_assert_eq!(v["attenuation"]["cab"].as_f64(), Some(c.lambda_cab));
+        prop_assert_eq!(v["attenuation"]["carriage"].as_f64(), Some(c.lambda_car));
     }
 }

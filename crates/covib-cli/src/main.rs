@@ -1,21 +1,33 @@
-//! `covib`: the command-line tool of the covib toolkit (spec: `shared/spec/CLI.md`).
+//! `covib`: the command-line tool of the covib toolkit (interface: README.md, `covib --help`).
 //!
-//! Every subcommand runs on the embedded baseline truck unless `--config FILE` names a JSON
-//! object of parameter overrides. Errors go to stderr as lines starting with `error:`, the exit
-//! code is 2, and nothing is written to stdout.
+//! Every subcommand runs on the system of `--system FILE` (docs/SYSTEM.md), or on the
+//! embedded truck (examples/systems/truck.toml) without it; `--config FILE` names a JSON
+//! object of parameter overrides. Errors go to stderr: the lines of the message start with
+//! `error:` (clap's usage hints follow them as they are), the exit code is 2, and nothing is
+//! written to stdout. Commands that write files (`study`) write them through [`outdir`]
+//! (protected folders, `run.json`), show progress through [`progress`] and end with a summary.
 
 mod analyze;
+mod args;
+mod check;
+mod limits;
+mod modes_text;
+mod outdir;
 mod output;
 mod params;
+mod progress;
 mod road;
 mod simulate;
 mod study;
+mod summary;
 mod sweep;
+mod system;
 
 use clap::{Parser, Subcommand};
 
-/// Coupled vibration of road vehicles: coupling and attenuation coefficients, ride response and
-/// design studies for the three-axle truck of Zhang et al. (2015).
+/// Coupled vibration of road vehicles and other multi-supported systems: modes, coupling and
+/// attenuation coefficients, ride response and design studies of any system described in a
+/// file (--system FILE; default: the three-axle truck of Zhang et al. 2015).
 #[derive(Debug, Parser)]
 #[command(name = "covib", version, about, long_about = None)]
 struct Cli {
@@ -25,9 +37,11 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// Validate a system file and print what it holds.
+    Check(check::Args),
     /// Every parameter: name, meaning, unit, baseline, bounds and role.
     Params(params::Args),
-    /// Coupling and attenuation coefficients and modes.
+    /// Modes, energy distribution, static state, coupling and attenuation coefficients.
     Analyze(analyze::Args),
     /// One-at-a-time sweep of one or more parameters together.
     Sweep(sweep::Args),
@@ -40,7 +54,7 @@ enum Command {
 }
 
 fn main() {
-    let cli = match Cli::try_parse() {
+    let cli = match args::parse::<Cli>() {
         Ok(cli) => cli,
         Err(e) => {
             use clap::error::ErrorKind;
@@ -48,10 +62,12 @@ fn main() {
                 print!("{e}");
                 std::process::exit(0);
             }
-            output::fail_lines(&e.to_string());
+            eprint!("{}", args::clap_error_text(&e));
+            std::process::exit(2);
         }
     };
     let result = match cli.command {
+        Command::Check(a) => check::run(&a),
         Command::Params(a) => params::run(&a),
         Command::Analyze(a) => analyze::run(&a),
         Command::Sweep(a) => sweep::run(&a),
@@ -62,4 +78,12 @@ fn main() {
     if let Err(e) = result {
         output::fail(&e);
     }
+}
+
+/// DOF names of a body as the file writes them: `z, rx, ry`.
+pub(crate) fn read_dof_names(dofs: &[covib_mount::Dof]) -> String {
+    dofs.iter()
+        .map(|d| covib_system::dof_name(*d))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
