@@ -172,9 +172,12 @@ impl Analyzer {
                 .iter()
                 .any(|m| m.fallback)
             {
-                // rebuild this design's matrices and solve the handed-back ones
-                self.prepare(&asms[design], basis, sprung)
-                    .expect("prepared once already");
+                // rebuild this design's matrices and solve the handed-back ones (the
+                // preparation succeeded once on the same input; an error is kept anyway)
+                if let Err(e) = self.prepare(&asms[design], basis, sprung) {
+                    out[design] = Err(e);
+                    continue;
+                }
                 let ns = self.n_states();
                 let cap = default_iteration_cap(ns);
                 for idx in slots.clone() {

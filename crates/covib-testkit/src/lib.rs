@@ -7,8 +7,11 @@
 //!   `O(n⁶)`, fine for the sizes of the tests (up to about 40 states).
 //! - Seeded test matrices from a fixed linear congruential generator (the same matrices on
 //!   every platform and with every version of the random-number crates).
+//! - [`systems`]: seeded synthetic chains of rigid bodies on mounts, of any size.
 
 use nalgebra::DMatrix;
+
+pub mod systems;
 
 /// `H` solving `Dᵀ H + H D + I = 0` through its Kronecker form (see the crate docs).
 ///

@@ -3,9 +3,11 @@
 //! agrees with the reference; and the fast path's `‖H‖₂` of every matrix the coupling
 //! analysis solves (`D_coupled` and, for each coupling, the two blocks of
 //! `D_coupled − A_i`) agrees with an independent solve of eq 29 through its Kronecker form
-//! `(I⊗Dᵀ + Dᵀ⊗I) vec(H) = −vec(I)` (dense LU, no Schur form), to 1e-11 relative.
+//! `(I⊗Dᵀ + Dᵀ⊗I) vec(H) = −vec(I)` (dense LU, no Schur form), to 1e-11 relative; and so do
+//! the `λ_i` of the batched path (`Analyzer::analyze_batch`, the sign-function solver)
+//! for batches of such configurations.
 
-use covib_coupling::LyapunovWorkspace;
+use covib_coupling::{Analyzer, LyapunovWorkspace};
 use covib_testkit::kronecker_norm;
 use covib_vehicle::{Params, TruckAnalyzer, analysis::state_space, analyze, registry};
 use nalgebra::DMatrix;
@@ -60,6 +62,33 @@ proptest! {
             let fast = ws.inspection_norm(&sub).unwrap();
             let want = kronecker_norm(&sub);
             prop_assert!((fast - want).abs() <= 1e-11 * want, "{m} states: fast {fast} vs Kronecker {want}");
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 6, ..ProptestConfig::default() })]
+
+    #[test]
+    fn batched_lambdas_match_the_kronecker_solve(u in proptest::collection::vec(0.0f64..=1.0, 55 * 5)) {
+        let configs: Vec<Params> = u.chunks(55).map(config).collect();
+        let asms: Vec<_> = configs.iter().map(|p| covib_vehicle::truck::assemble(p).unwrap()).collect();
+        let mut out = Vec::new();
+        Analyzer::new().analyze_batch(&asms, "chassis", &["cab", "carriage"], &mut out);
+        for (p, got) in configs.iter().zip(&out) {
+            let d = state_space(p).unwrap().d_coupled().clone();
+            let norm = |idx: Vec<usize>| {
+                let m = idx.len();
+                kronecker_norm(&DMatrix::from_fn(m, m, |i, j| d[(idx[i], idx[j])]))
+            };
+            // D − A_i is block diagonal: its ‖H‖₂ is the larger of its two blocks' (eq 30)
+            let h = norm((0..18).collect());
+            let cab = h / norm((6..12).collect()).max(norm((0..6).chain(12..18).collect()));
+            let car = h / norm((12..18).collect()).max(norm((0..12).collect()));
+            let got = &got.as_ref().unwrap().lambda;
+            for (g, w) in got.iter().zip([cab, car]) {
+                prop_assert!((g - w).abs() <= 1e-11 * w, "batch {g} vs Kronecker {w}");
+            }
         }
     }
 }

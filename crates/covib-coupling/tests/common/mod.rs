@@ -2,33 +2,11 @@
 //! covib-testkit's Kronecker form).
 #![allow(dead_code)]
 
-use covib_mount::{Assembly, BodyBlock};
+use covib_mount::Assembly;
+pub use covib_testkit::systems::{add_mount, assembly};
 use nalgebra::DMatrix;
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
-
-/// An assembly from bodies `(name, ndof)` (in `q` order) and global matrices.
-pub fn assembly(
-    bodies: &[(&str, usize)],
-    m: DMatrix<f64>,
-    c: DMatrix<f64>,
-    k: DMatrix<f64>,
-) -> Assembly {
-    let mut offset = 0;
-    let bodies = bodies
-        .iter()
-        .map(|&(name, ndof)| {
-            let b = BodyBlock {
-                name: name.to_string(),
-                offset,
-                ndof,
-            };
-            offset += ndof;
-            b
-        })
-        .collect();
-    Assembly { bodies, m, c, k }
-}
 
 /// Chassis `m1` on a ground spring-damper `(k1, c1)`, one sprung mass `m2` on `(k2, c2)`:
 /// `M = diag(m1, m2)`, `K = [k1 + k2, -k2; -k2, k2]`, `C` alike.
@@ -39,36 +17,6 @@ pub fn two_mass(m1: f64, m2: f64, k1: f64, c1: f64, k2: f64, c2: f64) -> Assembl
         DMatrix::from_row_slice(2, 2, &[c1 + c2, -c2, -c2, c2]),
         DMatrix::from_row_slice(2, 2, &[k1 + k2, -k2, -k2, k2]),
     )
-}
-
-/// Adds a mount of stiffness `k` and damping `c` with rows `e_s` on body `s` and `e_b` on
-/// body `b` (`None` = ground): deformation `Δ = e_s q_s - e_b q_b` (MODEL.md §1).
-pub fn add_mount(
-    asm: &mut Assembly,
-    s: usize,
-    e_s: &[f64],
-    b: Option<(usize, &[f64])>,
-    k: f64,
-    c: f64,
-) {
-    let n = asm.m.nrows();
-    let mut e = vec![0.0; n];
-    let os = asm.bodies[s].offset;
-    for (i, v) in e_s.iter().enumerate() {
-        e[os + i] += v;
-    }
-    if let Some((b, e_b)) = b {
-        let ob = asm.bodies[b].offset;
-        for (i, v) in e_b.iter().enumerate() {
-            e[ob + i] -= v;
-        }
-    }
-    for i in 0..n {
-        for j in 0..n {
-            asm.k[(i, j)] += k * e[i] * e[j];
-            asm.c[(i, j)] += c * e[i] * e[j];
-        }
-    }
 }
 
 /// A random SPD mass block.

@@ -1,0 +1,204 @@
+//! `Analyzer::analyze_batch` against the single-design `Analyzer::analyze` (the Schur
+//! path) and against covib-testkit's Kronecker-form solve of eq 29: the same `γ_i` to the
+//! bit, `λ_i` within 1e-11 relative; a design's results independent of the rest of its
+//! batch and of the order; designs the sign solver hands back (undamped, unstable, damped
+//! near the rule's limit) and designs that cannot be prepared get `analyze`'s verdict.
+
+mod common;
+
+use common::{random_layout, truck, truck_with};
+use covib_coupling::{Analyzer, Coefficients, StateSpace};
+use covib_mount::Assembly;
+use covib_testkit::kronecker_norm;
+use covib_testkit::systems::{body_chain, chain_names};
+use proptest::prelude::*;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+type Outcome = Result<Coefficients, String>;
+
+fn batch(asms: &[Assembly], basis: &str, sprung: &[&str]) -> Vec<Outcome> {
+    let mut an = Analyzer::new();
+    let mut out = Vec::new();
+    an.analyze_batch(asms, basis, sprung, &mut out);
+    out.into_iter()
+        .map(|r| r.map_err(|e| e.to_string()))
+        .collect()
+}
+
+fn single(asm: &Assembly, basis: &str, sprung: &[&str]) -> Outcome {
+    Analyzer::new()
+        .analyze(asm, basis, sprung)
+        .map_err(|e| e.to_string())
+}
+
+/// `λ_i = ‖H(D)‖₂ / ‖H(D − A_i)‖₂` (eq 30) by the Kronecker oracle.
+fn kronecker_lambda(asm: &Assembly, basis: &str, sprung: &[&str]) -> Vec<f64> {
+    let ss = StateSpace::new(asm, basis, sprung).unwrap();
+    let d = ss.d_coupled();
+    let h = kronecker_norm(d);
+    (0..ss.n_couplings())
+        .map(|i| h / kronecker_norm(&(d - ss.a(i).unwrap())))
+        .collect()
+}
+
+fn assert_close(got: &[f64], want: &[f64], tol: f64, what: &str) {
+    assert_eq!(got.len(), want.len(), "{what}");
+    for (g, w) in got.iter().zip(want) {
+        assert!((g - w).abs() <= tol * w.abs(), "{what}: {g} vs {w}");
+    }
+}
+
+/// Checks a batch against `analyze`, design by design, and the first `oracle` designs
+/// against the Kronecker solve too (it costs `O(n⁶)`).
+fn check_batch(asms: &[Assembly], basis: &str, sprung: &[&str], oracle: usize, tol: f64) {
+    let got = batch(asms, basis, sprung);
+    assert_eq!(got.len(), asms.len());
+    for (k, (asm, got)) in asms.iter().zip(&got).enumerate() {
+        let want = single(asm, basis, sprung).unwrap();
+        let got = got.as_ref().unwrap();
+        let g: Vec<u64> = got.gamma.iter().map(|v| v.to_bits()).collect();
+        let w: Vec<u64> = want.gamma.iter().map(|v| v.to_bits()).collect();
+        assert_eq!(g, w, "design {k}: γ");
+        assert_close(
+            &got.lambda,
+            &want.lambda,
+            tol,
+            &format!("design {k}: λ vs Schur"),
+        );
+        if k < oracle {
+            let want = kronecker_lambda(asm, basis, sprung);
+            assert_close(
+                &got.lambda,
+                &want,
+                tol,
+                &format!("design {k}: λ vs Kronecker"),
+            );
+        }
+    }
+}
+
+#[test]
+fn trucks_match_analyze_and_the_kronecker_solve() {
+    // the symmetric truck splits into subsystems of 12 and 6 states; moving the front cab
+    // mounts keeps the split, the damping scale changes the conditioning
+    let asms: Vec<Assembly> = (0..9)
+        .map(|k| truck_with(0.6 + 0.1 * k as f64, 0.5 + 0.25 * k as f64))
+        .chain([truck()])
+        .collect();
+    check_batch(&asms, "chassis", &["cab", "carriage"], asms.len(), 1e-11);
+}
+
+#[test]
+fn body_chains_of_every_size_match() {
+    // 12 to 36 states, nothing decoupled; five designs per size (one full batch of four
+    // and a lone one); at 36 states one design against the oracle
+    for bodies in [2usize, 3, 4, 6] {
+        let (basis, sprung) = chain_names(bodies);
+        let sprung: Vec<&str> = sprung.iter().map(String::as_str).collect();
+        let asms: Vec<Assembly> = (0..5).map(|s| body_chain(bodies, 100 + s)).collect();
+        check_batch(
+            &asms,
+            &basis,
+            &sprung,
+            if bodies < 6 { 5 } else { 1 },
+            1e-11,
+        );
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(12))]
+
+    /// Random layouts of mixed body sizes, several per batch. Their damping ratios reach
+    /// about 4·10⁻³, where the condition number of `H` is about 4·10⁶ and the Schur path
+    /// and the Kronecker solve themselves differ by 4·10⁻¹¹ relative (seed
+    /// 16614462192499621258): hence 1e-9 here.
+    #[test]
+    fn random_layouts_match(seed in any::<u64>(), nb in 1usize..4, n1 in 1usize..4, n2 in 1usize..4, count in 1usize..7) {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let asms: Vec<Assembly> = (0..count).map(|_| random_layout(&mut rng, nb, &[n1, n2])).collect();
+        check_batch(&asms, "basis", &["s0", "s1"], asms.len(), 1e-9);
+    }
+}
+
+/// A design's bits do not depend on its batch-mates nor on the order of the batch.
+#[test]
+fn results_do_not_depend_on_the_rest_of_the_batch() {
+    let (basis, sprung) = chain_names(3);
+    let sprung: Vec<&str> = sprung.iter().map(String::as_str).collect();
+    let asms: Vec<Assembly> = (0..7).map(|s| body_chain(3, s)).collect();
+    let all = batch(&asms, &basis, &sprung);
+    let mut reversed: Vec<Assembly> = asms.clone();
+    reversed.reverse();
+    let rev = batch(&reversed, &basis, &sprung);
+    for (k, asm) in asms.iter().enumerate() {
+        let alone = batch(std::slice::from_ref(asm), &basis, &sprung);
+        let bits = |o: &Outcome| {
+            let c = o.as_ref().unwrap();
+            c.gamma
+                .iter()
+                .chain(&c.lambda)
+                .map(|v| v.to_bits())
+                .collect::<Vec<u64>>()
+        };
+        assert_eq!(bits(&all[k]), bits(&alone[0]), "design {k} alone");
+        assert_eq!(
+            bits(&all[k]),
+            bits(&rev[asms.len() - 1 - k]),
+            "design {k} reversed"
+        );
+    }
+    // a reused analyzer and output vector give the same bits
+    let mut an = Analyzer::new();
+    let mut out = Vec::new();
+    an.analyze_batch(&asms[..3], &basis, &sprung, &mut out);
+    an.analyze_batch(&asms, &basis, &sprung, &mut out);
+    for (k, o) in out.iter().enumerate() {
+        let o = o.as_ref().unwrap();
+        let c = all[k].as_ref().unwrap();
+        assert_eq!(o.lambda, c.lambda, "reused, design {k}");
+    }
+}
+
+/// Designs the sign solver must hand back get `analyze`'s verdict: an undamped truck (not
+/// asymptotically stable: `analyze` errs), a truck damped near the rule's limit, a design
+/// whose mass matrix is singular (it cannot be prepared), among good designs.
+#[test]
+fn handed_back_and_failing_designs_get_the_verdict_of_analyze() {
+    let mut singular = truck();
+    singular.m[(4, 4)] = 0.0;
+    let asms = vec![
+        truck(),
+        truck_with(0.977, 0.0),
+        truck_with(0.977, 1e-7),
+        singular,
+        truck_with(0.8, 1.0),
+        truck_with(0.977, -1.0),
+    ];
+    let sprung = ["cab", "carriage"];
+    let got = batch(&asms, "chassis", &sprung);
+    for (k, (asm, got)) in asms.iter().zip(&got).enumerate() {
+        match (single(asm, "chassis", &sprung), got) {
+            (Err(want), Err(got)) => assert_eq!(got, &want, "design {k}"),
+            (Ok(want), Ok(got)) => {
+                assert_eq!(got.gamma, want.gamma, "design {k}");
+                assert_close(&got.lambda, &want.lambda, 1e-11, &format!("design {k}"));
+            }
+            (want, got) => panic!("design {k}: batch {got:?}, analyze {want:?}"),
+        }
+    }
+    assert!(got[1].is_err() && got[3].is_err() && got[5].is_err());
+    assert!(got[0].is_ok() && got[4].is_ok());
+}
+
+/// An empty batch gives an empty output; the output shrinks to the batch.
+#[test]
+fn output_has_the_length_of_the_batch() {
+    let mut an = Analyzer::new();
+    let mut out = vec![Ok(Coefficients::default()); 3];
+    an.analyze_batch(&[], "chassis", &["cab", "carriage"], &mut out);
+    assert!(out.is_empty());
+    an.analyze_batch(&[truck()], "chassis", &["cab", "carriage"], &mut out);
+    assert_eq!(out.len(), 1);
+}
