@@ -1,16 +1,15 @@
 //! The fast path for design studies: `γ_i` and `λ_i` of an assembly with a reusable
 //! workspace.
 //!
-//! Removing coupling `i` leaves `D_coupled − A_i` block diagonal after reordering the states:
-//! the sprung body `S_i` interacts with the basis only (anything else is rejected as
-//! [`crate::CouplingError::UncoveredInteraction`]), so its rows and columns decouple from the
-//! rest. The Lyapunov solution of a block-diagonal matrix is block diagonal, hence
-//! `‖H(D_coupled − A_i)‖₂ = max(‖H(D_Si)‖₂, ‖H(D_rest)‖₂)` with `D_rest` the principal
-//! submatrix of `D_coupled` without the states of `S_i`. Each `‖H‖₂` comes from the crate's
-//! own small-matrix Schur kernel (after balancing) and Bartels-Stewart, applied to each
-//! exactly decoupled subsystem of the matrix on its own (the same argument once more: a
-//! vehicle symmetric left to right has its roll motions decoupled from bounce and pitch);
-//! see [`crate::LyapunovWorkspace`].
+//! `D_coupled` is built directly from the assembly (every block, so interactions between
+//! sprung bodies too), and `λ_i` takes `‖H‖₂` of the whole `D_coupled − A_i`: the matrix
+//! with the blocks `(S_i, B)` and `(B, S_i)` cleared. The fast Lyapunov path splits every
+//! matrix into its exactly decoupled subsystems ([`crate::LyapunovWorkspace`]), so when
+//! `S_i` interacts with the basis only, `D_coupled − A_i` falls apart into `S_i` and the
+//! rest (and further, such as the roll and the bounce-pitch motions of a vehicle that is
+//! symmetric left to right), each solved on its own, and `‖H‖₂` is the largest of their
+//! norms; when `S_i` interacts with another sprung body, the blocks stay joined, as they
+//! must.
 
 // Index loops mirror the textbook (LAPACK) formulation of these kernels.
 #![allow(clippy::needless_range_loop)]
@@ -30,18 +29,26 @@ pub struct Coefficients {
     pub lambda: Vec<f64>,
 }
 
-/// Reusable workspace for [`Analyzer::analyze`]: after the first call with a given system
-/// size it allocates nothing.
+/// Reusable workspace for [`Analyzer::analyze`] and [`Analyzer::analyze_batch`]: after the
+/// first call with a given system size (and batch size) it allocates nothing.
 #[derive(Debug, Clone, Default)]
 pub struct Analyzer {
+    /// The basis and the sprung bodies as state positions.
     slots: Vec<Slot>,
-    d: Vec<f64>,
+    /// `D_coupled`, column-major.
+    pub(crate) d: Vec<f64>,
+    /// `D_coupled − A_i` of the coupling in hand.
+    pub(crate) d_removed: Vec<f64>,
+    /// `M_r⁻¹` of the body in hand.
     minv: Vec<f64>,
+    /// Cholesky factor for `minv`.
     work: Vec<f64>,
-    idx_all: Vec<usize>,
-    idx_one: Vec<usize>,
-    idx_rest: Vec<usize>,
-    lyap: LyapunovWorkspace,
+    /// `0..n_states`.
+    pub(crate) idx_all: Vec<usize>,
+    /// The Lyapunov solver's buffers.
+    pub(crate) lyap: LyapunovWorkspace,
+    /// The buffers of [`Analyzer::analyze_batch`].
+    pub(crate) batch: crate::batch::BatchWorkspace,
 }
 
 impl Analyzer {
@@ -88,13 +95,41 @@ impl Analyzer {
         sprung: &[&str],
         out: &mut Coefficients,
     ) -> Result<()> {
+        self.prepare(asm, basis, sprung)?;
+        self.gamma_into(&mut out.gamma);
+        out.lambda.clear();
+        let ns = self.n_states();
+        let cap = default_iteration_cap(ns);
+        let h_full = self
+            .lyap
+            .norm_of_submatrix(&self.d[..ns * ns], ns, &self.idx_all, cap)?;
+        for i in 0..self.n_couplings() {
+            self.build_removed(i);
+            let h =
+                self.lyap
+                    .norm_of_submatrix(&self.d_removed[..ns * ns], ns, &self.idx_all, cap)?;
+            out.lambda.push(h_full / h);
+        }
+        Ok(())
+    }
+
+    /// Checks the assembly, resolves the bodies and builds `D_coupled`.
+    pub(crate) fn prepare(&mut self, asm: &Assembly, basis: &str, sprung: &[&str]) -> Result<()> {
         resolve(asm, basis, sprung, &mut self.slots)?;
-        self.build_d(asm)?;
+        self.build_d(asm)
+    }
+
+    /// Number of couplings of the prepared system.
+    pub(crate) fn n_couplings(&self) -> usize {
+        self.slots.len() - 1
+    }
+
+    /// `γ_i = ‖A_i‖_F / ‖D_coupled‖_F` of the prepared system into `gamma` (eq 26).
+    pub(crate) fn gamma_into(&self, gamma: &mut Vec<f64>) {
         let ns = self.n_states();
         let d = &self.d[..ns * ns];
         let d_norm2: f64 = d.iter().map(|v| v * v).sum();
-        out.gamma.clear();
-        out.lambda.clear();
+        gamma.clear();
         let basis_slot = self.slots[0];
         for s in &self.slots[1..] {
             // A_i holds the blocks (S_i, B) and (B, S_i) of D_coupled (eq 25)
@@ -106,27 +141,39 @@ impl Analyzer {
                     }
                 }
             }
-            out.gamma.push((a2 / d_norm2).sqrt());
+            gamma.push((a2 / d_norm2).sqrt());
         }
-        let cap = default_iteration_cap(ns);
-        let h_full = self.lyap.norm_of_submatrix(d, ns, &self.idx_all, cap)?;
-        for s in &self.slots[1..] {
-            let states = s.state_offset..s.state_offset + 2 * s.ndof;
-            self.idx_one.clear();
-            self.idx_one.extend(states.clone());
-            self.idx_rest.clear();
-            self.idx_rest
-                .extend((0..ns).filter(|i| !states.contains(i)));
-            let h_s = self.lyap.norm_of_submatrix(d, ns, &self.idx_one, cap)?;
-            let h_rest = self.lyap.norm_of_submatrix(d, ns, &self.idx_rest, cap)?;
-            out.lambda.push(h_full / h_s.max(h_rest));
+    }
+
+    /// `D_coupled − A_i` of the prepared system into `d_removed`: the blocks `(S_i, B)` and
+    /// `(B, S_i)` cleared (eq 25).
+    pub(crate) fn build_removed(&mut self, i: usize) {
+        let ns = self.n_states();
+        let (basis_slot, s) = (self.slots[0], self.slots[i + 1]);
+        let removed = &mut self.d_removed[..ns * ns];
+        removed.copy_from_slice(&self.d[..ns * ns]);
+        for (r, c) in [(&s, &basis_slot), (&basis_slot, &s)] {
+            for j in c.state_offset..c.state_offset + 2 * c.ndof {
+                removed[j * ns + r.state_offset..j * ns + r.state_offset + r.ndof].fill(0.0);
+            }
         }
-        Ok(())
+    }
+
+    /// Matrix `t` of the prepared system: `D_coupled` for `t = 0`, else `D_coupled − A_t`
+    /// (built by [`Analyzer::build_removed`]).
+    pub(crate) fn matrix(&self, t: usize) -> &[f64] {
+        let ns = self.n_states();
+        if t == 0 {
+            &self.d[..ns * ns]
+        } else {
+            &self.d_removed[..ns * ns]
+        }
     }
 
     /// Builds `D_coupled` directly: block `(r, s)` of the velocity rows is
-    /// `-M_r⁻¹ [C_global(r, s), K_global(r, s)]` for `r = s` or a (basis, sprung) pair,
-    /// which is `D_r` on the diagonal (eqs 18-19) and `A_rs` off it (eqs 20-21).
+    /// `-M_r⁻¹ [C_global(r, s), K_global(r, s)]`, which is `D_r` on the diagonal (eqs 18-19)
+    /// and `A_rs` off it (eqs 20-21); an off-diagonal block whose `C` and `K` blocks are zero
+    /// is skipped (it stays zero).
     fn build_d(&mut self, asm: &Assembly) -> Result<()> {
         let ndof_total = asm.m.nrows();
         let ndof: usize = self.slots.iter().map(|s| s.ndof).sum();
@@ -135,6 +182,7 @@ impl Analyzer {
         self.idx_all.extend(0..ns);
         if self.d.len() < ns * ns {
             self.d.resize(ns * ns, 0.0);
+            self.d_removed.resize(ns * ns, 0.0);
         }
         let nmax = self.slots.iter().map(|s| s.ndof).max().unwrap_or(0);
         if self.minv.len() < nmax * nmax {
@@ -160,7 +208,13 @@ impl Analyzer {
                 });
             }
             for (si, s) in self.slots.iter().enumerate() {
-                if !(ri == si || ri == 0 || si == 0) {
+                let zero = |g: &[f64]| {
+                    (0..s.ndof).all(|jj| {
+                        let col = (s.dof_offset + jj) * ndof_total + r.dof_offset;
+                        g[col..col + nr].iter().all(|v| *v == 0.0)
+                    })
+                };
+                if ri != si && zero(c) && zero(k) {
                     continue;
                 }
                 for jj in 0..s.ndof {
@@ -188,10 +242,12 @@ impl Analyzer {
     }
 }
 
-/// `γ_i` and `λ_i` in one call (a fresh [`Analyzer`]; reuse one in a loop instead).
+/// `γ_i` and `λ_i` by the fast path in one call (a fresh [`Analyzer`]; reuse one in a loop
+/// instead). The reference path is [`crate::StateSpace::coupling_coefficients`] and
+/// [`crate::StateSpace::attenuation_coefficients`].
 ///
 /// # Errors
 /// As [`Analyzer::analyze`].
-pub fn analyze(asm: &Assembly, basis: &str, sprung: &[&str]) -> Result<Coefficients> {
+pub fn fast_coefficients(asm: &Assembly, basis: &str, sprung: &[&str]) -> Result<Coefficients> {
     Analyzer::new().analyze(asm, basis, sprung)
 }

@@ -1,33 +1,12 @@
-//! Test systems built directly as `Assembly` values, and an independent Lyapunov solve.
+//! Test systems built directly as `Assembly` values (the independent Lyapunov solve is
+//! covib-testkit's Kronecker form).
 #![allow(dead_code)]
 
-use covib_mount::{Assembly, BodyBlock};
+use covib_mount::Assembly;
+pub use covib_testkit::systems::{add_mount, assembly};
 use nalgebra::DMatrix;
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
-
-/// An assembly from bodies `(name, ndof)` (in `q` order) and global matrices.
-pub fn assembly(
-    bodies: &[(&str, usize)],
-    m: DMatrix<f64>,
-    c: DMatrix<f64>,
-    k: DMatrix<f64>,
-) -> Assembly {
-    let mut offset = 0;
-    let bodies = bodies
-        .iter()
-        .map(|&(name, ndof)| {
-            let b = BodyBlock {
-                name: name.to_string(),
-                offset,
-                ndof,
-            };
-            offset += ndof;
-            b
-        })
-        .collect();
-    Assembly { bodies, m, c, k }
-}
 
 /// Chassis `m1` on a ground spring-damper `(k1, c1)`, one sprung mass `m2` on `(k2, c2)`:
 /// `M = diag(m1, m2)`, `K = [k1 + k2, -k2; -k2, k2]`, `C` alike.
@@ -38,36 +17,6 @@ pub fn two_mass(m1: f64, m2: f64, k1: f64, c1: f64, k2: f64, c2: f64) -> Assembl
         DMatrix::from_row_slice(2, 2, &[c1 + c2, -c2, -c2, c2]),
         DMatrix::from_row_slice(2, 2, &[k1 + k2, -k2, -k2, k2]),
     )
-}
-
-/// Adds a mount of stiffness `k` and damping `c` with rows `e_s` on body `s` and `e_b` on
-/// body `b` (`None` = ground): deformation `Δ = e_s q_s - e_b q_b` (MODEL.md §1).
-pub fn add_mount(
-    asm: &mut Assembly,
-    s: usize,
-    e_s: &[f64],
-    b: Option<(usize, &[f64])>,
-    k: f64,
-    c: f64,
-) {
-    let n = asm.m.nrows();
-    let mut e = vec![0.0; n];
-    let os = asm.bodies[s].offset;
-    for (i, v) in e_s.iter().enumerate() {
-        e[os + i] += v;
-    }
-    if let Some((b, e_b)) = b {
-        let ob = asm.bodies[b].offset;
-        for (i, v) in e_b.iter().enumerate() {
-            e[ob + i] -= v;
-        }
-    }
-    for i in 0..n {
-        for j in 0..n {
-            asm.k[(i, j)] += k * e[i] * e[j];
-            asm.c[(i, j)] += c * e[i] * e[j];
-        }
-    }
 }
 
 /// A random SPD mass block.
@@ -123,32 +72,16 @@ pub fn random_layout(rng: &mut ChaCha8Rng, nb: usize, sprung: &[usize]) -> Assem
     asm
 }
 
-/// `H` from the Kronecker form `(I⊗Dᵀ + Dᵀ⊗I) vec(H) = -vec(I)` by dense LU (an algorithm
-/// independent of Bartels-Stewart).
-pub fn kronecker_lyapunov(d: &DMatrix<f64>) -> DMatrix<f64> {
-    let n = d.nrows();
-    let i = DMatrix::<f64>::identity(n, n);
-    let dt = d.transpose();
-    let op = i.kronecker(&dt) + dt.kronecker(&i);
-    let rhs =
-        -DMatrix::<f64>::identity(n, n).reshape_generic(nalgebra::Dyn(n * n), nalgebra::Dyn(1));
-    let h = op
-        .lu()
-        .solve(&rhs)
-        .expect("Lyapunov operator is nonsingular for Hurwitz D");
-    h.reshape_generic(nalgebra::Dyn(n), nalgebra::Dyn(n))
-}
-
-/// Largest eigenvalue of a symmetric matrix by nalgebra's symmetric eigen solver.
-pub fn max_eig(h: &DMatrix<f64>) -> f64 {
-    let hs = (h + h.transpose()) * 0.5;
-    hs.symmetric_eigenvalues().max()
-}
-
 /// The 18-state truck of MODEL.md §3 at baseline: chassis (basis, on 4 ground suspensions),
 /// cab (4 mounts), carriage (8 mounts), each with DOFs (z, α, β); all mounts vertical, a
 /// spring at plan point (x, y) relative to a body's CoG has row (1, y, -x).
 pub fn truck() -> Assembly {
+    truck_with(0.977, 1.0)
+}
+
+/// [`truck`] with the front cab mounts at `x = front_cab_x` from the cab's CoG (baseline
+/// 0.977 m; the parameter `l11`) and every damping coefficient times `damping`.
+pub fn truck_with(front_cab_x: f64, damping: f64) -> Assembly {
     let m = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![
         3500.0, 800.0, 20000.0, 2280.0, 314.0, 478.0, 10000.0, 1257.0, 1519.0,
     ]));
@@ -166,15 +99,22 @@ pub fn truck() -> Assembly {
         (-l2, l4, 1552200.0, 24000.0),
         (-l2, -l4, 1552200.0, 24000.0),
     ] {
-        add_mount(&mut asm, 0, &row(x, y), None, k, c);
+        add_mount(&mut asm, 0, &row(x, y), None, k, c * damping);
     }
     for (x, y, k, c) in [
-        (0.977, 0.8, 48000.0, 5300.0),
-        (0.977, -0.8, 48000.0, 5300.0),
+        (front_cab_x, 0.8, 48000.0, 5300.0),
+        (front_cab_x, -0.8, 48000.0, 5300.0),
         (-0.977, 0.8, 30000.0, 6100.0),
         (-0.977, -0.8, 30000.0, 6100.0),
     ] {
-        add_mount(&mut asm, 1, &row(x, y), Some((0, &row(l5 + x, y))), k, c);
+        add_mount(
+            &mut asm,
+            1,
+            &row(x, y),
+            Some((0, &row(l5 + x, y))),
+            k,
+            c * damping,
+        );
     }
     for (x, y) in [
         (2.0, 1.0),
@@ -192,7 +132,7 @@ pub fn truck() -> Assembly {
             &row(x, y),
             Some((0, &row(-l6 + x, y))),
             4.83e6,
-            1300.0,
+            1300.0 * damping,
         );
     }
     asm
