@@ -153,6 +153,7 @@ mod faer_kernels;
 mod hypervolume;
 mod interval;
 mod lhs;
+mod lstsq;
 mod mapminmax;
 mod mlp;
 mod nsga2;

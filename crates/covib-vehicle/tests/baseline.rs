@@ -71,8 +71,18 @@ fn baseline_gamma_and_lambda_from_their_definitions() {
         .coefficients(&Params::baseline())
         .unwrap();
     let ours = [
-        (reference.gamma_cab, reference.lambda_cab, fast.gamma_cab, fast.lambda_cab),
-        (reference.gamma_car, reference.lambda_car, fast.gamma_car, fast.lambda_car),
+        (
+            reference.gamma_cab,
+            reference.lambda_cab,
+            fast.gamma_cab,
+            fast.lambda_cab,
+        ),
+        (
+            reference.gamma_car,
+            reference.lambda_car,
+            fast.gamma_car,
+            fast.lambda_car,
+        ),
     ];
     for (i, (g_ref, l_ref, g_fast, l_fast)) in ours.into_iter().enumerate() {
         let a = coupling_part(&asm, &d, 0, i + 1);
