@@ -59,6 +59,11 @@ pub(crate) struct BatchWorkspace {
     components: Components,
     /// The sign-function solver.
     sign: SignBatch,
+    /// Matrices of the last batch the Schur path solved (handed back by the sign solver).
+    handed_back: usize,
+    /// Newton steps of the sign solver summed over the last batch's lane groups, and the
+    /// number of groups.
+    steps: (usize, usize),
 }
 
 impl Analyzer {
@@ -88,6 +93,8 @@ impl Analyzer {
         ws.data.clear();
         ws.matrices.clear();
         ws.prepared.clear();
+        ws.handed_back = 0;
+        ws.steps = (0, 0);
         for bucket in &mut ws.by_size {
             bucket.clear();
         }
@@ -151,6 +158,8 @@ impl Analyzer {
                     *slot = (&ws.data[o..o + m * m], &ws.data[o + m * m..o + m * m + m]);
                 }
                 ws.sign.solve(m, &problems[..chunk.len()], &mut outcome);
+                ws.steps.0 += ws.sign.steps;
+                ws.steps.1 += 1;
                 for (&p, result) in chunk.iter().zip(&outcome) {
                     let slot = &mut ws.matrices[ws.problems[p].matrix];
                     match *result {
@@ -197,6 +206,7 @@ impl Analyzer {
                         Ok(h) => {
                             ws.matrices[idx].norm = h;
                             ws.matrices[idx].fallback = false;
+                            ws.handed_back += 1;
                         }
                         Err(e) => {
                             // the first failing matrix in the order of `analyze`
@@ -216,5 +226,37 @@ impl Analyzer {
             }
         }
         self.batch = ws;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// How many subsystems of seeded body chains the sign solver hands back, per size
+    /// (tuning only: `cargo test -p covib-coupling --release -- --ignored --nocapture
+    /// fallback_share`).
+    #[test]
+    #[ignore]
+    fn fallback_share() {
+        for bodies in [2usize, 3, 6, 10] {
+            let (basis, sprung) = covib_testkit::systems::chain_names(bodies);
+            let sprung: Vec<&str> = sprung.iter().map(String::as_str).collect();
+            let asms: Vec<Assembly> = (0..8)
+                .map(|s| covib_testkit::systems::body_chain(bodies, 2015 + s))
+                .collect();
+            let mut an = Analyzer::new();
+            let mut out = Vec::new();
+            an.analyze_batch(&asms, &basis, &sprung, &mut out);
+            let ws = &an.batch;
+            let back = ws.handed_back;
+            println!(
+                "{} states: {} matrices, {} subsystems, {back} handed back, {:.1} Newton steps per lane group",
+                6 * bodies,
+                ws.matrices.len(),
+                ws.problems.len(),
+                ws.steps.0 as f64 / ws.steps.1 as f64
+            );
+        }
     }
 }

@@ -81,6 +81,8 @@ pub(crate) struct SignBatch {
     diag: Vec<f64>,
     /// Subdiagonal of the tridiagonal form of `H`.
     offdiag: Vec<f64>,
+    /// Newton steps of the last [`SignBatch::solve`] (all lanes step together).
+    pub(crate) steps: usize,
 }
 
 impl SignBatch {
@@ -156,7 +158,9 @@ impl SignBatch {
         }
         let mut scaled = [true; LANES];
         let mut state = [Lane3::Running; LANES];
+        self.steps = 0;
         for _ in 0..MAX_STEPS {
+            self.steps += 1;
             self.inv[..mm].copy_from_slice(&self.a[..mm]);
             let (mut log2_det, mut ok) = ([0.0; LANES], [true; LANES]);
             gauss_jordan_inverse(
