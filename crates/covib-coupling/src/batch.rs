@@ -74,8 +74,11 @@ impl Analyzer {
     /// `out` is resized to `asms.len()`; an entry that holds `Ok` coefficients is reused
     /// (its vectors keep their capacity). `γ_i` are the same numbers as
     /// [`Analyzer::analyze`]'s; `λ_i` come from the sign-function solver where every
-    /// check passes (agreeing with `analyze` to about `1e-13` relative) and from
-    /// `analyze`'s own Schur path otherwise, so the errors are `analyze`'s. A design's
+    /// check passes and from
+    /// `analyze`'s own Schur path otherwise, so the errors are `analyze`'s. The two paths
+    /// agree to well within `κ(H)·ε` relative: within 1e-11 on the truck anywhere in its
+    /// study bounds, about 4e-11 on a random layout with `κ(H) ≈ 4·10⁶`, where the Schur
+    /// path and a Kronecker solve differ as much (`tests/batch.rs`). A design's
     /// results do not depend on the other designs of the batch, nor on their order.
     pub fn analyze_batch(
         &mut self,

@@ -79,10 +79,18 @@ pub(crate) fn gemm_nt_impl(c: &mut [f64], a: &[f64], b: &[f64], n: usize, upper_
         j0 += 4;
     }
     if upper_only {
-        for j in 0..n {
-            for i in j + 1..n {
-                c[j * n + i] = c[i * n + j];
-            }
+        mirror_upper(c, n);
+    }
+}
+
+/// Copies the upper triangle of the column-major `n x n` `c` onto its lower triangle (for
+/// products computed as symmetric); any entry type, also the lanes of
+/// [`super::lanes`].
+#[inline(always)]
+pub(crate) fn mirror_upper<T: Copy>(c: &mut [T], n: usize) {
+    for j in 0..n {
+        for i in j + 1..n {
+            c[j * n + i] = c[i * n + j];
         }
     }
 }

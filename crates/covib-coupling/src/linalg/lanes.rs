@@ -364,11 +364,7 @@ fn gemm_nt_impl(c: &mut [Lane], a: &[Lane], b: &[Lane], m: usize, upper_only: bo
         j0 += 1;
     }
     if upper_only {
-        for j in 0..m {
-            for i in j + 1..m {
-                c[j * m + i] = c[i * m + j];
-            }
-        }
+        super::dense::mirror_upper(c, m);
     }
 }
 

@@ -399,40 +399,37 @@ mod tests {
         d
     }
 
+    /// Every lane of one batch of `ds` converged, its `‖H‖₂` within `tol` of the
+    /// Kronecker solve's.
+    fn assert_norms(ds: &[DMatrix<f64>], tol: f64) {
+        let out = solve_all(ds);
+        for (l, d) in ds.iter().enumerate() {
+            let want = kronecker_norm(d);
+            let Outcome::Norm(got) = out[l] else {
+                panic!("{} states, lane {l}: {:?}", d.nrows(), out[l])
+            };
+            assert!(
+                (got - want).abs() <= tol * want,
+                "{} states, lane {l}: {got} vs {want}",
+                d.nrows()
+            );
+        }
+    }
+
     #[test]
     fn norms_match_the_kronecker_solve() {
         for m in [1usize, 2, 5, 12, 18] {
             let ds: Vec<DMatrix<f64>> = (0..LANES as u64)
                 .map(|k| dense_hurwitz(m, 40 + k))
                 .collect();
-            let out = solve_all(&ds);
-            for (l, d) in ds.iter().enumerate() {
-                let want = kronecker_norm(d);
-                let Outcome::Norm(got) = out[l] else {
-                    panic!("m = {m}, lane {l}: {:?}", out[l])
-                };
-                assert!(
-                    (got - want).abs() <= 1e-12 * want,
-                    "m = {m}: {got} vs {want}"
-                );
-            }
+            assert_norms(&ds, 1e-12);
         }
         // lightly damped, badly scaled second-order systems (damping ratios 1e-3 to 0.3)
         let ds: Vec<DMatrix<f64>> = [1e-3, 1e-2, 0.05, 0.3]
             .iter()
             .map(|&z| oscillators(6, z))
             .collect();
-        let out = solve_all(&ds);
-        for (l, d) in ds.iter().enumerate() {
-            let want = kronecker_norm(d);
-            let Outcome::Norm(got) = out[l] else {
-                panic!("lane {l}: {:?}", out[l])
-            };
-            assert!(
-                (got - want).abs() <= 1e-11 * want,
-                "lane {l}: {got} vs {want}"
-            );
-        }
+        assert_norms(&ds, 1e-11);
     }
 
     /// A lane's result is the same to the bit whatever its lane-mates are, including
