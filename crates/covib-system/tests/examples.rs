@@ -121,3 +121,53 @@ fn two_stage_bounce_frequencies_bracket_the_single_stage_ones() {
         assert!((g - w).abs() < 1e-9 * w, "{g} vs {w}");
     }
 }
+
+/// The batched coupling path against one design at a time, on the truck and the
+/// powertrain, each over seeded designs inside the study bounds with one broken design in
+/// the middle: γ to the bit, λ to 1e-11 relative, the broken design's own error.
+#[test]
+fn batched_coefficients_agree_with_one_design_at_a_time() {
+    use rand::{Rng, SeedableRng};
+    for name in ["truck.toml", "powertrain.toml"] {
+        let m = example(name);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let mut rows: Vec<Vec<f64>> = (0..9)
+            .map(|_| {
+                m.parameters
+                    .list()
+                    .iter()
+                    .map(|p| p.lower() + rng.random::<f64>() * (p.upper() - p.lower()))
+                    .collect()
+            })
+            .collect();
+        // A negative mass where the file has a mass parameter, else a NaN value.
+        let broken = m
+            .parameters
+            .list()
+            .iter()
+            .position(|p| p.quantity == Some(covib_system::Quantity::Mass))
+            .unwrap_or(0);
+        rows[4][broken] = -1.0;
+        let mut single = covib_system::CouplingRunner::new();
+        let mut batch = covib_system::CouplingRunner::new();
+        let mut out = Vec::new();
+        batch.coefficients_batch(&m, rows.iter().map(|r| r.as_slice()), &mut out);
+        assert_eq!(out.len(), rows.len());
+        for (k, (r, got)) in rows.iter().zip(&out).enumerate() {
+            match single.coefficients(&m, r) {
+                Ok(want) => {
+                    let got = got.as_ref().unwrap();
+                    assert_eq!(got.gamma, want.gamma, "{name} design {k}");
+                    for (a, b) in got.lambda.iter().zip(&want.lambda) {
+                        assert!((a / b - 1.0).abs() < 1e-11, "{name} design {k}: {a} vs {b}");
+                    }
+                }
+                Err(e) => {
+                    assert_eq!(k, 4, "{name}: only the broken design fails: {e}");
+                    assert_eq!(got.as_ref().unwrap_err().to_string(), e.to_string());
+                }
+            }
+        }
+        assert!(out[4].is_err(), "{name}: the broken design");
+    }
+}
