@@ -1,34 +1,41 @@
-//! Criterion bench `ride`: 60 s of the 15-DOF truck at 1 ms steps (60 000 Newmark steps of
-//! a 30-state system; target ≤ 20 ms), plus the road under the tyres and the
-//! frequency-domain RMS for reference. Run with `cargo bench -p covib-benches --bench ride`.
+//! Criterion bench `ride`: 60 s of the 15-DOF truck (as the generic ride model) at 1 ms
+//! steps (60 000 Newmark steps of a 30-state system with streaming statistics; target
+//! ≤ 20 ms), the whole 60 s simulation with the road generated block by block, plus the
+//! road under the tyres and the frequency-domain RMS for reference. Run with
+//! `cargo bench -p covib-benches --bench ride`.
 
-use covib_road::{RideConfig, RoadClass, TruckModel, TyreInputs, frequency_domain_rms, integrate};
+use covib_road::{
+    RideConfig, RideModel, RoadClass, SampledInputs, TruckModel, frequency_domain_rms, integrate,
+    simulate,
+};
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 
 fn ride(c: &mut Criterion) {
-    let model = TruckModel::baseline();
+    let truck = TruckModel::baseline();
+    let model = RideModel::from(&truck);
     let cfg = RideConfig::kmh(RoadClass::B, 60.0);
-    let inputs = TyreInputs::generate(&model, &cfg).unwrap();
+    let road = cfg
+        .road_spec(model.x_front() - model.x_rear())
+        .unwrap()
+        .build()
+        .unwrap();
+    let sample =
+        || SampledInputs::from_road(&model, &road, cfg.speed, cfg.dt, cfg.steps()).unwrap();
+    let inputs = sample();
     c.bench_function("ride/integrate_60s_dt1ms", |b| {
-        b.iter(|| {
-            black_box(
-                integrate(
-                    &model,
-                    black_box(&inputs),
-                    cfg.dt,
-                    cfg.settling,
-                    cfg.newmark,
-                )
-                .unwrap(),
-            )
-        })
+        b.iter_batched_ref(
+            || inputs.clone(),
+            |inputs| black_box(integrate(&model, inputs, &cfg, &mut ()).unwrap()),
+            criterion::BatchSize::LargeInput,
+        )
     });
     let mut g = c.benchmark_group("ride_reference");
     g.sample_size(10);
-    g.bench_function("tyre_inputs_60s_60kmh", |b| {
-        b.iter(|| black_box(TyreInputs::generate(&model, black_box(&cfg)).unwrap()))
+    g.bench_function("simulate_60s_60kmh", |b| {
+        b.iter(|| black_box(simulate(&model, black_box(&cfg)).unwrap()))
     });
+    g.bench_function("tyre_inputs_60s_60kmh", |b| b.iter(|| black_box(sample())));
     g.bench_function("frequency_domain_rms", |b| {
         b.iter(|| black_box(frequency_domain_rms(&model, black_box(&cfg)).unwrap()))
     });

@@ -4,7 +4,8 @@
 
 use anyhow::{Context, Result};
 use covib_road::{
-    Output, RideConfig, RideSummary, RoadClass, TruckModel, simulate, track_response,
+    CAB_FLOOR, CARRIAGE_FLOOR, PointSummary, RideConfig, RideModel, RideSummary, RoadClass,
+    TruckModel, point_response, simulate,
 };
 use covib_vehicle::Params;
 use rayon::prelude::*;
@@ -36,20 +37,34 @@ const F_PLOT: (f64, f64) = (0.3, 40.0);
 
 struct SpeedResult {
     kmh: f64,
-    summary: RideSummary,
+    carriage: PointSummary,
+    cab: PointSummary,
     /// Welch PSD of the carriage floor `(f, S)` within [`F_PLOT`] and the excited band.
     welch: Vec<(f64, f64)>,
     /// Frequency-domain `S_a(f)` of the carriage floor within the excited band.
     model: Vec<(f64, f64)>,
 }
 
-fn one_speed(model: &TruckModel, kmh: f64, s: &Settings) -> Result<SpeedResult> {
+fn one_speed(model: &RideModel, kmh: f64, s: &Settings) -> Result<SpeedResult> {
     let mut cfg = RideConfig::kmh(RoadClass::B, kmh);
     cfg.seed = s.road_seed;
     cfg.duration = cfg.settling + s.ride_duration_s;
-    let resp = simulate(model, &cfg).with_context(|| format!("ride at {kmh} km/h"))?;
-    let summary = RideSummary::new(model, &cfg, &resp)?;
-    let psd = resp.psd(Output::CarriageFloor, NSEG)?;
+    cfg.psd_segment = Some(NSEG);
+    let stats = simulate(model, &cfg).with_context(|| format!("ride at {kmh} km/h"))?;
+    let summary = RideSummary::new(model, &cfg, &stats)?;
+    let point = |name: &str| {
+        summary
+            .point(name)
+            .cloned()
+            .with_context(|| format!("the ride model has no point `{name}`"))
+    };
+    let car = model
+        .point_index(CARRIAGE_FLOOR)
+        .context("the ride model has no carriage floor")?;
+    let psd = stats.points[car]
+        .psd
+        .clone()
+        .context("the run accumulates a PSD")?;
     // The road excites v·n_lo ≤ f ≤ v·n_hi only; outside, the estimate is leakage.
     let v = cfg.speed;
     let (lo, hi) = (
@@ -68,13 +83,14 @@ fn one_speed(model: &TruckModel, kmh: f64, s: &Settings) -> Result<SpeedResult> 
     let mut curve = Vec::with_capacity(n + 1);
     for i in 0..=n {
         let f = lo * (hi / lo).powf(i as f64 / n as f64);
-        let h = track_response(model, v, f)?;
+        let h = point_response(model, v, f)?;
         let g = cfg.spectrum.g_d(f / v) / v;
-        curve.push((f, (h[0][0].norm_sqr() + h[0][1].norm_sqr()) * g));
+        curve.push((f, (h[car][0].norm_sqr() + h[car][1].norm_sqr()) * g));
     }
     Ok(SpeedResult {
         kmh,
-        summary,
+        carriage: point(CARRIAGE_FLOOR)?,
+        cab: point(CAB_FLOOR)?,
         welch,
         model: curve,
     })
@@ -82,7 +98,7 @@ fn one_speed(model: &TruckModel, kmh: f64, s: &Settings) -> Result<SpeedResult> 
 
 /// Runs the five speeds (in parallel, collected in speed order).
 pub fn run(base: &Params, s: &Settings) -> Result<RideOut> {
-    let model = TruckModel::from_params(base);
+    let model = RideModel::from(&TruckModel::from_params(base));
     let results = SPEEDS_KMH
         .par_iter()
         .map(|&kmh| one_speed(&model, kmh, s))
@@ -114,8 +130,7 @@ pub fn run(base: &Params, s: &Settings) -> Result<RideOut> {
     let mut parts = Vec::new();
     let mut series = [vec![], vec![], vec![], vec![]];
     for (i, r) in results.iter().enumerate() {
-        let c = r.summary.carriage_floor;
-        let cab = r.summary.cab_floor;
+        let (c, cab) = (&r.carriage, &r.cab);
         rms.row(&[
             Cell::Num(r.kmh),
             Cell::Text(&sig_num(c.rms_m_s2, 8)),
@@ -214,7 +229,8 @@ pub fn run(base: &Params, s: &Settings) -> Result<RideOut> {
         "Fig 4: the 15-DOF ride model (covib-road) on an ISO 8608 class B road (G_d(n0) = 64e-6 \
          m³, 0.011-2.83 cycles/m, independent left and right tracks, road seed {}), Newmark-β \
          (β = 1/4, γ = 1/2, 1 ms steps), {} s after 5 s settling at each speed; PSD by Welch \
-         (Hann, {} samples per segment, 50 % overlap) against the frequency-domain S_a(f). \
+         (Hann, {} samples per segment, 50 % overlap) against the frequency-domain S_a(f); the \
+         time-domain W_k by the recursive ISO 2631-1 filter (bilinear, pre-warped). \
          Files: [fig04.svg](figures/fig04.svg), [fig04.csv](figures/fig04.csv), \
          [fig04_psd.csv](figures/fig04_psd.csv).\n\n",
         s.road_seed, s.ride_duration_s, NSEG

@@ -3,7 +3,14 @@
 use std::path::PathBuf;
 
 use crate::output::{self, Format, Table};
-use covib_road::{OutputSummary, RideConfig, RideSummary, RoadClass, TruckModel};
+use covib_road::{
+    CAB_FLOOR, CARRIAGE_FLOOR, History, PointSummary, RideConfig, RideModel, RideSummary,
+    RoadClass, TruckModel,
+};
+
+/// Standard gravity, m/s²: a body that accelerates beyond it would lift off its road
+/// contacts, which the linear model lets pull instead.
+const G: f64 = 9.80665;
 
 /// Arguments of `covib simulate`.
 #[derive(Debug, clap::Args)]
@@ -31,7 +38,7 @@ pub struct Args {
     format: Format,
 }
 
-fn summary_json(o: &OutputSummary) -> serde_json::Value {
+fn summary_json(o: &PointSummary) -> serde_json::Value {
     serde_json::json!({
         "rms_m_s2": o.rms_m_s2,
         "rms_frequency_domain_m_s2": o.rms_frequency_domain_m_s2,
@@ -43,7 +50,7 @@ fn summary_json(o: &OutputSummary) -> serde_json::Value {
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let class: RoadClass = args.road.parse()?;
     let params = output::load_params(args.config.as_deref())?;
-    let model = TruckModel::from_params(&params);
+    let model = RideModel::from(&TruckModel::from_params(&params));
     let cfg = RideConfig {
         duration: args.duration,
         dt: args.dt,
@@ -51,36 +58,60 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         ..RideConfig::kmh(class, args.speed_kmh)
     };
     cfg.validate()?;
-    let response = covib_road::simulate(&model, &cfg)?;
+    // The time history is kept only for CSV output; statistics stream.
+    let mut history = History::new();
+    let stats = if args.format == Format::Csv {
+        covib_road::simulate_observed(&model, &cfg, &mut history)?
+    } else {
+        covib_road::simulate(&model, &cfg)?
+    };
+    for p in &stats.points {
+        if p.peak > G {
+            eprintln!(
+                "warning: {}: the vertical acceleration reaches {:.3} m/s², beyond g = {G} m/s²: \
+                 the road contacts would have to pull (the linear model lets them)",
+                p.name, p.peak
+            );
+        }
+    }
+    let point = |sum: &RideSummary, name: &str| -> anyhow::Result<PointSummary> {
+        sum.point(name)
+            .cloned()
+            .ok_or_else(|| anyhow::anyhow!("the model has no response point `{name}`"))
+    };
     let text = match args.format {
         Format::Csv => {
-            let n = response.carriage_floor.len();
+            let index = |name: &str| {
+                model
+                    .point_index(name)
+                    .ok_or_else(|| anyhow::anyhow!("the model has no response point `{name}`"))
+            };
+            let (car, cab) = (
+                &history.points[index(CARRIAGE_FLOOR)?],
+                &history.points[index(CAB_FLOOR)?],
+            );
+            let n = car.len();
             let mut s = String::with_capacity(n * 48);
             s.push_str("t_s,carriage_floor_m_s2,cab_floor_m_s2\n");
             for i in 0..n {
-                s.push_str(&format!(
-                    "{},{},{}\n",
-                    i as f64 * cfg.dt,
-                    response.carriage_floor[i],
-                    response.cab_floor[i]
-                ));
+                s.push_str(&format!("{},{},{}\n", i as f64 * cfg.dt, car[i], cab[i]));
             }
             s
         }
         Format::Json => {
-            let sum = RideSummary::new(&model, &cfg, &response)?;
+            let sum = RideSummary::new(&model, &cfg, &stats)?;
             output::json(&serde_json::json!({
                 "road": class.to_string(),
                 "speed_kmh": args.speed_kmh,
                 "duration_s": args.duration,
                 "dt_s": args.dt,
                 "seed": args.seed,
-                "carriage_floor": summary_json(&sum.carriage_floor),
-                "cab_floor": summary_json(&sum.cab_floor),
+                "carriage_floor": summary_json(&point(&sum, CARRIAGE_FLOOR)?),
+                "cab_floor": summary_json(&point(&sum, CAB_FLOOR)?),
             }))
         }
         Format::Table => {
-            let sum = RideSummary::new(&model, &cfg, &response)?;
+            let sum = RideSummary::new(&model, &cfg, &stats)?;
             let mut t = Table::new(
                 &[
                     "output",
@@ -92,8 +123,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 &[false, true, true, true, true],
             );
             for (name, o) in [
-                ("carriage floor", &sum.carriage_floor),
-                ("cab floor", &sum.cab_floor),
+                ("carriage floor", point(&sum, CARRIAGE_FLOOR)?),
+                ("cab floor", point(&sum, CAB_FLOOR)?),
             ] {
                 t.row(vec![
                     name.into(),

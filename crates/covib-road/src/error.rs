@@ -153,6 +153,83 @@ pub enum RoadError {
         /// Samples needed.
         needed: usize,
     },
+    /// A value of the ride model is NaN or infinite.
+    #[error("{what} holds a value that is not finite")]
+    NotFinite {
+        /// Which part of the model.
+        what: String,
+    },
+    /// A matrix or vector of the ride model has the wrong size.
+    #[error("{what} has size {got}, expected {expected} (the number of DOFs)")]
+    ModelSize {
+        /// Which part of the model.
+        what: String,
+        /// The size expected.
+        expected: usize,
+        /// The size given.
+        got: usize,
+    },
+    /// A matrix of the ride model that must be symmetric is not.
+    #[error(
+        "the matrix {what} must be symmetric: entry ({row}, {col}) is {value} but ({col}, {row}) is \
+         {transposed}"
+    )]
+    NotSymmetric {
+        /// Which matrix.
+        what: &'static str,
+        /// Row of the offending entry.
+        row: usize,
+        /// Column of the offending entry.
+        col: usize,
+        /// `a[row, col]`.
+        value: f64,
+        /// `a[col, row]`.
+        transposed: f64,
+    },
+    /// A matrix that must be positive definite is not.
+    #[error("{what} must be symmetric positive definite")]
+    NotPositiveDefinite {
+        /// Which matrix.
+        what: &'static str,
+    },
+    /// The ride model has no road input.
+    #[error(
+        "the system has no road input, so it cannot be simulated on a road: give a mount to \
+         ground `input = \"left\"` or `input = \"right\"`"
+    )]
+    NoRoadInput,
+    /// The ride model has no response point.
+    #[error(
+        "the system has no response point, so a ride simulation has nothing to report: add a \
+         `[[point]]` (a body and a point on it)"
+    )]
+    NoResponsePoint,
+    /// Two inputs or two points share a name.
+    #[error("two {kind}s are named `{name}`: names must be unique")]
+    DuplicateName {
+        /// `"road input"` or `"response point"`.
+        kind: &'static str,
+        /// The repeated name.
+        name: String,
+    },
+    /// The road a ride run needs has more harmonic components than allowed.
+    #[error(
+        "a {duration} s run at {speed} m/s needs a road of {length} m, whose K = \
+         ceil((n_hi − n_lo)·L) = {components} harmonic components exceed the {max} allowed: \
+         shorten the duration"
+    )]
+    RoadTooLong {
+        /// The duration given, s.
+        duration: f64,
+        /// The speed given, m/s.
+        speed: f64,
+        /// The road length `v T + (x_front − x_rear)`, m.
+        length: f64,
+        /// The components it would need.
+        components: f64,
+        /// The largest count allowed.
+        max: usize,
+    },
     /// The sampling rate is not finite and > 0.
     #[error("sampling rate must be finite and > 0 Hz, got {value}")]
     InvalidSampleRate {

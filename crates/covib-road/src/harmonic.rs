@@ -22,7 +22,7 @@ use std::sync::Arc;
 pub const MAX_LEN: usize = 1 << 26;
 
 /// The fractional part (in `[-0.5, 0.5]`, up to round-off) of the exact product `a·b`.
-fn frac_prod(a: f64, b: f64) -> f64 {
+pub(crate) fn frac_prod(a: f64, b: f64) -> f64 {
     let hi = a * b;
     let lo = a.mul_add(b, -hi);
     (hi - hi.round()) + lo
@@ -47,7 +47,8 @@ pub struct HarmonicPlan {
     /// FFT of the circularly wrapped kernel `e^{-iπθ j²}`.
     kernel: Vec<Complex64>,
     fft: Arc<dyn Fft<f64>>,
-    ifft: Arc<dyn Fft<f64>>,
+    /// The FFT's in-place scratch length.
+    scratch: usize,
 }
 
 /// The smallest `2^a 3^b 5^c ≥ n`.
@@ -111,13 +112,13 @@ impl HarmonicPlan {
             .collect();
         let mut planner = FftPlanner::<f64>::new();
         let fft = planner.plan_fft_forward(len);
-        let ifft = planner.plan_fft_inverse(len);
         let mut kernel = vec![Complex64::new(0.0, 0.0); len];
         kernel[..n_out].copy_from_slice(&chirp[..n_out]);
         for j in 1..n_coef {
             kernel[len - j] = chirp[j];
         }
         fft.process(&mut kernel);
+        let scratch = fft.get_inplace_scratch_len();
         Ok(HarmonicPlan {
             n_out,
             n_coef,
@@ -126,7 +127,7 @@ impl HarmonicPlan {
             twiddle,
             kernel,
             fft,
-            ifft,
+            scratch,
         })
     }
 
@@ -141,7 +142,8 @@ impl HarmonicPlan {
     }
 
     /// Evaluates `y_m` for the coefficients `c_k` into `out` (length `N`); `buf` is a
-    /// work buffer resized as needed (reuse it across calls to avoid allocation).
+    /// work buffer (the FFT length plus the FFTs' scratch) resized as needed: reuse it
+    /// across calls to avoid allocation.
     ///
     /// Errors: `coef.len() != K` or `out.len() != N`.
     pub fn eval(
@@ -164,18 +166,23 @@ impl HarmonicPlan {
                 got: out.len(),
             });
         }
-        buf.clear();
-        buf.resize(self.len, Complex64::new(0.0, 0.0));
+        let zero = Complex64::new(0.0, 0.0);
+        buf.resize(self.len + self.scratch, zero);
+        let (buf, scratch) = buf.split_at_mut(self.len);
         for ((b, c), w) in buf.iter_mut().zip(coef).zip(&self.chirp) {
             *b = c * w.conj();
         }
-        self.fft.process(buf);
+        buf[self.n_coef..].fill(zero);
+        self.fft.process_with_scratch(buf, scratch);
+        // The inverse FFT as conj(FFT(conj(·))), one plan for both directions (its
+        // twiddles are the largest part of a plan's memory): conjugation is exact, so
+        // these are the inverse plan's operations.
         for (b, k) in buf.iter_mut().zip(&self.kernel) {
-            *b *= k;
+            *b = (*b * k).conj();
         }
-        self.ifft.process(buf);
+        self.fft.process_with_scratch(buf, scratch);
         for ((o, b), t) in out.iter_mut().zip(buf.iter()).zip(&self.twiddle) {
-            *o = (b * t).re;
+            *o = (b.conj() * t).re;
         }
         Ok(())
     }

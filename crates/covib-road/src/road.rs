@@ -2,7 +2,7 @@
 
 use crate::class::{RoadClass, RoadSpectrum};
 use crate::error::{Result, RoadError};
-use crate::harmonic::{HarmonicPlan, MAX_LEN};
+use crate::harmonic::{HarmonicPlan, MAX_LEN, frac_prod};
 use num_complex::Complex64;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha20Rng;
@@ -296,9 +296,9 @@ impl Sampler<'_> {
         self.coef.clear();
         self.coef.extend((0..r.component_count()).map(|k| {
             let n = r.frequency(k);
-            // Phase at the grid start: φ_k + 2π n_k x0 (reduced modulo one cycle).
-            let c = n * x0;
-            let c = c - c.round();
+            // Phase at the grid start: φ_k + 2π n_k x0 (reduced modulo one cycle, from
+            // the error-free product: far down a long road n_k x0 is many cycles).
+            let c = frac_prod(n, x0);
             let z = Complex64::from_polar(r.amplitudes[k], ph[k] + TAU * c);
             if derivative {
                 z * Complex64::new(0.0, TAU * n)

@@ -1,11 +1,18 @@
-//! Newmark-β against closed forms (single-DOF oscillator) and invariants (energy).
+//! Newmark-β against closed forms (single-DOF oscillator) and invariants (energy), on
+//! dynamic-size matrices as the ride model uses them.
 
 use covib_road::{Newmark, NewmarkParams, RoadError};
-use nalgebra::{DMatrix, DVector, Matrix1, SMatrix, SVector, Vector1};
+use nalgebra::{DMatrix, DVector, Dyn, Matrix1, SMatrix, SVector};
 use proptest::prelude::*;
 
-fn sdof(m: f64, c: f64, k: f64, h: f64, p: NewmarkParams) -> Newmark<nalgebra::U1> {
-    Newmark::new(Matrix1::new(m), Matrix1::new(c), Matrix1::new(k), h, p).unwrap()
+fn sdof(m: f64, c: f64, k: f64, h: f64, p: NewmarkParams) -> Newmark<Dyn> {
+    let one = |x: f64| DMatrix::from_element(1, 1, x);
+    Newmark::new(one(m), one(c), one(k), h, p).unwrap()
+}
+
+#[allow(non_snake_case)]
+fn Vector1(x: f64) -> DVector<f64> {
+    DVector::from_element(1, x)
 }
 
 #[test]
@@ -18,18 +25,13 @@ fn damped_free_vibration_matches_closed_form() {
     let h = 0.005 / w; // ωh = 0.005: global error ~ (ωh)² ωt / 12 ≈ 1e-4 of the amplitude at ωt = 50
     let (q0, v0) = (0.01, -0.3);
     let mut nm = sdof(m, c, k, h, NewmarkParams::default());
-    nm.set_state(
-        0.0,
-        &Vector1::new(q0),
-        &Vector1::new(v0),
-        &Vector1::new(0.0),
-    )
-    .unwrap();
+    nm.set_state(0.0, &Vector1(q0), &Vector1(v0), &Vector1(0.0))
+        .unwrap();
     let wd = w * (1.0 - zeta * zeta).sqrt();
     let amp = (q0 * q0 + ((v0 + zeta * w * q0) / wd).powi(2)).sqrt();
     let steps = (50.0 / (w * h)) as usize;
     for _ in 0..steps {
-        nm.step(&Vector1::new(0.0)).unwrap();
+        nm.step(&Vector1(0.0)).unwrap();
         let t = nm.time();
         let exact = (-zeta * w * t).exp()
             * (q0 * (wd * t).cos() + (v0 + zeta * w * q0) / wd * (wd * t).sin());
@@ -51,7 +53,7 @@ fn harmonic_steady_state_amplitude() {
         let mut peak: f64 = 0.0;
         for i in 0..n_settle + n_meas {
             let t = (i + 1) as f64 * h;
-            nm.step(&Vector1::new(f0 * (omega * t).sin())).unwrap();
+            nm.step(&Vector1(f0 * (omega * t).sin())).unwrap();
             if i >= n_settle {
                 peak = peak.max(nm.displacement()[0].abs());
             }
@@ -72,16 +74,11 @@ fn average_acceleration_period_is_exactly_elongated() {
         let w = 2.0;
         let h = wh / w;
         let mut nm = sdof(m, 0.0, k, h, NewmarkParams::default());
-        nm.set_state(
-            0.0,
-            &Vector1::new(1.0),
-            &Vector1::new(0.0),
-            &Vector1::new(0.0),
-        )
-        .unwrap();
+        nm.set_state(0.0, &Vector1(1.0), &Vector1(0.0), &Vector1(0.0))
+            .unwrap();
         let wbar_h = 2.0 * (wh / 2.0).atan();
         for n in 1..=2000 {
-            nm.step(&Vector1::new(0.0)).unwrap();
+            nm.step(&Vector1(0.0)).unwrap();
             let e = (n as f64 * wbar_h).cos();
             assert!(
                 (nm.displacement()[0] - e).abs() < 1e-11,
@@ -99,27 +96,31 @@ fn average_acceleration_period_is_exactly_elongated() {
 fn energy_balance_with_damping() {
     // For the trapezoidal rule, exactly: E_N − E_0 = Σ Δqᵀ f̄ − Σ h v̄ᵀ C v̄
     // (input work = stored + dissipated), with f̄, v̄ the step averages.
-    let m = SMatrix::<f64, 3, 3>::new(2.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 3.0);
-    let k = SMatrix::<f64, 3, 3>::new(
-        300.0, -100.0, 0.0, -100.0, 250.0, -150.0, 0.0, -150.0, 150.0,
+    let m = DMatrix::from_row_slice(3, 3, &[2.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 3.0]);
+    let k = DMatrix::from_row_slice(
+        3,
+        3,
+        &[
+            300.0, -100.0, 0.0, -100.0, 250.0, -150.0, 0.0, -150.0, 150.0,
+        ],
     );
-    let c = k * 0.01 + m * 0.5;
+    let c = &k * 0.01 + &m * 0.5;
     let h = 1e-3;
-    let mut nm = Newmark::new(m, c, k, h, NewmarkParams::default()).unwrap();
-    let force = |t: f64| SVector::<f64, 3>::new((7.0 * t).sin(), 0.0, 2.0 * (13.0 * t).cos());
-    let z = SVector::<f64, 3>::zeros();
+    let mut nm = Newmark::new(m, c.clone(), k, h, NewmarkParams::default()).unwrap();
+    let force = |t: f64| DVector::from_vec(vec![(7.0 * t).sin(), 0.0, 2.0 * (13.0 * t).cos()]);
+    let z = DVector::zeros(3);
     nm.set_state(0.0, &z, &z, &force(0.0)).unwrap();
     let (mut work, mut dissipated) = (0.0, 0.0);
     let e0 = nm.energy();
     for n in 0..5000 {
-        let (q0, v0) = (*nm.displacement(), *nm.velocity());
+        let (q0, v0) = (nm.displacement().clone(), nm.velocity().clone());
         let f0 = force(n as f64 * h);
         let f1 = force((n + 1) as f64 * h);
         nm.step(&f1).unwrap();
         let dq = nm.displacement() - q0;
         let vbar = (nm.velocity() + v0) * 0.5;
-        work += dq.dot(&((f0 + f1) * 0.5));
-        dissipated += h * vbar.dot(&(c * vbar));
+        work += dq.dot(&((f0 + &f1) * 0.5));
+        dissipated += h * vbar.dot(&(&c * &vbar));
     }
     let stored = nm.energy() - e0;
     assert!(work > 0.0 && dissipated > 0.0 && stored > 0.0);

@@ -1,11 +1,23 @@
-//! The 15-DOF truck: statics against a hand calculation, the time response against the
-//! transfer function and the frequency-domain RMS, and the input checks.
+//! The ride model on the truck: the generic model built from the 15-DOF truck reproduces
+//! the truck-specific integration it replaced, the time response agrees with the
+//! transfer function and the frequency-domain RMS, and the inputs are checked.
 
 use covib_road::{
-    AXLE_Z, Output, RideConfig, RideSummary, RoadClass, RoadError, RoadSpec, TruckModel,
-    TyreInputs, Vec15, frequency_domain_rms, integrate, simulate, track_response,
+    AXLE_Z, CAB_FLOOR, CARRIAGE_FLOOR, History, Mat15, NDOF, Newmark, RideConfig, RideModel,
+    RideSummary, Road, RoadClass, RoadError, RoadInputs, RoadSpec, SampledInputs, Track,
+    TruckModel, Vec15, W_K, frequency_domain_rms, integrate, point_response, simulate,
+    simulate_observed,
 };
 use covib_vehicle::Params;
+use nalgebra::SMatrix;
+use num_complex::Complex64;
+use std::f64::consts::TAU;
+
+fn truck() -> (TruckModel, RideModel) {
+    let t = TruckModel::baseline();
+    let m = RideModel::from(&t);
+    (t, m)
+}
 
 #[test]
 fn matrices_are_symmetric_and_positive_definite() {
@@ -15,6 +27,7 @@ fn matrices_are_symmetric_and_positive_definite() {
     }
     assert!(t.k.cholesky().is_some());
     assert!(t.m.cholesky().is_some());
+    RideModel::from(&t).validate().unwrap();
 }
 
 #[test]
@@ -86,12 +99,151 @@ fn static_axle_loads_follow_the_lever_rule() {
     assert!((load[0] - load[1]).abs() < 1e-9 * w, "left-right symmetric");
 }
 
+/// The truck-specific integration the generic path replaced, kept here as the reference:
+/// stack (`Const<15>`) Newmark, the road under each tyre sampled for the whole record, the
+/// tyre force `p = k w + c ẇ` added as `p` on the axle bounce and `y p` on the axle roll,
+/// the outputs read off the carriage and cab bounce DOFs. Returns the RMS after settling
+/// of `[carriage, cab]` and both histories.
+fn truck_reference(t: &TruckModel, road: &Road, v: f64, cfg: &RideConfig) -> [Vec<f64>; 2] {
+    let steps = cfg.steps();
+    let mut sampler = road.sampler(v * cfg.dt, steps + 1).unwrap();
+    let x_rear = t.x_rear();
+    let mut height = vec![vec![0.0; steps + 1]; 6];
+    for (j, ty) in t.tyres.iter().enumerate() {
+        sampler
+            .heights(ty.track, ty.x - x_rear, &mut height[j])
+            .unwrap();
+        assert_eq!(ty.c, 0.0, "the reference leaves out the velocity input");
+    }
+    let mut nm = Newmark::new(t.m, t.c, t.k, cfg.dt, cfg.newmark).unwrap();
+    let force = |i: usize, f: &mut Vec15| {
+        f.fill(0.0);
+        for (j, ty) in t.tyres.iter().enumerate() {
+            let d = AXLE_Z[ty.axle];
+            let p = ty.k * height[j][i] + ty.c * 0.0;
+            f[d] += p;
+            f[d + 1] += ty.y * p;
+        }
+    };
+    let mut f = Vec15::zeros();
+    force(0, &mut f);
+    let q0 = t.k.lu().solve(&f).unwrap();
+    nm.set_state(0.0, &q0, &Vec15::zeros(), &f).unwrap();
+    let mut out = [vec![nm.acceleration()[6]], vec![nm.acceleration()[3]]];
+    for i in 1..=steps {
+        force(i, &mut f);
+        nm.step(&f).unwrap();
+        out[0].push(nm.acceleration()[6]);
+        out[1].push(nm.acceleration()[3]);
+    }
+    out
+}
+
+fn rms(x: &[f64]) -> f64 {
+    (x.iter().map(|a| a * a).sum::<f64>() / x.len() as f64).sqrt()
+}
+
+#[test]
+fn the_generic_model_reproduces_the_truck_integration() {
+    // The adapter RideModel::from(&TruckModel) on the road the truck-specific code used,
+    // sampled the same way: the same histories up to the round-off of the force rows
+    // (the generic row entry k·y times w against y times k·w) and of dynamic-size
+    // products, amplified by nothing (the integration is stable): measured ≤ 1e-14.
+    let (t, model) = truck();
+    for (class, kmh, seed) in [(RoadClass::B, 60.0, 1), (RoadClass::C, 80.0, 7)] {
+        let cfg = RideConfig {
+            duration: 30.0,
+            seed,
+            ..RideConfig::kmh(class, kmh)
+        };
+        let v = cfg.speed;
+        let road = Road::new(&cfg.road_spec(t.x_front() - t.x_rear()).unwrap()).unwrap();
+        let reference = truck_reference(&t, &road, v, &cfg);
+        let start = cfg.settling_step();
+        let mut inputs = SampledInputs::from_road(&model, &road, v, cfg.dt, cfg.steps()).unwrap();
+        let mut hist = History::new();
+        let whole = integrate(&model, &mut inputs, &cfg, &mut hist).unwrap();
+        let streamed = simulate(&model, &cfg).unwrap();
+        let mut worst: f64 = 0.0;
+        for (k, name) in [CARRIAGE_FLOOR, CAB_FLOOR].into_iter().enumerate() {
+            let p = model.point_index(name).unwrap();
+            let r = rms(&reference[k][start..]);
+            // The generic history, sample by sample.
+            let scale = reference[k].iter().fold(0.0f64, |m, a| m.max(a.abs()));
+            let dev = reference[k]
+                .iter()
+                .zip(&hist.points[p])
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            assert!(dev <= 1e-12 * scale, "{name}: history differs by {dev:e}");
+            for (what, s) in [("whole-record", &whole), ("streamed", &streamed)] {
+                let g = s.point(name).unwrap().rms;
+                let rel = (g / r - 1.0).abs();
+                worst = worst.max(rel);
+                assert!(rel <= 1e-12, "{what} {name}: {g} vs {r} ({rel:e})");
+            }
+        }
+        eprintln!("{class} {kmh} km/h: largest relative RMS difference {worst:e}");
+    }
+}
+
+/// The truck-specific frequency response the generic one replaced: stack matrices, rows
+/// `g_j` of the tyres, outputs on the carriage and cab bounce DOFs.
+fn truck_track_response(t: &TruckModel, v: f64, f: f64) -> [[Complex64; 2]; 2] {
+    let w = TAU * f;
+    let to_c = |m: &Mat15| m.map(|x| Complex64::new(x, 0.0));
+    let a: SMatrix<Complex64, NDOF, NDOF> =
+        to_c(&(t.k - t.m * (w * w))) + to_c(&t.c) * Complex64::new(0.0, w);
+    let lu = a.lu();
+    let mut out = [[Complex64::new(0.0, 0.0); 2]; 2];
+    for (ti, track) in Track::BOTH.iter().enumerate() {
+        let mut rhs = SMatrix::<Complex64, NDOF, 1>::zeros();
+        for ty in t.tyres.iter().filter(|ty| ty.track == *track) {
+            let s =
+                Complex64::new(ty.k, w * ty.c) * Complex64::from_polar(1.0, -w * t.delay(ty, v));
+            rhs += ty.row().map(|x| Complex64::new(x, 0.0)) * s;
+        }
+        let x = lu.solve(&rhs).unwrap();
+        out[0][ti] = x[6] * (-w * w);
+        out[1][ti] = x[3] * (-w * w);
+    }
+    out
+}
+
+#[test]
+fn the_generic_frequency_response_is_the_trucks() {
+    let mut p = Params::baseline();
+    p.set("c_tyre2", 800.0).unwrap();
+    let t = TruckModel::from_params(&p);
+    let model = RideModel::from(&t);
+    let v = 50.0 / 3.6;
+    let mut worst: f64 = 0.0;
+    for f in [0.2, 1.0, 1.7, 3.3, 9.0, 27.0] {
+        let old = truck_track_response(&t, v, f);
+        let new = point_response(&model, v, f).unwrap();
+        for (k, name) in [CARRIAGE_FLOOR, CAB_FLOOR].into_iter().enumerate() {
+            let p = model.point_index(name).unwrap();
+            for tr in 0..2 {
+                let d = (old[k][tr] - new[p][tr]).norm() / old[k][tr].norm();
+                worst = worst.max(d);
+                assert!(
+                    d < 1e-13,
+                    "{name} at {f} Hz: {} vs {}",
+                    old[k][tr],
+                    new[p][tr]
+                );
+            }
+        }
+    }
+    eprintln!("largest relative difference of H: {worst:e}");
+}
+
 #[test]
 fn single_harmonic_road_matches_the_transfer_function() {
     // One component per track: steady state z̈ = Re(a (H_L e^{iφL} + H_R e^{iφR}) e^{iωt})
     // (H from the frequency-domain solve, delays included). Newmark's phase error at
     // ωh ≈ 0.03 is ~(ωh)²/12 ≈ 1e-4; 20 s of settling kills the transient (e^{-20}).
-    let t = TruckModel::baseline();
+    let (t, model) = truck();
     let v = 15.0;
     for (lo, hi) in [(0.09, 0.11), (0.5, 0.52), (0.7, 0.72)] {
         let road = RoadSpec::new(RoadClass::C, 2000.0)
@@ -102,33 +254,43 @@ fn single_harmonic_road_matches_the_transfer_function() {
             .unwrap();
         let n0 = road.frequency(0);
         let f = v * n0;
-        let dt = 1e-3;
-        let steps = 30_000;
-        let inputs = TyreInputs::from_road(&t, &road, v, dt, steps).unwrap();
-        let r = integrate(&t, &inputs, dt, 20.0, Default::default()).unwrap();
-        let h = track_response(&t, v, f).unwrap();
+        let cfg = RideConfig {
+            duration: 30.0,
+            settling: 20.0,
+            ..RideConfig::new(RoadClass::C, v)
+        };
+        let mut inputs = RoadInputs::new(&model, &road, v, cfg.dt, cfg.steps()).unwrap();
+        let mut hist = History::new();
+        let stats = integrate(&model, &mut inputs, &cfg, &mut hist).unwrap();
+        let h = point_response(&model, v, f).unwrap();
         let a = road.amplitudes()[0];
         // The front tyre is at s = v t + span; the sum's phase there is φ + 2π n0 span.
         let span = t.x_front() - t.x_rear();
-        for (oi, out) in Output::BOTH.iter().enumerate() {
-            let zl = num_complex::Complex64::from_polar(
-                a,
-                road.phases(covib_road::Track::Left)[0] + std::f64::consts::TAU * n0 * span,
-            );
-            let zr = num_complex::Complex64::from_polar(
-                a,
-                road.phases(covib_road::Track::Right)[0] + std::f64::consts::TAU * n0 * span,
-            );
-            let amp = (h[oi][0] * zl + h[oi][1] * zr).norm();
-            let peak = r.settled(*out).iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        for (p, name) in [CARRIAGE_FLOOR, CAB_FLOOR].into_iter().enumerate() {
+            let zl = Complex64::from_polar(a, road.phases(Track::Left)[0] + TAU * n0 * span);
+            let zr = Complex64::from_polar(a, road.phases(Track::Right)[0] + TAU * n0 * span);
+            let amp = (h[p][0] * zl + h[p][1] * zr).norm();
+            let s = stats.point(name).unwrap();
+            let settled = hist.settled(p, cfg.settling_step());
+            let peak = settled.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            assert_eq!(peak, s.peak, "{name}: the streamed peak");
             assert!(
                 (peak / amp - 1.0).abs() < 2e-3,
-                "{out:?} at {f} Hz: {peak} vs {amp}"
+                "{name} at {f} Hz: {peak} vs {amp}"
             );
-            let rms = r.rms(*out);
             assert!(
-                (rms / (amp / 2f64.sqrt()) - 1.0).abs() < 2e-3,
-                "{out:?} rms at {f} Hz"
+                (s.rms / (amp / 2f64.sqrt()) - 1.0).abs() < 2e-3,
+                "{name} rms at {f} Hz"
+            );
+            // The streamed W_k of a sinusoid: |W_k(f)| times the RMS, within the
+            // bilinear warping at f <= 2.2 Hz and 1 ms ((ωh)²/12 < 2e-5) and the 2e-3 of
+            // the RMS itself.
+            let wk = W_K.magnitude(f);
+            assert!(
+                (s.wk_rms / (wk * s.rms) - 1.0).abs() < 2e-3,
+                "{name} W_k rms at {f} Hz: {} vs {}",
+                s.wk_rms,
+                wk * s.rms
             );
         }
     }
@@ -141,14 +303,16 @@ fn time_and_frequency_domain_rms_agree() {
     // outputs, unweighted and W_k-weighted. The gap is statistical: the 115 s window is
     // ~96 % of the multisine's period L/v, so the cross terms between components do not
     // cancel exactly (seed 1 gives about 2 % low for both outputs).
-    let t = TruckModel::baseline();
+    let (_, model) = truck();
     let cfg = RideConfig {
         duration: 120.0,
+        psd_segment: Some(8192),
         ..RideConfig::kmh(RoadClass::B, 60.0)
     };
-    let r = simulate(&t, &cfg).unwrap();
-    let s = RideSummary::new(&t, &cfg, &r).unwrap();
-    for o in [s.carriage_floor, s.cab_floor] {
+    let mut hist = History::new();
+    let r = simulate_observed(&model, &cfg, &mut hist).unwrap();
+    let s = RideSummary::new(&model, &cfg, &r).unwrap();
+    for o in &s.points {
         assert!(
             (o.rms_m_s2 / o.rms_frequency_domain_m_s2 - 1.0).abs() < 0.03,
             "{o:?}"
@@ -159,18 +323,43 @@ fn time_and_frequency_domain_rms_agree() {
         );
         assert!(o.wk_rms_m_s2 < o.rms_m_s2);
     }
-    // The Welch PSD integrates to the variance of the settled record (within the
-    // window's bias, a few percent).
-    let psd = r.psd(Output::CarriageFloor, 8192).unwrap();
-    let rms = r.rms(Output::CarriageFloor);
-    assert!((psd.total_power().sqrt() / rms - 1.0).abs() < 0.03);
+    let start = cfg.settling_step();
+    for (p, point) in r.points.iter().enumerate() {
+        let settled = hist.settled(p, start);
+        // The streamed RMS and peak are those of the kept history, to the bit.
+        assert_eq!(point.samples, settled.len());
+        assert_eq!(point.rms, rms(settled), "{}", point.name);
+        let peak = settled.iter().fold(0.0f64, |m, a| m.max(a.abs()));
+        assert_eq!(point.peak, peak);
+        // The streamed (causal, recursive) W_k against the previous weighting, applied in
+        // the frequency domain over the settled record (circular): the same within the
+        // bilinear warping (the response is mostly below 20 Hz, (ωh)²/12 < 1.4e-3) and
+        // the circular wrap of a 115 s record (the filter's memory is a few seconds).
+        let fft_wk = W_K.weighted_rms(settled, 1.0 / cfg.dt).unwrap();
+        let rel = point.wk_rms / fft_wk - 1.0;
+        eprintln!("{}: W_k streamed vs FFT {rel:e}", point.name);
+        assert!(
+            rel.abs() < 5e-3,
+            "{}: {} vs {fft_wk}",
+            point.name,
+            point.wk_rms
+        );
+        // The streamed Welch PSD is the batch one over the same samples, to the bit, and
+        // integrates to the variance of the settled record (within the window's bias).
+        let psd = point.psd.as_ref().unwrap();
+        assert_eq!(
+            psd,
+            &covib_road::welch(settled, 1.0 / cfg.dt, 8192).unwrap()
+        );
+        assert!((psd.total_power().sqrt() / point.rms - 1.0).abs() < 0.03);
+    }
 }
 
 #[test]
 fn rms_scales_with_the_road_class() {
     // Linear model: class C has 4x the PSD of class B, so twice the RMS, exactly, for the
     // same seed (same phases).
-    let t = TruckModel::baseline();
+    let (_, model) = truck();
     let b = RideConfig {
         duration: 10.0,
         ..RideConfig::kmh(RoadClass::B, 50.0)
@@ -179,42 +368,43 @@ fn rms_scales_with_the_road_class() {
         duration: 10.0,
         ..RideConfig::kmh(RoadClass::C, 50.0)
     };
-    let (rb, rc) = (simulate(&t, &b).unwrap(), simulate(&t, &c).unwrap());
-    assert!((rc.rms(Output::CabFloor) / rb.rms(Output::CabFloor) - 2.0).abs() < 1e-9);
+    let (rb, rc) = (simulate(&model, &b).unwrap(), simulate(&model, &c).unwrap());
+    for (pb, pc) in rb.points.iter().zip(&rc.points) {
+        assert!((pc.rms / pb.rms - 2.0).abs() < 1e-9);
+        assert!((pc.wk_rms / pb.wk_rms - 2.0).abs() < 1e-9);
+        assert!((pc.peak / pb.peak - 2.0).abs() < 1e-9);
+    }
     let (fb, fc) = (
-        frequency_domain_rms(&t, &b).unwrap(),
-        frequency_domain_rms(&t, &c).unwrap(),
+        frequency_domain_rms(&model, &b).unwrap(),
+        frequency_domain_rms(&model, &c).unwrap(),
     );
     assert!((fc[0].rms / fb[0].rms - 2.0).abs() < 1e-12);
 }
 
 #[test]
-fn inputs_are_the_road_under_each_tyre() {
-    let t = TruckModel::baseline();
-    let road = RoadSpec::new(RoadClass::B, 100.0).build().unwrap();
-    let (v, dt) = (12.0, 2e-3);
-    let inputs = TyreInputs::from_road(&t, &road, v, dt, 100).unwrap();
-    let x_rear = t.x_rear();
-    let scale = road.amplitudes().iter().sum::<f64>();
-    for (j, ty) in t.tyres.iter().enumerate() {
-        for n in [0, 37, 100] {
-            let x = v * n as f64 * dt + ty.x - x_rear;
-            assert!((inputs.height[j][n] - road.height_direct(ty.track, x)).abs() < 1e-12 * scale);
+fn progress_runs_from_zero_to_one() {
+    struct P(Vec<f64>);
+    impl covib_road::Observer for P {
+        fn progress(&mut self, f: f64) {
+            self.0.push(f);
         }
     }
-    // With tyre damping the velocity input v·dw/dx is filled in.
-    let mut p = Params::baseline();
-    p.set("c_tyre1", 500.0).unwrap();
-    let td = TruckModel::from_params(&p);
-    let inputs = TyreInputs::from_road(&td, &road, v, dt, 10).unwrap();
-    let x = v * 3.0 * dt + td.tyres[1].x - td.x_rear();
-    let e = v * road.slope_direct(td.tyres[1].track, x);
-    assert!((inputs.velocity[1][3] - e).abs() < 1e-10 * e.abs().max(1e-3));
+    let (_, model) = truck();
+    let cfg = RideConfig {
+        duration: 6.0,
+        ..RideConfig::kmh(RoadClass::A, 30.0)
+    };
+    let mut p = P(Vec::new());
+    simulate_observed(&model, &cfg, &mut p).unwrap();
+    assert!(p.0.windows(2).all(|w| w[0] <= w[1]), "monotone");
+    assert!(p.0.iter().all(|f| (0.0..=1.0).contains(f)));
+    assert_eq!(p.0.last(), Some(&1.0));
+    assert!((200..=202).contains(&p.0.len()), "{}", p.0.len());
 }
 
 #[test]
 fn invalid_ride_inputs_are_typed_errors() {
-    let t = TruckModel::baseline();
+    let (_, t) = truck();
     let ok = RideConfig::kmh(RoadClass::B, 60.0);
     let check = |cfg: RideConfig, want: fn(&RoadError) -> bool| {
         let e = simulate(&t, &cfg).unwrap_err();
@@ -263,21 +453,24 @@ fn invalid_ride_inputs_are_typed_errors() {
         },
         |e| matches!(e, RoadError::InvalidSettling { .. }),
     );
+    let mut bad_band = ok.spectrum;
+    (bad_band.n_lo, bad_band.n_hi) = (3.0, 1.0);
     check(
         RideConfig {
-            spectrum: ok.spectrum.with_band_for_test(3.0, 1.0),
+            spectrum: bad_band,
             ..ok
         },
         |e| matches!(e, RoadError::InvalidBand { .. }),
     );
-    check(
+    // 1e6 s at 60 km/h is a road of 1.67e7 m: K = 4.7e7 components > 2^24.
+    let e = check(
         RideConfig {
             duration: 1e6,
-            dt: 1e-5,
             ..ok
         },
-        |e| matches!(e, RoadError::TooManySamples { .. }),
+        |e| matches!(e, RoadError::RoadTooLong { .. }),
     );
+    assert!(e.to_string().contains("shorten the duration"), "{e}");
     check(
         RideConfig {
             duration: 5.005,
@@ -285,20 +478,36 @@ fn invalid_ride_inputs_are_typed_errors() {
         },
         |e| matches!(e, RoadError::SignalTooShort { .. }),
     );
+    for nseg in [0, 7, 9, 1 << 20] {
+        check(
+            RideConfig {
+                duration: 20.0,
+                psd_segment: Some(nseg),
+                ..ok
+            },
+            |e| matches!(e, RoadError::SignalTooShort { .. }),
+        );
+    }
     assert!(matches!(
         "K".parse::<RoadClass>(),
         Err(RoadError::UnknownClass { .. })
     ));
 }
 
-trait BandForTest {
-    fn with_band_for_test(self, lo: f64, hi: f64) -> Self;
-}
-
-impl BandForTest for covib_road::RoadSpectrum {
-    fn with_band_for_test(mut self, lo: f64, hi: f64) -> Self {
-        self.n_lo = lo;
-        self.n_hi = hi;
-        self
-    }
+#[test]
+fn a_one_hour_run_at_120_kmh_is_within_the_limits() {
+    // 3600 s at 33.3 m/s: a road of 120 km, K = ceil(2.819 × 120 006) = 338 305
+    // components (below MAX_COMPONENTS = 2^24), 3.6e6 steps of 1 ms (allowed: 2.9 ms).
+    let cfg = RideConfig {
+        duration: 3600.0,
+        ..RideConfig::kmh(RoadClass::C, 120.0)
+    };
+    cfg.validate().unwrap();
+    let (t, _) = truck();
+    let spec = cfg.road_spec(t.x_front() - t.x_rear()).unwrap();
+    let road = spec.build().unwrap();
+    assert_eq!(
+        road.component_count(),
+        ((2.83 - 0.011) * spec.length).ceil() as usize
+    );
 }
