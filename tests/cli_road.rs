@@ -34,33 +34,83 @@ fn road_csv_has_the_header_and_the_grid() {
 }
 
 #[test]
-fn road_json_rms_matches_the_class() {
-    // ISO 8608 with w = 2: σ² = ∫ G_d dn = G_d(n0) n0² (1/n_lo − 1/n_hi) (closed form);
-    // class D: 1024e-6 × 0.01 × (1/0.011 − 1/2.83) = 9.27e-4 m². The variance of a 5 km
-    // realisation is dominated by the longest waves (about 165 effective components,
-    // a relative standard error of ~6 % on σ², 3 % on σ): tolerance 15 % on σ.
-    let v = json(&[
-        "road", "--class", "D", "--length", "5000", "--dx", "0.08", "--seed", "4", "--format",
-        "json",
-    ]);
-    assert_eq!(v["class"], "D");
-    assert_eq!(
-        v["components"].as_u64(),
-        Some(((2.83f64 - 0.011) * 5000.0).ceil() as u64)
-    );
-    let sigma = (1024e-6_f64 * 0.01 * (1.0 / 0.011 - 1.0 / 2.83)).sqrt();
-    for key in ["left_m", "right_m"] {
-        let w: Vec<f64> = v[key]
+fn road_json_has_its_keys_and_the_variance_of_its_amplitudes() {
+    // A class D profile of L = 5000 m at 8 cm: K = ceil((2.83 − 0.011)·L) = 14 095 = 2.819 L
+    // components, so Δn = 1/L and n_k L = 55 + k + ½ (n_lo L = 55). On the first
+    // N = L/dx = 62 500 samples (one period of w², the last sample x = L left out) every
+    // product cos(2π n_k x + φ_k) cos(2π n_l x + φ_l), k ≠ l, and every cos² − ½ sums to
+    // zero exactly (their frequencies n_k ± n_l are whole multiples of 1/L, below the
+    // grid's 1/dx), so the mean square is σ² = Σ a_k²/2 up to round-off (seen 2e-14),
+    // whatever the phases. Reference: a_k² = 2 G_d(n_k) Δn with ISO 8608's
+    // G_d(n) = G_d(n0)(n/n0)^−2, G_d(n0) = 1024e-6 m³ (class D), n0 = 0.1 cycles/m,
+    // n_k = n_lo + (k + ½)Δn. Tolerance 1e-9: a 10 % amplitude error (21 % on σ²) fails
+    // by eight orders of magnitude.
+    let (k, dn) = (14_095usize, (2.83 - 0.011) / 14_095.0);
+    let var: f64 = (0..k)
+        .map(|i| 1024e-6 * ((0.011 + (i as f64 + 0.5) * dn) / 0.1f64).powi(-2) * dn)
+        .sum();
+    for seed in ["4", "5"] {
+        let v = json(&[
+            "road", "--class", "D", "--length", "5000", "--dx", "0.08", "--seed", seed, "--format",
+            "json",
+        ]);
+        let obj = v.as_object().unwrap();
+        let mut keys: Vec<&str> = obj.keys().map(|k| k.as_str()).collect();
+        keys.sort();
+        assert_eq!(
+            keys,
+            [
+                "class",
+                "components",
+                "dx_m",
+                "g_d_n0_m3",
+                "left_m",
+                "length_m",
+                "n0_cycles_per_m",
+                "n_hi_cycles_per_m",
+                "n_lo_cycles_per_m",
+                "right_m",
+                "seed",
+                "waviness",
+                "x_m"
+            ]
+        );
+        assert_eq!(v["class"], "D");
+        assert_eq!(v["length_m"].as_f64(), Some(5000.0));
+        assert_eq!(v["dx_m"].as_f64(), Some(0.08));
+        assert_eq!(v["seed"].as_u64(), Some(seed.parse().unwrap()));
+        assert_eq!(v["g_d_n0_m3"].as_f64(), Some(1024e-6));
+        assert_eq!(v["n0_cycles_per_m"].as_f64(), Some(0.1));
+        assert_eq!(v["waviness"].as_f64(), Some(2.0));
+        assert_eq!(v["n_lo_cycles_per_m"].as_f64(), Some(0.011));
+        assert_eq!(v["n_hi_cycles_per_m"].as_f64(), Some(2.83));
+        assert_eq!(v["components"].as_u64(), Some(k as u64));
+        let x: Vec<f64> = v["x_m"]
             .as_array()
             .unwrap()
             .iter()
             .map(|x| x.as_f64().unwrap())
             .collect();
-        assert_eq!(w.len(), 62501);
-        let rms = (w.iter().map(|x| x * x).sum::<f64>() / w.len() as f64).sqrt();
-        assert!((rms / sigma - 1.0).abs() < 0.15, "{key}: {rms} vs {sigma}");
+        assert_eq!(x.len(), 62_501);
+        for (m, xm) in x.iter().enumerate().step_by(4999) {
+            assert!((xm - m as f64 * 0.08).abs() < 1e-9);
+        }
+        for key in ["left_m", "right_m"] {
+            let w: Vec<f64> = v[key]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_f64().unwrap())
+                .collect();
+            assert_eq!(w.len(), 62_501);
+            let ms = w[..62_500].iter().map(|x| x * x).sum::<f64>() / 62_500.0;
+            assert!(
+                (ms / var - 1.0).abs() < 1e-9,
+                "seed {seed} {key}: {ms} vs {var}"
+            );
+        }
+        assert_ne!(v["left_m"], v["right_m"], "the two tracks differ");
     }
-    assert_eq!(v["x_m"].as_array().unwrap().len(), 62501);
 }
 
 #[test]
@@ -198,6 +248,48 @@ fn simulate_csv_is_the_time_history_and_config_is_honoured() {
         "6",
     ]);
     assert!(t.contains("carriage floor") && t.contains("cab floor"));
+}
+
+#[test]
+fn simulate_warns_when_a_point_accelerates_beyond_g() {
+    // Class H (4096 × the PSD of class B) at 100 km/h shakes the carriage floor at
+    // several g; class A at 40 km/h stays far below g (about 0.2 m/s² RMS).
+    let o = run(&[
+        "simulate",
+        "--road",
+        "H",
+        "--speed-kmh",
+        "100",
+        "--duration",
+        "8",
+        "--format",
+        "json",
+    ]);
+    assert!(o.status.success());
+    let err = covib_tests::stderr(&o);
+    assert!(
+        err.lines()
+            .any(|l| l.starts_with("warning: carriage_floor:") && l.contains("beyond g")),
+        "{err}"
+    );
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert!(v["carriage_floor"]["rms_m_s2"].as_f64().unwrap() > 9.80665 / 3.0);
+    let o = run(&[
+        "simulate",
+        "--road",
+        "A",
+        "--speed-kmh",
+        "40",
+        "--duration",
+        "8",
+        "--format",
+        "json",
+    ]);
+    assert!(
+        o.status.success() && o.stderr.is_empty(),
+        "{}",
+        covib_tests::stderr(&o)
+    );
 }
 
 #[test]

@@ -63,6 +63,48 @@ fn component_variance_is_the_midpoint_rule_of_the_spectrum() {
     assert!((var / exact - 1.0).abs() < 1e-3, "{var} vs {exact}");
 }
 
+#[test]
+fn one_period_profile_has_exactly_the_variance_of_its_amplitudes() {
+    // With L = 5000 m, K = ceil((2.83 − 0.011)·L) = 14 095 = 2.819 L, so Δn = 1/L, and
+    // n_lo L = 55, so n_k L = 55 + k + ½. On the first N = L/dx = 62 500 samples (one
+    // period of w²) every cross product cos(2π n_k x + φ_k) cos(2π n_l x + φ_l), k ≠ l,
+    // and every cos² − ½ sums to zero exactly: their frequencies n_k ± n_l are whole
+    // multiples of 1/L below the grid's 1/dx. The mean square is Σ a_k²/2 up to round-off
+    // (seen 2e-14) for any phases. The reference is the closed form a_k² = 2 G_d(n_k) Δn,
+    // G_d(n) = G_d(n0)(n/n0)^−2 (ISO 8608, class D: 1024e-6 m³, n0 = 0.1),
+    // n_k = n_lo + (k + ½)Δn. Tolerance 1e-9 on σ²: a 10 % amplitude error (21 % on σ²)
+    // fails by far.
+    let (length, dx) = (5000.0, 0.08);
+    let k = 14_095;
+    let dn = (2.83 - 0.011) / k as f64;
+    let gd = |n: f64| 1024e-6 * (n / 0.1f64).powi(-2);
+    let amps: Vec<f64> = (0..k)
+        .map(|i| (2.0 * gd(0.011 + (i as f64 + 0.5) * dn) * dn).sqrt())
+        .collect();
+    let var: f64 = amps.iter().map(|a| a * a / 2.0).sum();
+    let mut worst: f64 = 0.0;
+    for seed in 1..=6 {
+        let road = RoadSpec::new(RoadClass::D, length)
+            .with_seed(seed)
+            .build()
+            .unwrap();
+        assert_eq!(road.component_count(), k);
+        for (a, e) in road.amplitudes().iter().zip(&amps) {
+            assert!((a / e - 1.0).abs() < 1e-14);
+        }
+        let p = road.profile(dx).unwrap();
+        let n = 62_500;
+        assert_eq!(p.len(), n + 1);
+        for track in [&p.left, &p.right] {
+            let ms = track[..n].iter().map(|w| w * w).sum::<f64>() / n as f64;
+            let rel = ms / var - 1.0;
+            worst = worst.max(rel.abs());
+            assert!(rel.abs() < 1e-9, "seed {seed}: {ms} vs {var} ({rel:e})");
+        }
+    }
+    eprintln!("one-period variance: largest relative error {worst:e}");
+}
+
 /// Mean of the Welch PSD of both tracks over octave bands, against the mean of `G_d`.
 fn check_spectrum(spec: RoadSpec, tol: f64) {
     let dx = 0.05;
