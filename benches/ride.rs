@@ -1,8 +1,9 @@
 //! Criterion bench `ride`: 60 s of the 15-DOF truck (as the generic ride model) at 1 ms
-//! steps (60 000 Newmark steps of a 30-state system with streaming statistics; target
-//! ≤ 20 ms), the whole 60 s simulation with the road generated block by block, plus the
-//! road under the tyres and the frequency-domain RMS for reference. Run with
-//! `cargo bench -p covib-benches --bench ride`.
+//! steps on a class B road at 60 km/h, seed 1: the integration alone over pre-sampled
+//! road inputs (60 000 Newmark steps of a 30-state system with the streaming statistics;
+//! target ≤ 20 ms), and the whole simulation with the road generated block by block; plus
+//! the road under the tyres sampled at once and the frequency-domain RMS for reference.
+//! Run with `cargo bench -p covib-benches --bench ride`.
 
 use covib_road::{
     RideConfig, RideModel, RoadClass, SampledInputs, TruckModel, frequency_domain_rms, integrate,
@@ -30,11 +31,11 @@ fn ride(c: &mut Criterion) {
             criterion::BatchSize::LargeInput,
         )
     });
-    let mut g = c.benchmark_group("ride_reference");
-    g.sample_size(10);
-    g.bench_function("simulate_60s_60kmh", |b| {
+    c.bench_function("ride/simulate_60s_dt1ms", |b| {
         b.iter(|| black_box(simulate(&model, black_box(&cfg)).unwrap()))
     });
+    let mut g = c.benchmark_group("ride_reference");
+    g.sample_size(10);
     g.bench_function("tyre_inputs_60s_60kmh", |b| b.iter(|| black_box(sample())));
     g.bench_function("frequency_domain_rms", |b| {
         b.iter(|| black_box(frequency_domain_rms(&model, black_box(&cfg)).unwrap()))

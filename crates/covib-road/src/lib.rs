@@ -97,7 +97,7 @@
 //! `h ≤ 1/(10·v·n_hi)`, duration > settling (5 s by default, [`DEFAULT_SETTLING`]),
 //! at least 16 samples after it. The road is `L = v T + (x_front − x_rear)` long with the
 //! profile-length rule's `K` components (at most [`MAX_COMPONENTS`]: a one-hour run at
-//! 120 km/h needs 338 305).
+//! 120 km/h needs 338 294).
 //!
 //! Streaming, memory independent of the duration for statistics-only runs:
 //!

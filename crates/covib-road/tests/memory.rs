@@ -32,7 +32,7 @@ static GLOBAL: Counting = Counting;
 
 #[test]
 fn one_hour_at_120_kmh_in_bounded_memory() {
-    // 3.6e6 steps; the road is 120 km long, K = 338 305 components per track. Kept whole,
+    // 3.6e6 steps; the road is 120 km long, K = 338 294 components per track. Kept whole,
     // the road under the six tyres and the two histories would take
     // 8 × 3.6e6 × (6 + 2) = 230 MB (and the whole-record FFTs as much again). Streamed,
     // the heap holds the road (K amplitudes and 2K phases, 8 MB), one chirp-z plan and its

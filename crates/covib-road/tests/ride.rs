@@ -496,8 +496,9 @@ fn invalid_ride_inputs_are_typed_errors() {
 
 #[test]
 fn a_one_hour_run_at_120_kmh_is_within_the_limits() {
-    // 3600 s at 33.3 m/s: a road of 120 km, K = ceil(2.819 × 120 006) = 338 305
-    // components (below MAX_COMPONENTS = 2^24), 3.6e6 steps of 1 ms (allowed: 2.9 ms).
+    // 3600 s at 33.3 m/s: a road of 120 000 m plus the axles' span l1 + l2 + b_tandem =
+    // 4.75 m, K = ceil(2.819 × 120 004.75) = 338 294 components (below MAX_COMPONENTS =
+    // 2^24), 3.6e6 steps of 1 ms (allowed: 2.9 ms). The run itself is tests/memory.rs.
     let cfg = RideConfig {
         duration: 3600.0,
         ..RideConfig::kmh(RoadClass::C, 120.0)
@@ -506,8 +507,6 @@ fn a_one_hour_run_at_120_kmh_is_within_the_limits() {
     let (t, _) = truck();
     let spec = cfg.road_spec(t.x_front() - t.x_rear()).unwrap();
     let road = spec.build().unwrap();
-    assert_eq!(
-        road.component_count(),
-        ((2.83 - 0.011) * spec.length).ceil() as usize
-    );
+    assert!((spec.length - 120_004.75).abs() < 1e-6);
+    assert_eq!(road.component_count(), 338_294);
 }
