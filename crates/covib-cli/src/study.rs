@@ -1,26 +1,31 @@
 //! `covib study`: the design study (paper §4.2-4.4, §4.8; MODEL.md §5).
 
-use std::io::IsTerminal;
-use std::path::{Path, PathBuf};
-use std::sync::Mutex;
-
-use anyhow::Context;
-use covib_doe::study::{self, StudyConfig, StudySamples};
+use covib_study::{self as study, StudyConfig, StudySamples, StudySpace};
 
 use crate::output;
+use crate::progress::Progress;
+
+/// The files `covib study` writes (besides `run.json`).
+pub const OUTPUTS: &[&str] = &[
+    "samples.csv",
+    "contributions.csv",
+    "contributions.json",
+    "bpnn.json",
+];
 
 /// Arguments of `covib study`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Number of Latin hypercube samples (the paper: 10000).
-    #[arg(long)]
+    /// Number of Latin hypercube samples (the paper: 10000; at most 1000000).
+    #[arg(long, value_name = "N", value_parser = crate::args::count("samples", 1, Some(crate::limits::MAX_STUDY_SAMPLES)))]
     samples: usize,
     /// Seed of the design, the hold-out split and the network.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = crate::args::seed)]
     seed: u64,
-    /// Output folder (created if missing).
-    #[arg(long, value_name = "DIR")]
-    out: PathBuf,
+    #[command(flatten)]
+    system: crate::system::SystemArgs,
+    #[command(flatten)]
+    out: crate::outdir::OutArgs,
     /// Stop after samples.csv (no regression, no network).
     #[arg(long)]
     skip_fit: bool,
@@ -28,111 +33,121 @@ pub struct Args {
 
 /// Runs `covib study`.
 pub fn run(args: &Args) -> anyhow::Result<()> {
-    if args.samples == 0 {
-        anyhow::bail!("--samples must be at least 1, got 0");
-    }
-    let min_fit = min_samples_for_fit();
+    let loaded = args.system.load()?;
+    let model = &loaded.model;
+    let space = StudySpace::of(model)?;
+    let d = space.dim();
+    let min_fit = min_samples_for_fit(d);
     if !args.skip_fit && args.samples < min_fit {
         anyhow::bail!(
             "--samples {} is too few for the quadratic regression: its {} terms need at least {} \
              samples ({} fitted after holding out 20 %); use --samples {} or more, or --skip-fit",
             args.samples,
-            covib_doe::n_quadratic_terms(55),
+            covib_doe::n_quadratic_terms(d),
             min_fit,
-            covib_doe::n_quadratic_terms(55),
+            covib_doe::n_quadratic_terms(d),
             min_fit
         );
     }
-    std::fs::create_dir_all(&args.out)
-        .with_context(|| format!("cannot create the output folder {}", args.out.display()))?;
+    let mut dir = crate::outdir::RunDir::open(&args.out, "study", OUTPUTS)?;
     let config = StudyConfig {
         samples: args.samples,
         seed: args.seed,
     };
-    let samples = sample_with_progress(&config)?;
-    write(&args.out.join("samples.csv"), &samples.to_csv())?;
-    if args.skip_fit {
-        return Ok(());
+    let samples = sample_with_progress(model, &loaded.values, &config)?;
+    dir.write("samples.csv", samples.to_csv().as_bytes())?;
+    let mut fit = None;
+    if !args.skip_fit {
+        let gammas: Vec<String> = space.labels.iter().map(|l| format!("γ_{l}")).collect();
+        let lambdas: Vec<String> = space.labels.iter().map(|l| format!("λ_{l}")).collect();
+        let stage = Progress::stage(&format!(
+            "fitting the quadratic surfaces of {} ({} terms)",
+            gammas.join(" and "),
+            covib_doe::n_quadratic_terms(d)
+        ));
+        let c = study::contribution_study(&samples, args.seed)?;
+        stage.finish();
+        dir.write("contributions.csv", contributions_csv(&c).as_bytes())?;
+        dir.write(
+            "contributions.json",
+            output::json(&contributions_json(&c, &config)).as_bytes(),
+        )?;
+        let n = space.labels.len();
+        let stage = Progress::stage(&format!(
+            "training the {n}-10-{n} network ({}) -> ({})",
+            gammas.join(", "),
+            lambdas.join(", ")
+        ));
+        let net = study::attenuation_network(&samples, args.seed)?;
+        stage.finish();
+        dir.write(
+            "bpnn.json",
+            output::json(&bpnn_json(&net, &samples, &config)?).as_bytes(),
+        )?;
+        fit = Some((c, net));
     }
-    note(&format!(
-        "fitting the quadratic surfaces ({} terms) ...",
-        covib_doe::n_quadratic_terms(55)
-    ));
-    let c = study::contribution_study(&samples, args.seed)?;
-    write(&args.out.join("contributions.csv"), &contributions_csv(&c))?;
-    write(
-        &args.out.join("contributions.json"),
-        &output::json(&contributions_json(&c, &config)),
-    )?;
-    note("training the 2-10-2 network ...");
-    let net = study::attenuation_network(&samples, args.seed)?;
-    write(
-        &args.out.join("bpnn.json"),
-        &output::json(&bpnn_json(&net, &config)?),
-    )?;
-    Ok(())
+    let done = dir.commit(&serde_json::json!({
+        "seed": args.seed,
+        "system": model.origin,
+        "settings": { "samples": args.samples, "skip_fit": args.skip_fit },
+        "parameters": loaded.parameters_json(),
+    }))?;
+    output::emit(&crate::summary::study(
+        &samples,
+        &config,
+        fit.as_ref().map(|(c, n)| (c, n)),
+        &done,
+    ))
 }
 
 /// The smallest sample count whose 80 % training part covers every quadratic term.
-fn min_samples_for_fit() -> usize {
-    let p = covib_doe::n_quadratic_terms(55);
+fn min_samples_for_fit(d: usize) -> usize {
+    let p = covib_doe::n_quadratic_terms(d);
     // round(0.2 n) held out; n - round(0.2 n) >= p.
     (p..)
         .find(|&n| n - (0.2 * n as f64).round() as usize >= p)
         .unwrap_or(p)
 }
 
-fn note(msg: &str) {
-    if std::io::stderr().is_terminal() {
-        eprintln!("{msg}");
-    }
-}
-
-fn write(path: &Path, text: &str) -> anyhow::Result<()> {
-    output::write_atomic(path, text.as_bytes())
-}
-
-fn sample_with_progress(config: &StudyConfig) -> anyhow::Result<StudySamples> {
-    if !std::io::stderr().is_terminal() {
-        return Ok(study::sample(config, &|_| {})?);
-    }
-    let bar = indicatif::ProgressBar::new(config.samples as u64);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template(
-            "{msg} [{bar:40}] {pos}/{len} samples ({eta} left)",
-        )
-        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
-        .progress_chars("=> "),
-    );
-    bar.set_message("γ and λ");
-    let high = Mutex::new(0usize);
-    let result = study::sample(config, &|n| {
-        if let Ok(mut h) = high.lock()
-            && n > *h
-        {
-            *h = n;
-            bar.set_position(n as u64);
-        }
-    });
-    bar.finish_and_clear();
-    Ok(result?)
+fn sample_with_progress(
+    model: &covib_system::SystemModel,
+    values: &[f64],
+    config: &StudyConfig,
+) -> anyhow::Result<StudySamples> {
+    let bar = Progress::counter("γ and λ of every sample", config.samples as u64, "samples");
+    let samples = study::sample(model, values, config, &|n| bar.set(n as u64))?;
+    bar.finish();
+    Ok(samples)
 }
 
 fn contributions_csv(c: &study::ContributionStudy) -> String {
-    let mut s = String::from("variable,gamma_cab_pct,gamma_car_pct,rank_cab,rank_car\n");
+    let mut cols = vec!["variable".to_string()];
+    cols.extend(c.labels.iter().map(|l| format!("gamma_{l}_pct")));
+    cols.extend(c.labels.iter().map(|l| format!("rank_{l}")));
+    let mut s = cols.join(",");
+    s.push('\n');
     for r in &c.rows {
-        s.push_str(&format!(
-            "{},{},{},{},{}\n",
-            r.name, r.cab, r.car, r.rank_cab, r.rank_car
-        ));
+        let mut row = vec![r.name.clone()];
+        row.extend(r.pct.iter().map(f64::to_string));
+        row.extend(r.rank.iter().map(usize::to_string));
+        s.push_str(&row.join(","));
+        s.push('\n');
     }
     s
 }
 
-fn fit_json(surface: &covib_doe::QuadraticSurface) -> serde_json::Value {
-    let held = surface
-        .held_out()
-        .map(|h| serde_json::json!({ "samples": h.n, "rmse": h.rmse, "r_squared": h.r_squared }));
+fn fit_json(
+    surface: &covib_doe::QuadraticSurface,
+    holdout: &covib_doe::QuadraticSurface,
+) -> serde_json::Value {
+    let held = holdout.held_out().map(|h| {
+        serde_json::json!({
+            "samples": h.n,
+            "fitted_samples": holdout.n_train(),
+            "rmse": h.rmse,
+            "r_squared": h.r_squared,
+        })
+    });
     serde_json::json!({
         "terms": surface.coefficients().len(),
         "fitted_samples": surface.n_train(),
@@ -147,41 +162,64 @@ fn contributions_json(c: &study::ContributionStudy, config: &StudyConfig) -> ser
         .rows
         .iter()
         .map(|r| {
-            serde_json::json!({
-                "variable": r.name,
-                "gamma_cab_pct": r.cab,
-                "gamma_car_pct": r.car,
-                "rank_cab": r.rank_cab,
-                "rank_car": r.rank_car,
-            })
+            let mut m = serde_json::Map::new();
+            m.insert("variable".into(), serde_json::json!(r.name));
+            for (i, l) in c.labels.iter().enumerate() {
+                m.insert(format!("gamma_{l}_pct"), serde_json::json!(r.pct[i]));
+            }
+            for (i, l) in c.labels.iter().enumerate() {
+                m.insert(format!("rank_{l}"), serde_json::json!(r.rank[i]));
+            }
+            serde_json::Value::Object(m)
+        })
+        .collect();
+    let fits: serde_json::Map<String, serde_json::Value> = c
+        .labels
+        .iter()
+        .enumerate()
+        .map(|(i, l)| {
+            (
+                format!("gamma_{l}"),
+                fit_json(&c.surfaces[i], &c.holdout[i]),
+            )
         })
         .collect();
     serde_json::json!({
         "samples": config.samples,
         "seed": config.seed,
-        "measure": "C_i = (|b_i| + |b_ii| + 1/2 sum_j |b_ij|) / sum |b| x 100 % on variables scaled to [-1, 1] (MODEL.md §5)",
-        "fit": { "gamma_cab": fit_json(&c.surface_cab), "gamma_car": fit_json(&c.surface_car) },
+        "measure": "C_i = (|b_i| + |b_ii| + 1/2 sum_j |b_ij|) / sum |b| x 100 % on variables scaled to [-1, 1] (docs/MODEL.md §5), from the fit on all samples; held_out: a separate fit on 80 % of them, its error on the other 20 %",
+        "fit": fits,
         "variables": rows,
     })
 }
 
 fn bpnn_json(
     net: &covib_doe::TrainedNet,
+    samples: &StudySamples,
     config: &StudyConfig,
 ) -> anyhow::Result<serde_json::Value> {
     let network: serde_json::Value = serde_json::from_str(&net.to_json()?)?;
     let mse = net.test_mse().unwrap_or(&[]);
     let (n_train, n_val, n_test) = net.split_sizes();
+    let n = samples.subsystems();
+    let (inputs, outputs) = samples.responses.split_at(n);
+    let test: serde_json::Map<String, serde_json::Value> = outputs
+        .iter()
+        .enumerate()
+        .map(|(i, o)| (o.clone(), serde_json::json!(mse.get(i))))
+        .collect();
+    let mut test_mse = serde_json::json!({
+        "scale": "[0, 1] min-max scale of each output (a quarter of the MSE on [-1, 1])",
+    });
+    if let Some(obj) = test_mse.as_object_mut() {
+        obj.extend(test);
+    }
     Ok(serde_json::json!({
         "samples": config.samples,
         "seed": config.seed,
-        "inputs": ["gamma_cab", "gamma_car"],
-        "outputs": ["lambda_cab", "lambda_car"],
-        "test_mse": {
-            "scale": "[0, 1] min-max scale of each output (a quarter of the MSE on [-1, 1])",
-            "lambda_cab": mse.first(),
-            "lambda_car": mse.get(1),
-        },
+        "inputs": inputs,
+        "outputs": outputs,
+        "test_mse": test_mse,
         "split": { "train": n_train, "validation": n_val, "test": n_test },
         "network": network,
     }))
