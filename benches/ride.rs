@@ -1,4 +1,5 @@
-//! Criterion bench `ride`: 60 s of the 15-DOF truck (as the generic ride model) at 1 ms
+//! Criterion bench `ride`: 60 s of the 15-DOF truck (its system file as the generic ride
+//! model) at 1 ms
 //! steps on a class B road at 60 km/h, seed 1: the integration alone over pre-sampled
 //! road inputs (60 000 Newmark steps of a 30-state system with the streaming statistics;
 //! target ≤ 20 ms), and the whole simulation with the road generated block by block; plus
@@ -6,15 +7,15 @@
 //! Run with `cargo bench -p covib-benches --bench ride`.
 
 use covib_road::{
-    RideConfig, RideModel, RoadClass, SampledInputs, TruckModel, frequency_domain_rms, integrate,
-    simulate,
+    RideConfig, RideModel, RoadClass, SampledInputs, frequency_domain_rms, integrate, simulate,
 };
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 
 fn ride(c: &mut Criterion) {
-    let truck = TruckModel::baseline();
-    let model = RideModel::from(&truck);
+    let truck = covib_vehicle::model();
+    let model = RideModel::from_system(truck, &truck.parameters.baseline())
+        .expect("the truck file is a ride model");
     let cfg = RideConfig::kmh(RoadClass::B, 60.0);
     let road = cfg
         .road_spec(model.x_front() - model.x_rear())

@@ -136,11 +136,20 @@ fn simulate_json_has_exactly_the_cli_md_keys() {
             "carriage_floor",
             "dt_s",
             "duration_s",
+            "points",
             "road",
             "seed",
-            "speed_kmh"
+            "speed_kmh",
+            "system"
         ]
     );
+    // Every point under `points`, the same values as the truck's top-level keys.
+    let points = v["points"].as_object().unwrap();
+    assert_eq!(points.len(), 2);
+    for out in ["carriage_floor", "cab_floor"] {
+        assert_eq!(points[out], v[out]);
+    }
+    assert_eq!(v["system"]["file"], "examples/systems/truck.toml");
     assert_eq!(v["road"], "B");
     assert_eq!(v["speed_kmh"].as_f64(), Some(60.0));
     assert_eq!(v["duration_s"].as_f64(), Some(20.0));
@@ -247,7 +256,14 @@ fn simulate_csv_is_the_time_history_and_config_is_honoured() {
         "--duration",
         "6",
     ]);
-    assert!(t.contains("carriage floor") && t.contains("cab floor"));
+    assert!(
+        t.contains("carriage_floor") && t.contains("cab_floor"),
+        "{t}"
+    );
+    assert!(
+        t.starts_with("three-axle truck"),
+        "the table names the system: {t}"
+    );
 }
 
 #[test]
@@ -269,7 +285,9 @@ fn simulate_warns_when_a_point_accelerates_beyond_g() {
     let err = covib_tests::stderr(&o);
     assert!(
         err.lines()
-            .any(|l| l.starts_with("warning: carriage_floor:") && l.contains("beyond g")),
+            .any(|l| l.starts_with("warning: point `carriage_floor` reaches")
+                && l.contains("beyond g")
+                && l.contains("the tyres would leave the road")),
         "{err}"
     );
     let v: Value = serde_json::from_str(&stdout(&o)).unwrap();

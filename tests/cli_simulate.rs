@@ -85,12 +85,11 @@ fn a_simulation_shows_progress_on_a_terminal_only() {
     let r = covib_tests::run_on_terminal(&RUN);
     assert!(r.status.success(), "{}", r.terminal);
     assert!(
-        r.terminal
-            .contains("simulating the 15-DOF response: done in"),
+        r.terminal.contains("simulating 15 DOFs: done in"),
         "{}",
         r.terminal
     );
-    assert!(r.stdout.contains("carriage floor") && !r.stdout.contains("done in"));
+    assert!(r.stdout.contains("carriage_floor") && !r.stdout.contains("done in"));
     let o = run(&RUN);
     assert!(
         o.status.success() && o.stderr.is_empty(),

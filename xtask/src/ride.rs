@@ -1,11 +1,12 @@
 //! Paper Fig 4 and row T1 (§4.1): the vertical acceleration at the carriage floor centre
 //! on an ISO 8608 class B road at 40-80 km/h, from the Newmark-β time history of the
-//! 15-DOF ride model and from the frequency-domain formula (MODEL.md §4).
+//! 15-DOF ride model (built from the embedded truck file) and from the frequency-domain
+//! formula (MODEL.md §4).
 
 use anyhow::{Context, Result};
 use covib_road::{
     CAB_FLOOR, CARRIAGE_FLOOR, PointSummary, RideConfig, RideModel, RideSummary, RoadClass,
-    TruckModel, point_response, simulate,
+    point_response, simulate,
 };
 use covib_vehicle::Params;
 use rayon::prelude::*;
@@ -98,7 +99,10 @@ fn one_speed(model: &RideModel, kmh: f64, s: &Settings) -> Result<SpeedResult> {
 
 /// Runs the five speeds (in parallel, collected in speed order).
 pub fn run(base: &Params, s: &Settings) -> Result<RideOut> {
-    let model = RideModel::from(&TruckModel::from_params(base));
+    // The generic ride model of the embedded truck file (tyres as road inputs, the floor
+    // points of its [[point]] entries).
+    let model = RideModel::from_system(covib_vehicle::model(), base.values())
+        .context("the truck's ride model")?;
     let results = SPEEDS_KMH
         .par_iter()
         .map(|&kmh| one_speed(&model, kmh, s))

@@ -1,16 +1,30 @@
-//! `covib simulate`: the 15-DOF time response on an ISO 8608 road (MODEL.md §4).
-
-use std::path::PathBuf;
+//! `covib simulate`: the ride of any system with road inputs and response points (the
+//! embedded truck by default) on an ISO 8608 road (MODEL.md §4): every point's RMS vertical
+//! acceleration in the time and frequency domain and its ISO 2631-1 `W_k` RMS.
 
 use crate::output::{self, Format, Table};
-use covib_road::{
-    CAB_FLOOR, CARRIAGE_FLOOR, History, PointSummary, RideConfig, RideModel, RideSummary,
-    RoadClass, TruckModel,
-};
+use crate::progress::Progress;
+use crate::system::SystemArgs;
+use covib_road::{History, Observer, PointSummary, RideConfig, RideModel, RideSummary, RoadClass};
 
-/// Standard gravity, m/s²: a body that accelerates beyond it would lift off its road
-/// contacts, which the linear model lets pull instead.
+/// The JSON keys of the run itself: a response point gets a top-level key of its own only
+/// if its name is none of these (it is always under `points`).
+const RUN_KEYS: [&str; 7] = [
+    "road",
+    "speed_kmh",
+    "duration_s",
+    "dt_s",
+    "seed",
+    "system",
+    "points",
+];
+
+/// Standard gravity, m/s²: a point that accelerates beyond it means the tyres would leave
+/// the road, which the linear model lets pull instead.
 const G: f64 = 9.80665;
+
+/// Steps of a run long enough for a progress bar (about 2 s of integration).
+const BAR_STEPS: usize = 200_000;
 
 /// Arguments of `covib simulate`.
 #[derive(Debug, clap::Args)]
@@ -30,9 +44,8 @@ pub struct Args {
     /// Seed of the road's random phases (ChaCha20).
     #[arg(long, default_value_t = 1, value_parser = crate::args::seed)]
     seed: u64,
-    /// JSON object of parameter overrides (name -> number) over the truck's values.
-    #[arg(long, value_name = "FILE")]
-    config: Option<PathBuf>,
+    #[command(flatten)]
+    system: SystemArgs,
     /// Output format (csv: the time history).
     #[arg(long, value_parser = output::formats(&[Format::Table, Format::Json, Format::Csv]), default_value = "table")]
     format: Format,
@@ -46,17 +59,31 @@ fn summary_json(o: &PointSummary) -> serde_json::Value {
     })
 }
 
+/// The progress bar's observer, with the history when CSV output needs it.
+struct Watch<'a> {
+    bar: &'a Progress,
+    steps: u64,
+    history: Option<History>,
+}
+
+impl Observer for Watch<'_> {
+    fn step(&mut self, step: &covib_road::Step<'_>) {
+        if let Some(h) = &mut self.history {
+            h.step(step);
+        }
+    }
+
+    fn progress(&mut self, fraction: f64) {
+        self.bar.set((fraction * self.steps as f64) as u64);
+    }
+}
+
 /// Runs `covib simulate`.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let class: RoadClass = args.road.parse()?;
     crate::limits::check_simulate(args.speed_kmh, args.duration, args.dt)?;
-    let loaded = crate::system::SystemArgs {
-        system: None,
-        config: args.config.clone(),
-    }
-    .load()?;
-    let params = covib_vehicle::Params::from_values(loaded.values);
-    let model = RideModel::from(&TruckModel::from_params(&params));
+    let loaded = args.system.load()?;
+    let model = RideModel::from_system(&loaded.model, &loaded.values)?;
     let cfg = RideConfig {
         duration: args.duration,
         dt: args.dt,
@@ -64,65 +91,76 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         ..RideConfig::kmh(class, args.speed_kmh)
     };
     cfg.validate()?;
-    // The time history is kept only for CSV output; statistics stream.
-    let mut history = History::new();
-    let stage = crate::progress::Progress::stage("simulating the 15-DOF response");
-    let stats = if args.format == Format::Csv {
-        covib_road::simulate_observed(&model, &cfg, &mut history)?
+    let steps = cfg.steps();
+    let what = format!("simulating {} DOFs", model.ndof());
+    let bar = if steps >= BAR_STEPS {
+        Progress::counter(&what, steps as u64, "steps")
     } else {
-        covib_road::simulate(&model, &cfg)?
+        Progress::stage(&what)
     };
-    stage.finish();
+    // The time history is kept only for CSV output; the statistics stream.
+    let mut watch = Watch {
+        bar: &bar,
+        steps: steps as u64,
+        history: (args.format == Format::Csv).then(History::new),
+    };
+    let stats = covib_road::simulate_observed(&model, &cfg, &mut watch)?;
+    let history = watch.history.take();
+    bar.finish();
     for p in &stats.points {
         if p.peak > G {
-            eprintln!(
-                "warning: {}: the vertical acceleration reaches {:.3} m/s², beyond g = {G} m/s²: \
-                 the road contacts would have to pull (the linear model lets them)",
+            output::warn(&format!(
+                "point `{}` reaches {:.3} m/s² of vertical acceleration, beyond g = {G} m/s²: \
+                 the tyres would leave the road, which the linear model assumes they never do \
+                 (its results past g are not the vehicle's)",
                 p.name, p.peak
-            );
+            ));
         }
     }
-    let point = |sum: &RideSummary, name: &str| -> anyhow::Result<PointSummary> {
-        sum.point(name)
-            .cloned()
-            .ok_or_else(|| anyhow::anyhow!("the model has no response point `{name}`"))
-    };
-    let text = match args.format {
-        Format::Csv => {
-            let index = |name: &str| {
-                model
-                    .point_index(name)
-                    .ok_or_else(|| anyhow::anyhow!("the model has no response point `{name}`"))
-            };
-            let (car, cab) = (
-                &history.points[index(CARRIAGE_FLOOR)?],
-                &history.points[index(CAB_FLOOR)?],
-            );
-            let n = car.len();
-            let mut s = String::with_capacity(n * 48);
-            s.push_str("t_s,carriage_floor_m_s2,cab_floor_m_s2\n");
+    let text = match (args.format, history) {
+        (Format::Csv, Some(history)) => {
+            let n = history.points.first().map_or(0, Vec::len);
+            let mut s = String::with_capacity(n * (12 + 24 * model.points.len()));
+            s.push_str("t_s");
+            for p in &model.points {
+                s.push_str(&format!(",{}_m_s2", p.name));
+            }
+            s.push('\n');
             for i in 0..n {
-                s.push_str(&format!("{},{},{}\n", i as f64 * cfg.dt, car[i], cab[i]));
+                s.push_str(&(i as f64 * cfg.dt).to_string());
+                for h in &history.points {
+                    s.push(',');
+                    s.push_str(&h[i].to_string());
+                }
+                s.push('\n');
             }
             s
         }
-        Format::Json => {
+        (Format::Json, _) => {
             let sum = RideSummary::new(&model, &cfg, &stats)?;
-            output::json(&serde_json::json!({
+            let mut o = serde_json::json!({
                 "road": class.to_string(),
                 "speed_kmh": args.speed_kmh,
                 "duration_s": args.duration,
                 "dt_s": args.dt,
                 "seed": args.seed,
-                "carriage_floor": summary_json(&point(&sum, CARRIAGE_FLOOR)?),
-                "cab_floor": summary_json(&point(&sum, CAB_FLOOR)?),
-            }))
+                "system": { "name": loaded.model.name, "file": loaded.model.origin },
+            });
+            let mut points = serde_json::Map::new();
+            for p in &sum.points {
+                points.insert(p.name.clone(), summary_json(p));
+                if !RUN_KEYS.contains(&p.name.as_str()) {
+                    o[p.name.as_str()] = summary_json(p);
+                }
+            }
+            o["points"] = serde_json::Value::Object(points);
+            output::json(&o)
         }
-        Format::Table => {
+        _ => {
             let sum = RideSummary::new(&model, &cfg, &stats)?;
             let mut t = Table::new(
                 &[
-                    "output",
+                    "point",
                     "RMS m/s²",
                     "RMS (frequency domain) m/s²",
                     "W_k RMS m/s²",
@@ -130,12 +168,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 ],
                 &[false, true, true, true, true],
             );
-            for (name, o) in [
-                ("carriage floor", point(&sum, CARRIAGE_FLOOR)?),
-                ("cab floor", point(&sum, CAB_FLOOR)?),
-            ] {
+            for o in &sum.points {
                 t.row(vec![
-                    name.into(),
+                    o.name.clone(),
                     output::num(o.rms_m_s2, 4),
                     output::num(o.rms_frequency_domain_m_s2, 4),
                     output::num(o.wk_rms_m_s2, 4),
@@ -143,7 +178,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 ]);
             }
             format!(
-                "road class {class}, {} km/h, {} s at dt = {} s, seed {} (statistics after {} s)\n\n{}",
+                "{}: road class {class}, {} km/h, {} s at dt = {} s, seed {} (statistics after {} s)\n\n{}",
+                loaded.source(),
                 args.speed_kmh,
                 args.duration,
                 args.dt,

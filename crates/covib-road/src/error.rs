@@ -194,10 +194,41 @@ pub enum RoadError {
     },
     /// The ride model has no road input.
     #[error(
-        "the system has no road input, so it cannot be simulated on a road: give a mount to \
-         ground `input = \"left\"` or `input = \"right\"`"
+        "the system has no road input, so it cannot be simulated on a road: give a mount to the \
+         ground `input = \"left\"` or `\"right\"`"
     )]
     NoRoadInput,
+    /// A mount carries a road input but has no ground end (or no body end).
+    #[error(
+        "mount `{mount}` carries a road input but does not join a body to the ground: the road \
+         moves a ground point, so `input` needs `to = \"ground\"` (or `from`) and a body at the \
+         other end"
+    )]
+    InputWithoutGround {
+        /// The mount's name.
+        mount: String,
+    },
+    /// Every damping of the system is zero.
+    #[error(
+        "{origin}: every damping of the system is zero, and the ride needs damping (the \
+         frequency-domain response is infinite at the resonances and the time response never \
+         settles): give its mounts a damping"
+    )]
+    Undamped {
+        /// The system file.
+        origin: String,
+    },
+    /// A rule of the system file's values is broken (every problem, each naming its entry).
+    #[error(transparent)]
+    System(#[from] covib_system::Problems),
+    /// The system's bodies could not be assembled.
+    #[error("{origin}: the system cannot be assembled: {message}")]
+    Assembly {
+        /// The system file.
+        origin: String,
+        /// What `covib-mount` said.
+        message: String,
+    },
     /// The ride model has no response point.
     #[error(
         "the system has no response point, so a ride simulation has nothing to report: add a \

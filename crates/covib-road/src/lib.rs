@@ -1,6 +1,6 @@
-//! Road excitation and the ride response of any multi-supported system on the road, with
-//! the three-axle truck of Zhang, Guo, Lin & Wang (2015), paper §4.1 (MODEL.md §4), as the
-//! built-in example.
+//! Road excitation and the ride response of any multi-supported system on the road (a
+//! `covib-system` file with road inputs and response points), with the three-axle truck of
+//! Zhang, Guo, Lin & Wang (2015), paper §4.1 (MODEL.md §4), as the worked example.
 //!
 //! # Road (ISO 8608)
 //!
@@ -41,32 +41,27 @@
 //! with `K̂ = K + M/(βh²) + γC/(βh)` inverted once; any size (`Const<N>` or `Dyn`), no
 //! allocation per step.
 //!
-//! # The 15-DOF truck ([`TruckModel`], to be replaced by a system file)
+//! # From a system file ([`RideModel::from_system`])
 //!
-//! DOFs: chassis, cab, carriage × `(z, α roll, β pitch)` (0-8), front, middle, rear axle ×
-//! `(z, α)` (9-14). Masses `diag(m, I_x, I_y)` and `diag(m_ax, ix_ax)`. Every element is
-//! vertical; a point `(x, y)` of a body moves `e q` with `e = (1, y, −x)` (paper eqs 5-6,
-//! MODEL.md §1), of an axle with `e = (1, y)`. An element of stiffness `k` between rows `e_s`
-//! and `e_b` adds `k gᵀg`, `g = e_s − e_b`, to `K` (paper eq 7, 14-15), likewise `C`.
+//! Any `covib-system` file with road inputs and response points is a ride model:
 //!
-//! - cab mounts at `(l11, ±l13)`, `(−l12, ±l14)` from the cab CoG (at `(l5, 0)`);
-//!   carriage mounts 1-8 at `(l23, ±l25)`, `(l21, ±l26)`, `(−l22, ±l27)`, `(−l24, ±l28)` from
-//!   the carriage CoG (at `(−l6, 0)`), MODEL.md §3;
-//! - front suspensions: chassis `(l1, ±l3)` to the front axle at `y = ±l3`;
-//! - rear suspensions (choice, MODEL.md §4): chassis `(−l2, ±l4)` to a massless balance
-//!   beam whose pivot moves with the mean of middle and rear axle (row `½(1, ±l4)` on each);
-//! - axles at `x = l1`, `−l2 + b_tandem`, `−l2 − b_tandem`; tyres at `y = ±y_tyre`, force
-//!   `k_j (w_j − g_j q) + c_j (ẇ_j − g_j q̇)` (the paper: springs only, `c_tyre = 0`).
+//! - `M, C, K`: the whole system's assembly (every body, every kept DOF, file order; paper
+//!   eqs 12-15), the road-input mounts included; DOF names `body.dof`.
+//! - road input `j`: a mount whose ground end carries `input = "left"` or `"right"`. Its
+//!   ground point rises by the road height `w_j` along global `z`, so the mount deforms by
+//!   `Δ = S q − σ w e_z` (eq 7, `S = Σ_parts ±w_p E(r_p)` its signed displacement transform,
+//!   `σ = +1` for a ground second end), and the energy `½ Δᵀ K_g Δ` gives
+//!   `s_j = σ Sᵀ K_g e_z`, `d_j = σ Sᵀ C_g e_z` (for a body on the first end, `Eᵀ K_g e_z`);
+//!   `x_j` is the joint's global `x`, the front-most input the largest `x` (`x` forward);
+//! - response point `p` on body `b` at global `at`: `row_p` is the `z` row of the
+//!   displacement transform `E(at − cg_b)` (eqs 5-6) in body `b`'s columns.
 //!
-//! The values the paper does not give (`b_tandem`, `y_tyre`, axle masses and inertias,
-//! tyre stiffness and damping) are the assumed values of the `covib-vehicle` registry
-//! (MODEL.md §4 choice). With `c_tyre = 0` the tandem axles' anti-phase bounce and roll are
-//! undamped; they do not reach the bodies through the balance beam.
-//!
-//! [`RideModel::from`] turns the truck into the generic ride model below: tyre `j` is
-//! the road input `s_j = k_j g_j`, `d_j = c_j g_j` at its axle's `x`, and the response
-//! points `carriage_floor` and `cab_floor` are `z̈` of the carriage and cab CoG plan
-//! points `(0, 0)` (rows `e_6`, `e_3`).
+//! A system without a road input, without a response point, or without any damping (its
+//! frequency-domain response is infinite at its resonances) is an error saying so. The
+//! embedded truck (`examples/systems/truck.toml`: 15 DOFs, chassis, cab, carriage ×
+//! `(z, α, β)`, three axles × `(z, α)`, six tyres, the rear suspensions on a balance-beam
+//! lever; MODEL.md §4) built this way gives the hand-written assembly's `M, C, K` and ride
+//! RMS to round-off (tests/system.rs); its points are [`CARRIAGE_FLOOR`] and [`CAB_FLOOR`].
 //!
 //! # The generic ride model ([`RideModel`])
 //!
@@ -145,8 +140,7 @@
 //!
 //! ```
 //! use covib_road::{
-//!     CARRIAGE_FLOOR, RideConfig, RideModel, RideSummary, RoadClass, RoadSpec, TruckModel,
-//!     simulate,
+//!     CARRIAGE_FLOOR, RideConfig, RideModel, RideSummary, RoadClass, RoadSpec, simulate,
 //! };
 //!
 //! // A 200 m class-C profile at 5 cm.
@@ -154,8 +148,9 @@
 //! let p = road.profile(0.05)?;
 //! assert_eq!(p.len(), 4001);
 //!
-//! // 10 s at 50 km/h on a B road, the truck as a generic ride model.
-//! let model = RideModel::from(&TruckModel::baseline());
+//! // 10 s at 50 km/h on a B road: the truck's system file as a ride model.
+//! let truck = covib_vehicle::model();
+//! let model = RideModel::from_system(truck, &truck.parameters.baseline())?;
 //! let cfg = RideConfig { duration: 10.0, ..RideConfig::kmh(RoadClass::B, 50.0) };
 //! let stats = simulate(&model, &cfg)?;
 //! let s = RideSummary::new(&model, &cfg, &stats)?;
@@ -180,7 +175,7 @@ mod ride;
 mod road;
 mod stats;
 mod summary;
-mod truck;
+mod system;
 mod weighting;
 
 pub use class::{N0, RoadClass, RoadSpectrum};
@@ -191,7 +186,7 @@ pub use frequency::{FD_INTERVALS, FrequencyDomainRms, frequency_domain_rms, poin
 pub use harmonic::{HarmonicPlan, eval_direct};
 pub use iir::DigitalWeighting;
 pub use model::{
-    CAB_FLOOR, CARRIAGE_FLOOR, ResponsePoint, RideModel, RoadInput, SYMMETRY_TOLERANCE, TYRE_NAMES,
+    CAB_FLOOR, CARRIAGE_FLOOR, ResponsePoint, RideModel, RoadInput, SYMMETRY_TOLERANCE,
 };
 pub use newmark::{Newmark, NewmarkParams};
 pub use psd::{Psd, Welch, welch};
@@ -199,7 +194,4 @@ pub use ride::{History, Observer, Step, integrate, simulate, simulate_observed};
 pub use road::{MAX_COMPONENTS, MAX_SAMPLES, Profile, Road, RoadSpec, Sampler, Track};
 pub use stats::{PointAccumulator, PointStats, RideStats};
 pub use summary::{PointSummary, RideSummary};
-pub use truck::{
-    AXLE_Z, CAB_Z, CARRIAGE_Z, CHASSIS_Z, DOF_NAMES, Mat15, NDOF, TruckModel, Tyre, Vec15,
-};
 pub use weighting::{W_K, Weighting};

@@ -3,7 +3,6 @@
 
 use crate::error::{Result, RoadError};
 use crate::road::Track;
-use crate::truck::{CAB_Z, CARRIAGE_Z, DOF_NAMES, NDOF, TruckModel};
 use nalgebra::{DMatrix, DVector};
 use std::collections::HashSet;
 
@@ -221,63 +220,8 @@ impl RideModel {
     }
 }
 
-/// Names of the truck's tyres in [`TruckModel::tyres`] order.
-pub const TYRE_NAMES: [&str; 6] = [
-    "tyre_front_left",
-    "tyre_front_right",
-    "tyre_middle_left",
-    "tyre_middle_right",
-    "tyre_rear_left",
-    "tyre_rear_right",
-];
-
-/// Name of the truck's carriage floor centre point (`z̈` of the carriage CoG).
+/// Name of the embedded truck's carriage floor centre point (at the carriage CoG's plan
+/// point).
 pub const CARRIAGE_FLOOR: &str = "carriage_floor";
-/// Name of the truck's cab floor point (`z̈` of the cab CoG).
+/// Name of the embedded truck's cab floor point (at the cab CoG's plan point).
 pub const CAB_FLOOR: &str = "cab_floor";
-
-impl From<&TruckModel> for RideModel {
-    /// The 15-DOF truck as a generic model: tyre `j` is the input `k_j g_j`, `c_j g_j` at
-    /// its axle's `x` on its track; the points [`CARRIAGE_FLOOR`] and [`CAB_FLOOR`] are the
-    /// carriage and cab CoG plan points, rows `e_6` and `e_3`.
-    fn from(t: &TruckModel) -> Self {
-        let dm = |a: &crate::truck::Mat15| DMatrix::from_fn(NDOF, NDOF, |i, j| a[(i, j)]);
-        let inputs = t
-            .tyres
-            .iter()
-            .zip(TYRE_NAMES)
-            .map(|(ty, name)| {
-                let g = ty.row();
-                RoadInput {
-                    name: name.into(),
-                    track: ty.track,
-                    x: ty.x,
-                    stiffness: DVector::from_iterator(NDOF, g.iter().map(|gi| ty.k * gi)),
-                    damping: DVector::from_iterator(NDOF, g.iter().map(|gi| ty.c * gi)),
-                }
-            })
-            .collect();
-        let unit = |i: usize| {
-            let mut r = DVector::zeros(NDOF);
-            r[i] = 1.0;
-            r
-        };
-        RideModel {
-            m: dm(&t.m),
-            c: dm(&t.c),
-            k: dm(&t.k),
-            dof_names: DOF_NAMES.iter().map(|s| s.to_string()).collect(),
-            inputs,
-            points: vec![
-                ResponsePoint {
-                    name: CARRIAGE_FLOOR.into(),
-                    row: unit(CARRIAGE_Z),
-                },
-                ResponsePoint {
-                    name: CAB_FLOOR.into(),
-                    row: unit(CAB_Z),
-                },
-            ],
-        }
-    }
-}

@@ -2,7 +2,7 @@
 //! streamed, the road under the inputs is generated block by block. The heap is measured
 //! by a counting global allocator (this test binary only).
 
-use covib_road::{RideConfig, RideModel, RoadClass, TruckModel, simulate};
+use covib_road::{RideConfig, RideModel, RoadClass, simulate};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -39,7 +39,8 @@ fn one_hour_at_120_kmh_in_bounded_memory() {
     // buffers of length ≈ 2K (complex, ≈ 50 MB with the FFT scratch) and one block of
     // heights (6 × K × 8 B = 16 MB): bounded by 120 MB here, independent of the duration
     // but for K.
-    let model = RideModel::from(&TruckModel::baseline());
+    let truck = covib_vehicle::model();
+    let model = RideModel::from_system(truck, &truck.parameters.baseline()).unwrap();
     let cfg = RideConfig {
         duration: 3600.0,
         ..RideConfig::kmh(RoadClass::C, 120.0)

@@ -2,11 +2,13 @@
 //! the truck-specific integration it replaced, the time response agrees with the
 //! transfer function and the frequency-domain RMS, and the inputs are checked.
 
+mod common;
+
+use common::truck::{AXLE_Z, Mat15, NDOF, TruckModel, Vec15, ride_model};
 use covib_road::{
-    AXLE_Z, CAB_FLOOR, CARRIAGE_FLOOR, History, Mat15, NDOF, Newmark, RideConfig, RideModel,
-    RideSummary, Road, RoadClass, RoadError, RoadInputs, RoadSpec, SampledInputs, Track,
-    TruckModel, Vec15, W_K, frequency_domain_rms, integrate, point_response, simulate,
-    simulate_observed,
+    CAB_FLOOR, CARRIAGE_FLOOR, History, Newmark, RideConfig, RideModel, RideSummary, Road,
+    RoadClass, RoadError, RoadInputs, RoadSpec, SampledInputs, Track, W_K, frequency_domain_rms,
+    integrate, point_response, simulate, simulate_observed,
 };
 use covib_vehicle::Params;
 use nalgebra::SMatrix;
@@ -15,7 +17,7 @@ use std::f64::consts::TAU;
 
 fn truck() -> (TruckModel, RideModel) {
     let t = TruckModel::baseline();
-    let m = RideModel::from(&t);
+    let m = ride_model(&t);
     (t, m)
 }
 
@@ -27,7 +29,7 @@ fn matrices_are_symmetric_and_positive_definite() {
     }
     assert!(t.k.cholesky().is_some());
     assert!(t.m.cholesky().is_some());
-    RideModel::from(&t).validate().unwrap();
+    ride_model(&t).validate().unwrap();
 }
 
 #[test]
@@ -145,7 +147,7 @@ fn rms(x: &[f64]) -> f64 {
 
 #[test]
 fn the_generic_model_reproduces_the_truck_integration() {
-    // The adapter RideModel::from(&TruckModel) on the road the truck-specific code used,
+    // The adapter ride_model(&TruckModel) on the road the truck-specific code used,
     // sampled the same way: the same histories up to the round-off of the force rows
     // (the generic row entry k·y times w against y times k·w) and of dynamic-size
     // products, amplified by nothing (the integration is stable): measured ≤ 1e-14.
@@ -215,7 +217,7 @@ fn the_generic_frequency_response_is_the_trucks() {
     let mut p = Params::baseline();
     p.set("c_tyre2", 800.0).unwrap();
     let t = TruckModel::from_params(&p);
-    let model = RideModel::from(&t);
+    let model = ride_model(&t);
     let v = 50.0 / 3.6;
     let mut worst: f64 = 0.0;
     for f in [0.2, 1.0, 1.7, 3.3, 9.0, 27.0] {

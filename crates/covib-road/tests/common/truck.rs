@@ -1,9 +1,14 @@
-//! The 15-DOF three-axle truck of the ride model (MODEL.md §4): 9 body DOFs plus 3
-//! axles × (bounce, roll) on 6 tyres.
+//! The 15-DOF three-axle truck of the ride model assembled by hand (docs/MODEL.md §4): 9
+//! body DOFs plus 3 axles × (bounce, roll) on 6 tyres, every element a vertical spring
+//! `k gᵀg` with its row `g` written out. This was the crate's own truck before the ride
+//! model was built from system files; the tests keep it as the independent assembly the
+//! file-built model is checked against.
 
-use crate::road::Track;
+#![allow(dead_code)]
+
+use covib_road::{CAB_FLOOR, CARRIAGE_FLOOR, ResponsePoint, RideModel, RoadInput, Track};
 use covib_vehicle::Params;
-use nalgebra::{SMatrix, SVector};
+use nalgebra::{DMatrix, DVector, SMatrix, SVector};
 
 /// Number of DOFs.
 pub const NDOF: usize = 15;
@@ -104,7 +109,10 @@ impl TruckModel {
     /// Assembles the model from the parameter set (MODEL.md §3 positions, §4 ride values).
     pub fn from_params(p: &Params) -> Self {
         let mut m = Mat15::zeros();
-        let bodies = covib_vehicle::truck::mass_diagonal(p);
+        let bodies = [
+            "m_cha", "ix_cha", "iy_cha", "m_cab", "ix_cab", "iy_cab", "m_car", "ix_car", "iy_car",
+        ]
+        .map(|n| p[n]);
         let axles = [
             p["m_ax1"],
             p["ix_ax1"],
@@ -218,5 +226,59 @@ impl TruckModel {
     /// Road delay of a tyre behind the front axle at speed `v`: `τ = (x_front − x)/v`.
     pub fn delay(&self, tyre: &Tyre, v: f64) -> f64 {
         (self.x_front() - tyre.x) / v
+    }
+}
+
+/// Names of the truck's tyres in [`TruckModel::tyres`] order (the file's mount names).
+pub const TYRE_NAMES: [&str; 6] = [
+    "tyre_front_left",
+    "tyre_front_right",
+    "tyre_middle_left",
+    "tyre_middle_right",
+    "tyre_rear_left",
+    "tyre_rear_right",
+];
+
+/// The hand-built truck as a generic ride model: tyre `j` is the input `k_j g_j`, `c_j g_j`
+/// at its axle's `x` on its track; the points `carriage_floor` and `cab_floor` are the
+/// carriage and cab CoG plan points, rows `e_6` and `e_3`.
+pub fn ride_model(t: &TruckModel) -> RideModel {
+    let dm = |a: &Mat15| DMatrix::from_fn(NDOF, NDOF, |i, j| a[(i, j)]);
+    let inputs = t
+        .tyres
+        .iter()
+        .zip(TYRE_NAMES)
+        .map(|(ty, name)| {
+            let g = ty.row();
+            RoadInput {
+                name: name.into(),
+                track: ty.track,
+                x: ty.x,
+                stiffness: DVector::from_iterator(NDOF, g.iter().map(|gi| ty.k * gi)),
+                damping: DVector::from_iterator(NDOF, g.iter().map(|gi| ty.c * gi)),
+            }
+        })
+        .collect();
+    let unit = |i: usize| {
+        let mut r = DVector::zeros(NDOF);
+        r[i] = 1.0;
+        r
+    };
+    RideModel {
+        m: dm(&t.m),
+        c: dm(&t.c),
+        k: dm(&t.k),
+        dof_names: DOF_NAMES.iter().map(|s| s.to_string()).collect(),
+        inputs,
+        points: vec![
+            ResponsePoint {
+                name: CARRIAGE_FLOOR.into(),
+                row: unit(CARRIAGE_Z),
+            },
+            ResponsePoint {
+                name: CAB_FLOOR.into(),
+                row: unit(CAB_Z),
+            },
+        ],
     }
 }
