@@ -1,9 +1,30 @@
-//! `covib simulate`: the 15-DOF time response on an ISO 8608 road (MODEL.md §4).
-
-use std::path::PathBuf;
+//! `covib simulate`: the ride of any system with road inputs and response points (the
+//! embedded truck by default) on an ISO 8608 road (MODEL.md §4): every point's RMS vertical
+//! acceleration in the time and frequency domain and its ISO 2631-1 `W_k` RMS.
 
 use crate::output::{self, Format, Table};
-use covib_road::{OutputSummary, RideConfig, RideSummary, RoadClass, TruckModel};
+use crate::progress::Progress;
+use crate::system::SystemArgs;
+use covib_road::{History, Observer, PointSummary, RideConfig, RideModel, RideSummary, RoadClass};
+
+/// The JSON keys of the run itself: a response point gets a top-level key of its own only
+/// if its name is none of these (it is always under `points`).
+const RUN_KEYS: [&str; 7] = [
+    "road",
+    "speed_kmh",
+    "duration_s",
+    "dt_s",
+    "seed",
+    "system",
+    "points",
+];
+
+/// Standard gravity, m/s²: a point that accelerates beyond it means the tyres would leave
+/// the road, which the linear model lets pull instead.
+const G: f64 = 9.80665;
+
+/// Steps of a run long enough for a progress bar (about 2 s of integration).
+const BAR_STEPS: usize = 200_000;
 
 /// Arguments of `covib simulate`.
 #[derive(Debug, clap::Args)]
@@ -23,15 +44,14 @@ pub struct Args {
     /// Seed of the road's random phases (ChaCha20).
     #[arg(long, default_value_t = 1, value_parser = crate::args::seed)]
     seed: u64,
-    /// JSON object of parameter overrides (name -> number) over the truck's values.
-    #[arg(long, value_name = "FILE")]
-    config: Option<PathBuf>,
+    #[command(flatten)]
+    system: SystemArgs,
     /// Output format (csv: the time history).
     #[arg(long, value_parser = output::formats(&[Format::Table, Format::Json, Format::Csv]), default_value = "table")]
     format: Format,
 }
 
-fn summary_json(o: &OutputSummary) -> serde_json::Value {
+fn summary_json(o: &PointSummary) -> serde_json::Value {
     serde_json::json!({
         "rms_m_s2": o.rms_m_s2,
         "rms_frequency_domain_m_s2": o.rms_frequency_domain_m_s2,
@@ -39,17 +59,31 @@ fn summary_json(o: &OutputSummary) -> serde_json::Value {
     })
 }
 
+/// The progress bar's observer, with the history when CSV output needs it.
+struct Watch<'a> {
+    bar: &'a Progress,
+    steps: u64,
+    history: Option<History>,
+}
+
+impl Observer for Watch<'_> {
+    fn step(&mut self, step: &covib_road::Step<'_>) {
+        if let Some(h) = &mut self.history {
+            h.step(step);
+        }
+    }
+
+    fn progress(&mut self, fraction: f64) {
+        self.bar.set((fraction * self.steps as f64) as u64);
+    }
+}
+
 /// Runs `covib simulate`.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let class: RoadClass = args.road.parse()?;
     crate::limits::check_simulate(args.speed_kmh, args.duration, args.dt)?;
-    let loaded = crate::system::SystemArgs {
-        system: None,
-        config: args.config.clone(),
-    }
-    .load()?;
-    let params = covib_vehicle::Params::from_values(loaded.values);
-    let model = TruckModel::from_params(&params);
+    let loaded = args.system.load()?;
+    let model = RideModel::from_system(&loaded.model, &loaded.values)?;
     let cfg = RideConfig {
         duration: args.duration,
         dt: args.dt,
@@ -57,41 +91,76 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         ..RideConfig::kmh(class, args.speed_kmh)
     };
     cfg.validate()?;
-    let stage = crate::progress::Progress::stage("simulating the 15-DOF response");
-    let response = covib_road::simulate(&model, &cfg)?;
-    stage.finish();
-    let text = match args.format {
-        Format::Csv => {
-            let n = response.carriage_floor.len();
-            let mut s = String::with_capacity(n * 48);
-            s.push_str("t_s,carriage_floor_m_s2,cab_floor_m_s2\n");
+    let steps = cfg.steps();
+    let what = format!("simulating {} DOFs", model.ndof());
+    let bar = if steps >= BAR_STEPS {
+        Progress::counter(&what, steps as u64, "steps")
+    } else {
+        Progress::stage(&what)
+    };
+    // The time history is kept only for CSV output; the statistics stream.
+    let mut watch = Watch {
+        bar: &bar,
+        steps: steps as u64,
+        history: (args.format == Format::Csv).then(History::new),
+    };
+    let stats = covib_road::simulate_observed(&model, &cfg, &mut watch)?;
+    let history = watch.history.take();
+    bar.finish();
+    for p in &stats.points {
+        if p.peak > G {
+            output::warn(&format!(
+                "point `{}` reaches {:.3} m/s² of vertical acceleration, beyond g = {G} m/s²: \
+                 the tyres would leave the road, which the linear model assumes they never do \
+                 (its results past g are not the vehicle's)",
+                p.name, p.peak
+            ));
+        }
+    }
+    let text = match (args.format, history) {
+        (Format::Csv, Some(history)) => {
+            let n = history.points.first().map_or(0, Vec::len);
+            let mut s = String::with_capacity(n * (12 + 24 * model.points.len()));
+            s.push_str("t_s");
+            for p in &model.points {
+                s.push_str(&format!(",{}_m_s2", p.name));
+            }
+            s.push('\n');
             for i in 0..n {
-                s.push_str(&format!(
-                    "{},{},{}\n",
-                    i as f64 * cfg.dt,
-                    response.carriage_floor[i],
-                    response.cab_floor[i]
-                ));
+                s.push_str(&(i as f64 * cfg.dt).to_string());
+                for h in &history.points {
+                    s.push(',');
+                    s.push_str(&h[i].to_string());
+                }
+                s.push('\n');
             }
             s
         }
-        Format::Json => {
-            let sum = RideSummary::new(&model, &cfg, &response)?;
-            output::json(&serde_json::json!({
+        (Format::Json, _) => {
+            let sum = RideSummary::new(&model, &cfg, &stats)?;
+            let mut o = serde_json::json!({
                 "road": class.to_string(),
                 "speed_kmh": args.speed_kmh,
                 "duration_s": args.duration,
                 "dt_s": args.dt,
                 "seed": args.seed,
-                "carriage_floor": summary_json(&sum.carriage_floor),
-                "cab_floor": summary_json(&sum.cab_floor),
-            }))
+                "system": { "name": loaded.model.name, "file": loaded.model.origin },
+            });
+            let mut points = serde_json::Map::new();
+            for p in &sum.points {
+                points.insert(p.name.clone(), summary_json(p));
+                if !RUN_KEYS.contains(&p.name.as_str()) {
+                    o[p.name.as_str()] = summary_json(p);
+                }
+            }
+            o["points"] = serde_json::Value::Object(points);
+            output::json(&o)
         }
-        Format::Table => {
-            let sum = RideSummary::new(&model, &cfg, &response)?;
+        _ => {
+            let sum = RideSummary::new(&model, &cfg, &stats)?;
             let mut t = Table::new(
                 &[
-                    "output",
+                    "point",
                     "RMS m/s²",
                     "RMS (frequency domain) m/s²",
                     "W_k RMS m/s²",
@@ -99,12 +168,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 ],
                 &[false, true, true, true, true],
             );
-            for (name, o) in [
-                ("carriage floor", &sum.carriage_floor),
-                ("cab floor", &sum.cab_floor),
-            ] {
+            for o in &sum.points {
                 t.row(vec![
-                    name.into(),
+                    o.name.clone(),
                     covib_format::sig(o.rms_m_s2, 4),
                     covib_format::sig(o.rms_frequency_domain_m_s2, 4),
                     covib_format::sig(o.wk_rms_m_s2, 4),
@@ -112,7 +178,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 ]);
             }
             format!(
-                "road class {class}, {} km/h, {} s at dt = {} s, seed {} (statistics after {} s)\n\n{}",
+                "{}: road class {class}, {} km/h, {} s at dt = {} s, seed {} (statistics after {} s)\n\n{}",
+                loaded.source(),
                 args.speed_kmh,
                 args.duration,
                 args.dt,
