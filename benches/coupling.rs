@@ -1,4 +1,4 @@
-//! Criterion bench `coupling`: the full coupling analysis of the 18-state truck (MODEL.md §3
+//! Criterion bench `coupling`: the full coupling analysis of the 18-state truck (docs/MODEL.md §3
 //! baseline; chassis basis on 4 ground suspensions, cab on 4 mounts, carriage on 8; both γ,
 //! both λ), by the fast [`covib_coupling::Analyzer`] and by the reference path, plus the
 //! `‖H‖₂` kernels alone. Run with `cargo bench -p covib-benches --bench coupling`.
@@ -27,7 +27,7 @@ use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_m
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-/// The baseline truck (covib-vehicle's assembly of MODEL.md §3, with its assumed chassis and
+/// The baseline truck (covib-vehicle's assembly of docs/MODEL.md §3, with its assumed chassis and
 /// suspension values), every stiffness and damping of the coupling model scaled by
 /// `1 + jitter·u`, `u` uniform in `[-1, 1]` from `rng` (jitter 0 gives the baseline). Built
 /// outside the timed loops, so the bench measures covib-coupling only.

@@ -19,7 +19,7 @@ fn baseline_analyze_json_has_every_key() {
         assert!(v["attenuation"][sub].as_f64().unwrap() > 0.0);
     }
     let modes = v["modes"].as_array().unwrap();
-    // MODEL.md §2: at baseline 7 oscillatory pairs and 4 real eigenvalues.
+    // docs/MODEL.md §2: at baseline 7 oscillatory pairs and 4 real eigenvalues.
     assert_eq!(modes.len(), 11);
     let mut last = 0.0;
     for m in modes {
@@ -266,7 +266,7 @@ fn analyze_mode_fields_agree_with_their_eigenvalue() {
         let oscillatory = m["oscillatory"].as_bool().unwrap();
         // An oscillatory pair is listed once, by its eigenvalue with im > 0.
         assert_eq!(oscillatory, im > 0.0, "{m}");
-        // MODEL.md §2: f = |s|/2π, ζ = −Re s/|s| (1 for a real, decaying eigenvalue).
+        // docs/MODEL.md §2: f = |s|/2π, ζ = −Re s/|s| (1 for a real, decaying eigenvalue).
         let f = m["frequency_hz"].as_f64().unwrap();
         assert!(
             (f * 2.0 * std::f64::consts::PI / r - 1.0).abs() < 1e-12,

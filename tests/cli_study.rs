@@ -1,4 +1,4 @@
-//! End-to-end tests of `covib study` (CLI.md): files, byte-for-byte reproducibility for any
+//! End-to-end tests of `covib study` (docs/CLI.md): files, byte-for-byte reproducibility for any
 //! thread count, and its errors.
 
 use std::process::Command;

@@ -1,10 +1,10 @@
 //! `cargo xtask reproduce --quick` end to end, through the xtask library: every file the
-//! issue lists is written, every CLAIMS.md row id is in REPRODUCTION.md, the quick run
+//! issue lists is written, every docs/CLAIMS.md row id is in REPRODUCTION.md, the quick run
 //! says so, and two runs give the same bytes.
 
 use std::path::Path;
 
-/// The files CLAIMS.md and the issue ask for (Table 1 and 2, Figs 2-15 with their data).
+/// The files docs/CLAIMS.md and the issue ask for (Table 1 and 2, Figs 2-15 with their data).
 const FILES: &[&str] = &[
     "REPRODUCTION.md",
     "table1.csv",
@@ -41,7 +41,7 @@ const FILES: &[&str] = &[
     "fig15_samples.csv",
 ];
 
-/// Every row id of CLAIMS.md, as REPRODUCTION.md names them.
+/// Every row id of docs/CLAIMS.md, as REPRODUCTION.md names them.
 fn claim_ids() -> Vec<String> {
     let mut ids: Vec<String> = (1..=15).map(|i| format!("C{i}")).collect();
     for col in ["cab", "carriage"] {
@@ -84,7 +84,7 @@ fn quick_run_writes_every_file_and_row() {
         );
     }
     assert_eq!(report.rows.len(), claim_ids().len());
-    // The paper's conflicts and our variable count are stated (CLAIMS.md).
+    // The paper's conflicts and our variable count are stated (docs/CLAIMS.md).
     assert!(md.contains("55 variables, not the paper's 52"));
     assert!(md.matches("Conflict in the paper").count() >= 4);
 }

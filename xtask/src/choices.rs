@@ -1,6 +1,6 @@
-//! The modelling choices of MODEL.md (every "choice" note), as REPRODUCTION.md states them.
+//! The modelling choices of docs/MODEL.md (every "choice" note), as REPRODUCTION.md states them.
 
-/// `(section, choice)` pairs, in MODEL.md order.
+/// `(section, choice)` pairs, in docs/MODEL.md order.
 pub const CHOICES: &[(&str, &str)] = &[
     (
         "§2 attenuation coefficient",

@@ -274,7 +274,7 @@ pub fn rows(s: &Sweeps) -> Result<Vec<Row>> {
     Ok(rows)
 }
 
-/// The paper's two conflicts (CLAIMS.md): C8 against Table 2's carriage rank 1 (l4) and
+/// The paper's two conflicts (docs/CLAIMS.md): C8 against Table 2's carriage rank 1 (l4) and
 /// C10 against its rank 6 (k_sus3(4)). Appends to the four rows' notes what the paper
 /// says and what our numbers say; `car_share(names)` is our contribution of those
 /// variables (summed) to `γ_car`, %.

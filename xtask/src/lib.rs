@@ -1,5 +1,5 @@
 //! `cargo xtask reproduce`: every table and figure of Zhang, Guo, Lin & Wang (2015) that
-//! the project reproduces, side by side with the paper's statements (CLAIMS.md), as SVG
+//! the project reproduces, side by side with the paper's statements (docs/CLAIMS.md), as SVG
 //! figures with the CSV of their data, tables, and a generated `REPRODUCTION.md`.
 //!
 //! [`reproduce`] writes into a directory; [`check`] regenerates the full run into a
@@ -9,7 +9,7 @@
 //! in the files, numbers rounded to eight significant digits in CSVs (six for the
 //! results of the design study, five for the network surface of Fig 15).
 //!
-//! The modelling choices of MODEL.md that the results depend on are listed in the
+//! The modelling choices of docs/MODEL.md that the results depend on are listed in the
 //! generated report ([`choices::CHOICES`]); the verdict rules are in [`verdict`].
 //!
 //! ```no_run

@@ -63,7 +63,7 @@ const fn e(paper: &'static str, pct: f64, ours: &'static [&'static str]) -> Entr
     Entry { paper, pct, ours }
 }
 
-/// Paper Table 2, cab column (ranks 1-10), in our names (MODEL.md §3 map).
+/// Paper Table 2, cab column (ranks 1-10), in our names (docs/MODEL.md §3 map).
 const TABLE2_CAB: [Entry; 10] = [
     e("l11", 15.49, &["l11"]),
     e("Kcab1(2)", 12.20, &["k_cab1", "k_cab2"]),

@@ -1,4 +1,4 @@
-//! Claim rows and their verdicts (CLAIMS.md): *matches* (sign and magnitude within a
+//! Claim rows and their verdicts (docs/CLAIMS.md): *matches* (sign and magnitude within a
 //! factor of 1.5), *sign only*, *differs*, or *not reproducible* (with the reason).
 
 use std::fmt;
@@ -164,7 +164,7 @@ pub fn combine(parts: &[Part]) -> Verdict {
 /// One row of REPRODUCTION.md.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Row {
-    /// CLAIMS.md id: `C1`, `T2-cab-3`, `N1`, `T1`.
+    /// docs/CLAIMS.md id: `C1`, `T2-cab-3`, `N1`, `T1`.
     pub id: String,
     /// The paper's figure or table.
     pub figure: String,

@@ -1,7 +1,7 @@
 //! State-space coupling algebra of a multi-supported system: state and interaction
 //! matrices, coupling and attenuation coefficients, the Lyapunov inspection matrix,
 //! transfer functions and modes (Zhang, Guo, Lin & Wang 2015, §2.2-2.3 and §2.4(4)-(5);
-//! MODEL.md §2).
+//! docs/MODEL.md §2).
 //!
 //! # Model
 //!
@@ -30,7 +30,7 @@
 //!   `λ_i = ‖H(D_coupled)‖₂ / ‖H(D_coupled − A_i)‖₂`, `‖H‖₂` the largest eigenvalue of the
 //!   SPD `H`. In `D_coupled − A_i` the mounts of coupling `i` stay in both bodies' own
 //!   blocks, as springs to a fixed base: only the interaction is removed.
-//!   **Choice** (MODEL.md §2): eq 28 is kept as written, although the paper's prose calls a
+//!   **Choice** (docs/MODEL.md §2): eq 28 is kept as written, although the paper's prose calls a
 //!   high λ good and says λ lies in 0..1. `‖H‖₂` is the worst-case `∫‖x‖² dt` over unit
 //!   initial states, so λ > 1 means the coupling raises the response. The 0..1 range of the
 //!   paper's Fig 15 is the min-max scaled λ over the study. λ is not inverted.

@@ -1,5 +1,5 @@
 //! Modes of the coupled system: eigenvalues of `D_coupled` with natural frequencies, damping
-//! ratios and mode shapes (MODEL.md §2).
+//! ratios and mode shapes (docs/MODEL.md §2).
 
 use nalgebra::{DMatrix, DVector, Schur};
 use num_complex::Complex64;

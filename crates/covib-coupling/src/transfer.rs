@@ -1,5 +1,5 @@
 //! Transfer functions `G(s) = (sI - D_coupled)⁻¹ B` (paper eqs 63-64) and the block forms
-//! for excitation of the basis (eq 65, and eqs 66-67 corrected as MODEL.md §2 says; sprung
+//! for excitation of the basis (eq 65, and eqs 66-67 corrected as docs/MODEL.md §2 says; sprung
 //! bodies that interact with each other are taken together as one block).
 
 use nalgebra::DMatrix;

@@ -1,4 +1,4 @@
-//! Invariants (MODEL.md §2 testing note): γ and λ do not change when a body's coordinates
+//! Invariants (docs/MODEL.md §2 testing note): γ and λ do not change when a body's coordinates
 //! flip sign or the sprung bodies are listed in another order; H is symmetric positive
 //! definite.
 

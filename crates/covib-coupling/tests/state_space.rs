@@ -308,8 +308,8 @@ fn modes_of_the_proportionally_damped_two_mass_system() {
 
 #[test]
 fn truck_baseline_coefficients() {
-    // CLI.md's example (indicative only): γ_cab ≈ 0.005, γ_car ≈ 0.7, λ_cab ≈ 1.0,
-    // λ_car ≈ 1.6; and MODEL.md §2: 7 oscillatory pairs and 4 real eigenvalues.
+    // docs/CLI.md's example (indicative only): γ_cab ≈ 0.005, γ_car ≈ 0.7, λ_cab ≈ 1.0,
+    // λ_car ≈ 1.6; and docs/MODEL.md §2: 7 oscillatory pairs and 4 real eigenvalues.
     let asm = truck();
     let ss = StateSpace::new(&asm, "chassis", &["cab", "carriage"]).unwrap();
     let g = ss.coupling_coefficients();

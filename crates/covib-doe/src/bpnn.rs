@@ -9,7 +9,7 @@ use crate::split;
 use crate::trainlm::{Data, LmParams, TrainReport, train_lm};
 use serde::{Deserialize, Serialize};
 
-/// Seeded division of the samples (MODEL.md §5, choice: 10 000 samples → 1000 test,
+/// Seeded division of the samples (docs/MODEL.md §5, choice: 10 000 samples → 1000 test,
 /// and of the other 9000, 15 % = 1350 validation and 7650 training).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Split {

@@ -1,4 +1,4 @@
-//! Contribution of each variable to a quadratic response surface (MODEL.md §5, choice),
+//! Contribution of each variable to a quadratic response surface (docs/MODEL.md §5, choice),
 //! and ranks.
 
 use crate::basis::{linear_index, n_quadratic_terms, product_index, square_index};

@@ -21,7 +21,7 @@ impl Interval {
     }
 
     /// `baseline · [1 − rel, 1 + rel]` (ordered, so a negative baseline works too): the
-    /// "±10 % of baseline" ranges of MODEL.md §5 are `Interval::relative(b, 0.1)`.
+    /// "±10 % of baseline" ranges of docs/MODEL.md §5 are `Interval::relative(b, 0.1)`.
     pub fn relative(baseline: f64, rel: f64) -> Result<Self> {
         if !(rel.is_finite() && rel > 0.0) {
             return Err(DoeError::InvalidParameter {

@@ -1,5 +1,5 @@
 //! Design of experiments for the covib design study (Zhang, Guo, Lin & Wang 2015,
-//! §4.2-4.4 and §4.8; MODEL.md §5): Latin hypercube sampling, a full quadratic
+//! §4.2-4.4 and §4.8; docs/MODEL.md §5): Latin hypercube sampling, a full quadratic
 //! response surface with the contribution of each variable, and a small
 //! back-propagation neural network (BPNN) trained by Levenberg-Marquardt as MATLAB's
 //! `trainlm` does it; beyond the paper, variance-based sensitivity (Sobol indices) and
@@ -7,7 +7,7 @@
 //! no other covib crate and knows nothing about trucks (`covib-study` applies it to the
 //! systems of `covib-system`). The paper states its steps in words (§4.2
 //! sampling, §4.3 BPNN, §4.4 contributions) without equation numbers; the equations
-//! below are MODEL.md §5's reconstruction.
+//! below are docs/MODEL.md §5's reconstruction.
 //!
 //! # Latin hypercube ([`latin_hypercube`], [`maximin_improve`])
 //!
@@ -17,7 +17,7 @@
 //! (portable: the same design on every machine). [`maximin_improve`] raises the
 //! minimum pairwise distance by a bounded number of stratification-preserving column
 //! swaps (cost `O(n²d)` once, then `O(nd)` per swap). [`Design::map_to`] maps to
-//! per-variable bounds `x = lo + t (hi − lo)`; MODEL.md §5 uses ±10 % of baseline,
+//! per-variable bounds `x = lo + t (hi − lo)`; docs/MODEL.md §5 uses ±10 % of baseline,
 //! [`Interval::relative`]`(b, 0.1)`.
 //!
 //! # Quadratic response surface ([`fit_quadratic`])
@@ -39,7 +39,7 @@
 //! ([`QuadraticOptions::held_out_indices`] names those samples,
 //! [`QuadraticSurface::score`] scores any samples).
 //!
-//! Contribution of variable `i` (MODEL.md §5, **choice**; the paper does not give its
+//! Contribution of variable `i` (docs/MODEL.md §5, **choice**; the paper does not give its
 //! formula):
 //!
 //! `C_i = (|b_i| + |b_ii| + ½ Σ_{j≠i} |b_ij|) / Σ_terms |b| × 100 %`,
@@ -67,9 +67,9 @@
 //! the best validation `E` are returned ([`LmParams`], [`StopReason`]). Defaults are
 //! `trainlm`'s (`μ = 1e-3`, `μ_dec = 0.1`, `μ_inc = 10`, `μ_max = 1e10`, 1000 epochs,
 //! `min_grad = 1e-7`, `max_fail = 6`) except the goal: **1e-8, the paper's value;
-//! `trainlm`'s own default is 0** (MODEL.md §5).
+//! `trainlm`'s own default is 0** (docs/MODEL.md §5).
 //!
-//! Split (MODEL.md §5, **choice**, [`Split`]): a seeded random 10 % of the samples
+//! Split (docs/MODEL.md §5, **choice**, [`Split`]): a seeded random 10 % of the samples
 //! are the test set (1000 of 10 000), never seen in training; of the rest, 15 %
 //! (1350) are the validation set for early stopping and 85 % (7650) the training set.
 //! Reported: test MSE per output on the `[0, 1]` min-max scale, a quarter of the MSE

@@ -1,4 +1,4 @@
-//! Assembly of the truck-sized system of MODEL.md §3 at baseline: 3 bodies with
+//! Assembly of the truck-sized system of docs/MODEL.md §3 at baseline: 3 bodies with
 //! (z, α, β), 4 suspensions to ground, 4 cab and 8 carriage mounts (9 DOF, 16 mounts).
 //! Deterministic inputs, no randomness needed.
 

@@ -22,7 +22,7 @@ impl BodyBlock {
 
 /// The global mass, damping and stiffness matrices of a multi-supported system.
 ///
-/// Sign convention (MODEL.md §1): the diagonal block `(s, s)` of `k` is `K_ss`, which holds
+/// Sign convention (docs/MODEL.md §1): the diagonal block `(s, s)` of `k` is `K_ss`, which holds
 /// every mount touching body `s`; an off-diagonal block `(s, b)` of `k` is `-K_sb`, because
 /// the coupling term `K_sb q_b` of eq 15 stands on the right-hand side with a plus sign.
 /// The same holds for `c`. So `M q̈ + C q̇ + K q = F` with these global matrices.

@@ -23,7 +23,7 @@ impl Body {
     /// DOFs `dofs` (any order; the body's coordinates are always in canonical order
     /// `x, y, z, α, β, γ`, see [`DofSet`]).
     ///
-    /// Validation (choice, MODEL.md restricts `I` to the kept DOFs): the mass must be finite
+    /// Validation (choice, docs/MODEL.md restricts `I` to the kept DOFs): the mass must be finite
     /// and > 0; every entry of the full tensor must be finite and the tensor symmetric
     /// (to a relative 1e-12); only the principal submatrix on the *kept rotations* must be
     /// positive definite, so a body keeping `(z, α, β)` may give `I_z = 0`.
@@ -199,7 +199,7 @@ impl Body {
         m6
     }
 
-    /// The mass matrix `M_b = diag(m, m, m, I)` restricted to the kept DOFs (MODEL.md §1).
+    /// The mass matrix `M_b = diag(m, m, m, I)` restricted to the kept DOFs (docs/MODEL.md §1).
     pub fn mass_matrix(&self) -> DMatrix<f64> {
         let m6 = self.mass_matrix_full();
         let (idx, n) = self.dofs.indices();
@@ -219,7 +219,7 @@ mod tests {
 
     #[test]
     fn mass_matrix_of_bounce_roll_pitch_body_is_diag_m_ix_iy() {
-        // MODEL.md §1: the vehicle uses diag(m, I_x, I_y); I_z = 0 is allowed because γ is
+        // docs/MODEL.md §1: the vehicle uses diag(m, I_x, I_y); I_z = 0 is allowed because γ is
         // not kept.
         let b = Body::with_principal_inertia(
             "cab",

@@ -1,4 +1,4 @@
-//! Generic multi-supported mount model (paper §2.1, eqs 1-15; MODEL.md §1).
+//! Generic multi-supported mount model (paper §2.1, eqs 1-15; docs/MODEL.md §1).
 //!
 //! A system is a set of rigid [`Body`]s joined by [`Mount`]s (spring-damper elements) to
 //! each other or to the fixed ground. This crate builds the bodies' mass matrices, the
@@ -71,7 +71,7 @@
 //!
 //! - Kept DOFs are ordered canonically `x, y, z, α, β, γ` whatever order they are listed in.
 //! - Choice: the inertia tensor must be finite and symmetric, but only its restriction to
-//!   the kept rotations must be positive definite (MODEL.md restricts `I` to the kept DOFs),
+//!   the kept rotations must be positive definite (docs/MODEL.md restricts `I` to the kept DOFs),
 //!   so a `(z, α, β)` body may leave `I_z` at zero.
 //! - A body's global CoG position ([`Body::at`]) is optional and does not enter the
 //!   assembly: attachment points are relative to each body's CoG (eq 6). It serves

@@ -5,7 +5,7 @@ use nalgebra::{Matrix3, Vector3};
 use crate::{Error, Result};
 
 /// The orientation of a mount's principal axes: the rotation `T` that maps local mount axes
-/// to global axes (paper eq 11, MODEL.md §1).
+/// to global axes (paper eq 11, docs/MODEL.md §1).
 ///
 /// `T = R_z(ψ) R_x(θ) R_z(φ)` with precession `ψ`, nutation `θ`, rotation `φ` (z-x-z Euler
 /// angles, radians) and the active rotations

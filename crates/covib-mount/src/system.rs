@@ -169,7 +169,7 @@ impl System {
         q
     }
 
-    /// Assembles the global `M`, `C` and `K` (paper eqs 12-15, MODEL.md §1).
+    /// Assembles the global `M`, `C` and `K` (paper eqs 12-15, docs/MODEL.md §1).
     ///
     /// Every mount joining `s` and `b` adds `E_sᵀ G E_s` to block `(s, s)`, `E_bᵀ G E_b` to
     /// `(b, b)`, and `−E_sᵀ G E_b`, `−E_bᵀ G E_s` to `(s, b)`, `(b, s)`, for `G = K_g` and

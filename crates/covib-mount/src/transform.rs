@@ -5,7 +5,7 @@ use nalgebra::{Matrix3x6, Matrix3xX, Vector3};
 use crate::{Dof, DofSet};
 
 /// The full 3x6 displacement transform of a point `r` relative to a body's reference point
-/// (paper eqs 5-6, MODEL.md §1):
+/// (paper eqs 5-6, docs/MODEL.md §1):
 ///
 /// ```text
 ///         | 1 0 0   0    r_z  -r_y |
@@ -61,7 +61,7 @@ mod tests {
         assert_relative_eq!(u, t + th.cross(&r), epsilon = 1e-15);
     }
 
-    /// MODEL.md §1: for (z, α, β) the vertical row is (1, r_y, −r_x); the other rows
+    /// docs/MODEL.md §1: for (z, α, β) the vertical row is (1, r_y, −r_x); the other rows
     /// are (0, 0, r_z) and (0, −r_z, 0).
     #[test]
     fn bounce_roll_pitch_rows() {

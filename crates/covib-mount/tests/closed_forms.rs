@@ -104,7 +104,7 @@ fn two_mass_chain() {
 }
 
 /// A vertical mount between two (z, α, β) bodies: with e = (1, r_y, −r_x),
-/// K_sb = k e_s e_bᵀ (MODEL.md §1), here e_s = (1, 0.5, −1), e_b = (1, 0.5, −3.7), k = 2.
+/// K_sb = k e_s e_bᵀ (docs/MODEL.md §1), here e_s = (1, 0.5, −1), e_b = (1, 0.5, −3.7), k = 2.
 #[test]
 fn body_to_body_coupling_block_by_hand() {
     let mut sys = System::new();
@@ -217,7 +217,7 @@ fn rotated_mount_eigenpairs_are_principal_axes() {
     }
 }
 
-/// Products of inertia between kept rotations enter M_b (MODEL.md §1: I restricted to the
+/// Products of inertia between kept rotations enter M_b (docs/MODEL.md §1: I restricted to the
 /// kept DOFs), and translations and rotations do not couple at the CoG.
 #[test]
 fn mass_block_with_products_of_inertia() {
@@ -240,7 +240,7 @@ fn mass_block_with_products_of_inertia() {
     assert_eq!(asm.k, DMatrix::zeros(6, 6));
 }
 
-/// MODEL.md §1, eq 37: the chassis block holds the suspensions and both mounts to the cab.
+/// docs/MODEL.md §1, eq 37: the chassis block holds the suspensions and both mounts to the cab.
 #[test]
 fn diagonal_block_holds_every_mount_touching_the_body() {
     let mut sys = System::new();

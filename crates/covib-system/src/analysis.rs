@@ -31,7 +31,7 @@ impl From<CouplingError> for SystemError {
     }
 }
 
-/// The coupling analysis of the `[coupling]` set (MODEL.md §2).
+/// The coupling analysis of the `[coupling]` set (docs/MODEL.md §2).
 #[derive(Debug, Clone, PartialEq)]
 pub struct CouplingAnalysis {
     /// The subsystems' names, in file order (coupling `i` = base with subsystem `i`).
@@ -80,7 +80,7 @@ impl SystemModel {
             .collect()
     }
 
-    /// Every output of SYSTEM.md "Outputs" at `values`.
+    /// Every output of docs/SYSTEM.md "Outputs" at `values`.
     ///
     /// # Errors
     /// A broken rule at these values ([`SystemError::Problems`]), a free mode, a coupling

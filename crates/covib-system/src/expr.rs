@@ -1,6 +1,6 @@
 //! Numeric fields: a number, or an expression over the file's parameters, compiled once.
 //!
-//! Grammar (SYSTEM.md "Parameters and expressions"):
+//! Grammar (docs/SYSTEM.md "Parameters and expressions"):
 //!
 //! ```text
 //! expr  := term (('+' | '-') term)*

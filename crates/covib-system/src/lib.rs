@@ -43,7 +43,7 @@
 //!
 //! # Choices
 //!
-//! - The mount point is one global point for both ends (SYSTEM.md); lever weights need not
+//! - The mount point is one global point for both ends (docs/SYSTEM.md); lever weights need not
 //!   sum to one, but only then does a common rigid motion leave the lever mount undeformed.
 //! - A free mode is judged by `ω² ≤ 1e-10 · max ω²` ([`FREE_MODE_RTOL`]).
 //! - A parameter's `quantity` (length, mass, inertia, stiffness, damping, coordinate, angle)

@@ -11,7 +11,7 @@
 //!
 //! (a term of a DOF coupled to others by products of inertia may be negative; the shares
 //! still sum to 100 %). Damped modes are the eigenvalues of `[−M⁻¹C, −M⁻¹K; I, 0]`,
-//! classified as `covib-coupling` classifies the modes of `D_coupled` (MODEL.md §2).
+//! classified as `covib-coupling` classifies the modes of `D_coupled` (docs/MODEL.md §2).
 
 use covib_coupling::{Mode, StateSpace};
 use covib_mount::{Assembly, BodyBlock};
@@ -113,7 +113,7 @@ pub fn energy_distribution(m: &DMatrix<f64>, phi: &DVector<f64>) -> Vec<f64> {
 }
 
 /// The damped modes of `M q̈ + C q̇ + K q = 0`: eigenvalues of its first-order form, one entry
-/// per oscillatory pair and per real eigenvalue, by frequency (MODEL.md §2's classification).
+/// per oscillatory pair and per real eigenvalue, by frequency (docs/MODEL.md §2's classification).
 /// Shapes are over the coordinates of `M`.
 ///
 /// # Errors

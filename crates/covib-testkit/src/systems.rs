@@ -3,7 +3,7 @@
 //! of the coupling analysis at sizes other than the truck's.
 //!
 //! A mount of stiffness `k` and damping `c` with row `e` (deformation `Δ = e q`) adds
-//! `k eᵀ e` to `K` and `c eᵀ e` to `C` (MODEL.md §1). A vertical mount at plan point
+//! `k eᵀ e` to `K` and `c eᵀ e` to `C` (docs/MODEL.md §1). A vertical mount at plan point
 //! `(x, y)` from a body's centre of gravity has the row `(1, y, −x)` on that body's
 //! `(z, α, β)`.
 

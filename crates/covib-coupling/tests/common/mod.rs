@@ -72,7 +72,7 @@ pub fn random_layout(rng: &mut ChaCha8Rng, nb: usize, sprung: &[usize]) -> Assem
     asm
 }
 
-/// The 18-state truck of MODEL.md §3 at baseline: chassis (basis, on 4 ground suspensions),
+/// The 18-state truck of docs/MODEL.md §3 at baseline: chassis (basis, on 4 ground suspensions),
 /// cab (4 mounts), carriage (8 mounts), each with DOFs (z, α, β); all mounts vertical, a
 /// spring at plan point (x, y) relative to a body's CoG has row (1, y, -x).
 pub fn truck() -> Assembly {

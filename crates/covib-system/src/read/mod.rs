@@ -1,4 +1,4 @@
-//! Reading a system file: the tree of the file checked against the format of SYSTEM.md and
+//! Reading a system file: the tree of the file checked against the format of docs/SYSTEM.md and
 //! compiled into a [`SystemModel`], with every problem of the file collected.
 
 use covib_mount::Dof;
