@@ -4,19 +4,23 @@
 //! embedded truck (examples/systems/truck.toml) without it; `--config FILE` names a JSON
 //! object of parameter overrides. Errors go to stderr: the lines of the message start with
 //! `error:` (clap's usage hints follow them as they are), the exit code is 2, and nothing is
-//! written to stdout. Commands that write files (`study`) write them through [`outdir`]
+//! written to stdout. Commands that write files (`study`, `sensitivity`, `optimize`, `merge`)
+//! write them through [`outdir`]
 //! (protected folders, `run.json`), show progress through [`progress`] and end with a summary.
 
 mod analyze;
 mod args;
 mod check;
 mod limits;
+mod merge;
 mod modes_text;
+mod optimize;
 mod outdir;
 mod output;
 mod params;
 mod progress;
 mod road;
+mod sensitivity;
 mod simulate;
 mod study;
 mod summary;
@@ -47,6 +51,12 @@ enum Command {
     Sweep(sweep::Args),
     /// The design study: Latin hypercube, quadratic regression and the BPNN.
     Study(study::Args),
+    /// Sobol indices (S1, ST) of every γ and λ over the study parameters.
+    Sensitivity(sensitivity::Args),
+    /// NSGA-II: the Pareto front of outputs over the study parameters.
+    Optimize(optimize::Args),
+    /// The single run's files from the shard folders of `study` or `sensitivity --shard`.
+    Merge(merge::Args),
     /// An ISO 8608 two-track road profile.
     Road(road::Args),
     /// The 15-DOF time response on an ISO 8608 road.
@@ -72,6 +82,9 @@ fn main() {
         Command::Analyze(a) => analyze::run(&a),
         Command::Sweep(a) => sweep::run(&a),
         Command::Study(a) => study::run(&a),
+        Command::Sensitivity(a) => sensitivity::run(&a),
+        Command::Optimize(a) => optimize::run(&a),
+        Command::Merge(a) => merge::run(&a),
         Command::Road(a) => road::run(&a),
         Command::Simulate(a) => simulate::run(&a),
     };

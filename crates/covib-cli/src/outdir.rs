@@ -1,5 +1,5 @@
-//! Output folders of the commands that write files (`study` today; `sensitivity`, `optimize`
-//! and `merge` will use the same): a folder that holds anything is protected unless
+//! Output folders of the commands that write files (`study`, `sensitivity`, `optimize` and
+//! `merge`): a folder that holds anything is protected unless
 //! `--force`, a run's files replace an earlier run's as a whole, and every run leaves a
 //! manifest `DIR/run.json`.
 //!
@@ -82,7 +82,7 @@ pub struct Committed {
 pub struct RunDir {
     dir: PathBuf,
     command: &'static str,
-    outputs: &'static [&'static str],
+    outputs: Vec<String>,
     scratch: Option<tempfile::TempDir>,
     lock: Option<File>,
     earlier: Vec<String>,
@@ -157,11 +157,7 @@ impl RunDir {
     /// # Errors
     /// The path is a file; the folder cannot be created or locked; it is in use by another
     /// run; it holds anything and `out.force` is not set.
-    pub fn open(
-        out: &OutArgs,
-        command: &'static str,
-        outputs: &'static [&'static str],
-    ) -> anyhow::Result<RunDir> {
+    pub fn open(out: &OutArgs, command: &'static str, outputs: &[&str]) -> anyhow::Result<RunDir> {
         let dir = out.out.clone();
         let created = match std::fs::metadata(&dir) {
             Ok(m) if m.is_dir() => false,
@@ -179,7 +175,7 @@ impl RunDir {
         let mut run = RunDir {
             dir,
             command,
-            outputs,
+            outputs: outputs.iter().map(|s| s.to_string()).collect(),
             scratch: None,
             lock: None,
             earlier: Vec::new(),
@@ -265,7 +261,7 @@ impl RunDir {
         for (name, is_dir) in names {
             let ours = !is_dir
                 && (name == MANIFEST
-                    || self.outputs.contains(&name.as_str())
+                    || self.outputs.contains(&name)
                     || (plain_name(&name) && listed.contains(&name.as_str())));
             if ours {
                 self.earlier.push(name);
@@ -324,7 +320,7 @@ impl RunDir {
     /// # Errors
     /// `name` is not one of the command's outputs (a bug), or the file cannot be written.
     pub fn write(&mut self, name: &str, contents: &[u8]) -> anyhow::Result<()> {
-        if !self.outputs.contains(&name) || name == MANIFEST {
+        if !self.outputs.iter().any(|o| o == name) || name == MANIFEST {
             bail!(
                 "internal error: `covib {}` does not declare the output file {name}",
                 self.command

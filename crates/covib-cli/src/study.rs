@@ -15,6 +15,10 @@ pub const OUTPUTS: &[&str] = &[
 
 /// Arguments of `covib study`.
 #[derive(Debug, clap::Args)]
+#[command(after_long_help = "Writes DIR/samples.csv, DIR/contributions.csv, \
+DIR/contributions.json, DIR/bpnn.json and DIR/run.json (with --skip-fit: samples.csv and \
+run.json). With --shard K/N: DIR/rows.csv (the shard's rows), a copy of the system file and \
+DIR/run.json; merge the N shard folders with `covib merge --out DIR SHARD_DIR...`.")]
 pub struct Args {
     /// Number of Latin hypercube samples (the paper: 10000; at most 1000000).
     #[arg(long, value_name = "N", value_parser = crate::args::count("samples", 1, Some(crate::limits::MAX_STUDY_SAMPLES)))]
@@ -29,6 +33,11 @@ pub struct Args {
     /// Stop after samples.csv (no regression, no network).
     #[arg(long)]
     skip_fit: bool,
+    /// Evaluate only shard K of N (1-based) of the same design: its rows of the Latin
+    /// hypercube into DIR (rows.csv, the system file, run.json); `covib merge` then writes
+    /// the single run's files from all N shard folders.
+    #[arg(long, value_name = "K/N", value_parser = crate::merge::shard_arg)]
+    shard: Option<covib_study::Shard>,
 }
 
 /// Runs `covib study`.
@@ -49,55 +58,103 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             min_fit
         );
     }
-    let mut dir = crate::outdir::RunDir::open(&args.out, "study", OUTPUTS)?;
     let config = StudyConfig {
         samples: args.samples,
         seed: args.seed,
     };
-    let samples = sample_with_progress(model, &loaded.values, &config)?;
-    dir.write("samples.csv", samples.to_csv().as_bytes())?;
-    let mut fit = None;
-    if !args.skip_fit {
-        let gammas: Vec<String> = space.labels.iter().map(|l| format!("γ_{l}")).collect();
-        let lambdas: Vec<String> = space.labels.iter().map(|l| format!("λ_{l}")).collect();
-        let stage = Progress::stage(&format!(
-            "fitting the quadratic surfaces of {} ({} terms)",
-            gammas.join(" and "),
-            covib_doe::n_quadratic_terms(d)
+    let identity = crate::merge::identity(
+        &loaded,
+        args.seed,
+        serde_json::json!({ "samples": args.samples, "skip_fit": args.skip_fit }),
+    );
+    if let Some(shard) = args.shard {
+        let rows = crate::merge::shard_rows(shard, args.samples)?;
+        let dir = crate::merge::open_shard(&args.out, "study")?;
+        let bar = Progress::counter(
+            "γ and λ of the shard's samples",
+            rows.len() as u64,
+            "samples",
+        );
+        let s = study::sample_rows(model, &loaded.values, &config, rows.clone(), &|n| {
+            bar.set(n as u64)
+        })?;
+        bar.finish();
+        let mut columns = s.variables.clone();
+        columns.extend(s.responses.iter().cloned());
+        let part = crate::merge::ShardRows {
+            shard,
+            rows: rows.clone(),
+            total: args.samples,
+            design: "latin hypercube",
+            csv: covib_study::rows_csv(&columns, rows, &s.x, d, &s.y),
+        };
+        let done = crate::merge::write_shard(dir, &loaded, identity, &part)?;
+        return output::emit(&crate::merge::shard_summary(
+            "study",
+            &part,
+            &format!(
+                "the {}-sample Latin hypercube, seed {}",
+                args.samples, args.seed
+            ),
+            &done,
         ));
-        let c = study::contribution_study(&samples, args.seed)?;
-        stage.finish();
-        dir.write("contributions.csv", contributions_csv(&c).as_bytes())?;
-        dir.write(
-            "contributions.json",
-            output::json(&contributions_json(&c, &config)).as_bytes(),
-        )?;
-        let n = space.labels.len();
-        let stage = Progress::stage(&format!(
-            "training the {n}-10-{n} network ({}) -> ({})",
-            gammas.join(", "),
-            lambdas.join(", ")
-        ));
-        let net = study::attenuation_network(&samples, args.seed)?;
-        stage.finish();
-        dir.write(
-            "bpnn.json",
-            output::json(&bpnn_json(&net, &samples, &config)?).as_bytes(),
-        )?;
-        fit = Some((c, net));
     }
-    let done = dir.commit(&serde_json::json!({
-        "seed": args.seed,
-        "system": model.origin,
-        "settings": { "samples": args.samples, "skip_fit": args.skip_fit },
-        "parameters": loaded.parameters_json(),
-    }))?;
+    let mut dir = crate::outdir::RunDir::open(&args.out, "study", OUTPUTS)?;
+    let samples = sample_with_progress(model, &loaded.values, &config)?;
+    let fit = write_outputs(&mut dir, &samples, &config, args.skip_fit)?;
+    let done = dir.commit(&identity)?;
     output::emit(&crate::summary::study(
         &samples,
         &config,
         fit.as_ref().map(|(c, n)| (c, n)),
         &done,
     ))
+}
+
+/// Writes the study's files from its samples: `samples.csv`, and unless `skip_fit` the
+/// contributions and the network (the single run and `covib merge` both end here).
+///
+/// # Errors
+/// A failed fit or training, or a file that cannot be written.
+pub fn write_outputs(
+    dir: &mut crate::outdir::RunDir,
+    samples: &StudySamples,
+    config: &StudyConfig,
+    skip_fit: bool,
+) -> anyhow::Result<Option<(study::ContributionStudy, covib_doe::TrainedNet)>> {
+    let space = &samples.space;
+    let d = space.dim();
+    dir.write("samples.csv", samples.to_csv().as_bytes())?;
+    if skip_fit {
+        return Ok(None);
+    }
+    let gammas: Vec<String> = space.labels.iter().map(|l| format!("γ_{l}")).collect();
+    let lambdas: Vec<String> = space.labels.iter().map(|l| format!("λ_{l}")).collect();
+    let stage = Progress::stage(&format!(
+        "fitting the quadratic surfaces of {} ({} terms)",
+        gammas.join(" and "),
+        covib_doe::n_quadratic_terms(d)
+    ));
+    let c = study::contribution_study(samples, config.seed)?;
+    stage.finish();
+    dir.write("contributions.csv", contributions_csv(&c).as_bytes())?;
+    dir.write(
+        "contributions.json",
+        output::json(&contributions_json(&c, config)).as_bytes(),
+    )?;
+    let n = space.labels.len();
+    let stage = Progress::stage(&format!(
+        "training the {n}-10-{n} network ({}) -> ({})",
+        gammas.join(", "),
+        lambdas.join(", ")
+    ));
+    let net = study::attenuation_network(samples, config.seed)?;
+    stage.finish();
+    dir.write(
+        "bpnn.json",
+        output::json(&bpnn_json(&net, samples, config)?).as_bytes(),
+    )?;
+    Ok(Some((c, net)))
 }
 
 /// The smallest sample count whose 80 % training part covers every quadratic term.

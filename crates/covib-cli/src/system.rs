@@ -28,6 +28,10 @@ pub struct Loaded {
     pub values: Vec<f64>,
     /// The parameters `--config` changed, by index.
     pub changed: Vec<usize>,
+    /// The system file's text as read (the embedded truck's TOML without `--system`).
+    pub text: Cow<'static, str>,
+    /// Its format.
+    pub format: Format,
 }
 
 impl Loaded {
@@ -75,6 +79,14 @@ impl Loaded {
 /// An unreadable file, an extension other than `.toml` or `.json`, or every problem of the
 /// file (with line and column where the format gives them).
 pub fn read_system(path: &Path) -> anyhow::Result<SystemModel> {
+    Ok(read_system_text(path)?.0)
+}
+
+/// As [`read_system`], with the file's text and format.
+///
+/// # Errors
+/// As [`read_system`].
+pub fn read_system_text(path: &Path) -> anyhow::Result<(SystemModel, String, Format)> {
     let format = match path.extension().and_then(|e| e.to_str()) {
         Some(e) if e.eq_ignore_ascii_case("toml") => Format::Toml,
         Some(e) if e.eq_ignore_ascii_case("json") => Format::Json,
@@ -86,11 +98,8 @@ pub fn read_system(path: &Path) -> anyhow::Result<SystemModel> {
     };
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("--system {}: cannot read the file", path.display()))?;
-    Ok(covib_system::read(
-        &text,
-        format,
-        &path.display().to_string(),
-    )?)
+    let model = covib_system::read(&text, format, &path.display().to_string())?;
+    Ok((model, text, format))
 }
 
 impl SystemArgs {
@@ -100,10 +109,18 @@ impl SystemArgs {
     /// # Errors
     /// As [`read_system`], and every problem of the config file.
     pub fn load(&self) -> anyhow::Result<Loaded> {
-        let model: Cow<'static, SystemModel> = match &self.system {
-            Some(path) => Cow::Owned(read_system(path)?),
-            None => Cow::Borrowed(covib_vehicle::model()),
-        };
+        let (model, text, format): (Cow<'static, SystemModel>, Cow<'static, str>, Format) =
+            match &self.system {
+                Some(path) => {
+                    let (m, t, f) = read_system_text(path)?;
+                    (Cow::Owned(m), Cow::Owned(t), f)
+                }
+                None => (
+                    Cow::Borrowed(covib_vehicle::model()),
+                    Cow::Borrowed(covib_vehicle::TRUCK_TOML),
+                    Format::Toml,
+                ),
+            };
         let (values, changed) = match &self.config {
             None => (model.parameters.baseline(), Vec::new()),
             Some(path) => {
@@ -127,6 +144,8 @@ impl SystemArgs {
             model,
             values,
             changed,
+            text,
+            format,
         })
     }
 }

@@ -14,6 +14,19 @@
 //!   from a separate fit on 80 % of them.
 //! - [`attenuation_network`]: the paper's BPNN from all `γ` to all `λ` (2-10-2 for the
 //!   truck), trained by Levenberg-Marquardt as MATLAB's `trainlm`.
+//! - [`sensitivity`]: variance-based (Sobol) indices of every `γ_i` and `λ_i` over the
+//!   space, from covib-doe's Saltelli design: first order
+//!   `S1_i = (1/N) Σ_j f(B)_j (f(A_B^(i))_j − f(A)_j) / V` (Saltelli et al. 2010) and total
+//!   `ST_i = (1/2N) Σ_j (f(A)_j − f(A_B^(i))_j)² / V` (Jansen 1999), with bootstrap
+//!   intervals; `N (d + 2)` coupling analyses for base size `N`.
+//! - [`optimize`]: NSGA-II over the space on any outputs ([`OutputSet`]: every `γ_i`,
+//!   `λ_i` and the normal-mode frequencies `f1, f2, …`), minimized or maximized, with
+//!   constraints `OUT <= V` and `OUT >= V` by constrained domination; the Pareto front
+//!   and its hypervolume against a stated reference point.
+//! - [`Shard`]: shard `K` of `N` of a design is a contiguous range of its rows
+//!   ([`sample_rows`], [`evaluate_saltelli`]); concatenated, the shards' rows are the
+//!   single run's, bit for bit, so a merged study writes the same files.
+//! - [`charts`]: the SVG charts of the indices and of a front.
 //!
 //! # Example
 //!
@@ -28,14 +41,26 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod charts;
 mod contributions;
 mod error;
+mod evaluate;
 mod network;
+mod optimize;
+mod outputs;
 mod sample;
+mod sensitivity;
+mod shard;
 mod space;
 
 pub use contributions::{ContributionRow, ContributionStudy, contribution_study};
 pub use error::{Result, StudyError};
 pub use network::attenuation_network;
-pub use sample::{StudyConfig, StudySamples, sample};
+pub use optimize::{Constraint, Goals, Objective, Optimum, Relation, Sense, optimize};
+pub use outputs::{Output, OutputSet};
+pub use sample::{StudyConfig, StudySamples, design, sample, sample_rows};
+pub use sensitivity::{
+    Sensitivity, SensitivityConfig, evaluate_saltelli, saltelli_design, sensitivity, sobol,
+};
+pub use shard::{Shard, parse_rows_csv, rows_csv, rows_header, shard_range};
 pub use space::StudySpace;

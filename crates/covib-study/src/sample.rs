@@ -1,11 +1,12 @@
 //! Latin hypercube samples of `γ` and `λ`.
 
-use rayon::prelude::*;
+use std::ops::Range;
 
 use covib_doe::latin_hypercube;
-use covib_system::{CouplingRunner, SystemModel};
+use covib_system::SystemModel;
 
 use crate::error::{Result, StudyError};
+use crate::evaluate::evaluate_rows;
 use crate::space::StudySpace;
 
 /// Settings of a study. The same settings give the same numbers on every machine and for
@@ -92,58 +93,69 @@ impl StudySamples {
 /// computed alone and results are collected in sample order).
 ///
 /// # Errors
-/// No study space, a zero sample count, or an analysis error at some sample (named by its
-/// index).
+/// No study space, a zero sample count, or an analysis error at some sample (the first in
+/// sample order, named by its index).
 pub fn sample(
     model: &SystemModel,
     base: &[f64],
     config: &StudyConfig,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<StudySamples> {
+    sample_rows(model, base, config, 0..config.samples, progress)
+}
+
+/// As [`sample`], for the samples `rows` of the same design only (a shard): the design is
+/// drawn whole, as [`sample`] draws it, and only these rows are analysed. The result holds
+/// those rows, in order; the samples of consecutive ranges, concatenated, are those of
+/// [`sample`], bit for bit.
+///
+/// # Errors
+/// As [`sample`]; a range that is not within `0..config.samples`.
+pub fn sample_rows(
+    model: &SystemModel,
+    base: &[f64],
+    config: &StudyConfig,
+    rows: Range<usize>,
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<StudySamples> {
     let space = StudySpace::of(model)?;
-    let d = space.dim();
-    let design = latin_hypercube(config.samples, d, config.seed)?;
-    let x = design.map_to(&space.bounds)?;
-    let nr = 2 * space.labels.len();
-    let done = std::sync::atomic::AtomicUsize::new(0);
-    let rows: Vec<Result<Vec<f64>>> =
-        x.par_chunks(d)
-            .enumerate()
-            .map_init(
-                || (CouplingRunner::new(), base.to_vec()),
-                |(runner, values), (i, row)| {
-                    for (&k, &v) in space.index.iter().zip(row) {
-                        values[k] = v;
-                    }
-                    let c = runner.coefficients(model, values).map_err(|source| {
-                        StudyError::Sample {
-                            index: i,
-                            row: i + 1,
-                            source,
-                        }
-                    })?;
-                    let mut out = Vec::with_capacity(nr);
-                    out.extend(&c.gamma);
-                    out.extend(&c.lambda);
-                    let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-                    if n.is_multiple_of(64) || n == config.samples {
-                        progress(n);
-                    }
-                    Ok(out)
-                },
-            )
-            .collect();
-    let mut y = Vec::with_capacity(rows.len() * nr);
-    for r in rows {
-        y.extend(r?);
+    let x = design(&space, config)?;
+    if rows.start > rows.end || rows.end > config.samples {
+        return Err(StudyError::Space(format!(
+            "rows {}..{} are not within the {} samples of the design",
+            rows.start, rows.end, config.samples
+        )));
     }
+    let d = space.dim();
+    let y = evaluate_rows(
+        model,
+        base,
+        &space,
+        rows.clone(),
+        |k, out| out.copy_from_slice(&x[k * d..(k + 1) * d]),
+        |index, source| StudyError::Sample {
+            index,
+            row: index + 1,
+            source,
+        },
+        progress,
+    )?;
     Ok(StudySamples {
         variables: space.names.clone(),
         responses: space.responses(),
-        x,
+        x: x[rows.start * d..rows.end * d].to_vec(),
         y,
         space,
     })
+}
+
+/// The Latin hypercube of `config` over `space`, in the parameters' units (row-major).
+///
+/// # Errors
+/// A zero sample count.
+pub fn design(space: &StudySpace, config: &StudyConfig) -> Result<Vec<f64>> {
+    let design = latin_hypercube(config.samples, space.dim(), config.seed)?;
+    Ok(design.map_to(&space.bounds)?)
 }
 
 #[cfg(test)]
