@@ -58,7 +58,7 @@ pub struct Args {
 fn population(text: &str) -> Result<usize, String> {
     let rule = format!("must be an even whole number of designs from 4 to {MAX_SIZE}");
     let n: usize = text.trim().parse().map_err(|_| rule.clone())?;
-    if n < 4 || n > MAX_SIZE || !n.is_multiple_of(2) {
+    if !(4..=MAX_SIZE).contains(&n) || !n.is_multiple_of(2) {
         return Err(rule);
     }
     Ok(n)
@@ -240,7 +240,7 @@ fn summary(o: &Optimum, g: &Goals, set: &OutputSet, d: usize, done: &Committed) 
     for k in 0..o.senses.len() {
         let i = o.extreme(k);
         let mut row = vec![o.columns[k].clone(), (i + 1).to_string()];
-        row.extend((0..o.columns.len()).map(|c| output::num(o.value(i, c), 6)));
+        row.extend((0..o.columns.len()).map(|c| covib_format::sig(o.value(i, c), 6)));
         t.row(row);
     }
     s.push_str(&t.render());
@@ -248,11 +248,11 @@ fn summary(o: &Optimum, g: &Goals, set: &OutputSet, d: usize, done: &Committed) 
         .columns
         .iter()
         .zip(&o.reference)
-        .map(|(c, v)| format!("{c} = {}", output::num(*v, 6)))
+        .map(|(c, v)| format!("{c} = {}", covib_format::sig(*v, 6)))
         .collect();
     s.push_str(&format!(
         "\nhypervolume {} against the reference point ({}): {REFERENCE_RULE}\n\n",
-        output::num(o.hypervolume, 6),
+        covib_format::sig(o.hypervolume, 6),
         r.join(", ")
     ));
     s.push_str(&crate::summary::files(done));

@@ -209,7 +209,7 @@ pub fn summary(s: &Sensitivity, done: &Committed) -> String {
         let sum_s1: f64 = ix.s1.iter().sum();
         out.push_str(&format!(
             "\n{o}: top five by ST (± the 95 % interval); ΣS1 = {}\n",
-            output::num(sum_s1, 3)
+            covib_format::sig(sum_s1, 3)
         ));
         let mut t = Table::new(
             &["rank", "parameter", "ST", "±", "S1", "±"],
