@@ -24,9 +24,11 @@ pub mod choices;
 mod coupling_claims;
 mod fig15;
 mod layout_figure;
+mod pareto;
 mod plot;
 mod report;
 mod ride;
+mod sobol_ranks;
 mod study;
 mod surface;
 mod sweeps;
@@ -65,6 +67,12 @@ pub struct Settings {
     pub road_seed: u64,
     /// Simulated time per speed, after the settling time (s).
     pub ride_duration_s: f64,
+    /// Base size of the Sobol indices beside Table 2 (`N (55 + 2)` coupling analyses).
+    pub sobol_samples: usize,
+    /// NSGA-II population of the Pareto front of `λ_cab` and `λ_car`.
+    pub population: usize,
+    /// NSGA-II generations.
+    pub generations: usize,
 }
 
 impl Settings {
@@ -77,6 +85,9 @@ impl Settings {
                 seed: 2015,
                 road_seed: 2015,
                 ride_duration_s: 20.0,
+                sobol_samples: 128,
+                population: 20,
+                generations: 10,
             }
         } else {
             Settings {
@@ -85,6 +96,9 @@ impl Settings {
                 seed: 2015,
                 road_seed: 2015,
                 ride_duration_s: 120.0,
+                sobol_samples: 1024,
+                population: 100,
+                generations: 100,
             }
         }
     }
@@ -133,6 +147,11 @@ fn generate(settings: &Settings) -> Result<Outputs> {
     rows.extend(study.table2_rows);
     rows.extend(study.n_rows);
     rows.push(ride.row);
+    let sobol = sobol_ranks::run(settings, &study.contributions)?;
+    files.extend(sobol.files);
+    let front = pareto::run(settings)?;
+    pareto::answer_n4(&mut rows, &front);
+    files.extend(front.files);
     let share = |names: &[&str]| {
         study
             .car_contributions
@@ -143,7 +162,14 @@ fn generate(settings: &Settings) -> Result<Outputs> {
     };
     coupling_claims::conflict_notes(&mut rows, &sw, &share)?;
 
-    let md = report::markdown(settings, &rows, &files, &study.summary, &ride.summary);
+    let md = report::markdown(
+        settings,
+        &rows,
+        &files,
+        &study.summary,
+        &sobol.markdown,
+        &ride.summary,
+    );
     files.push(("REPRODUCTION.md".into(), md));
     files.sort_by(|a, b| a.0.cmp(&b.0));
     Ok(Outputs { files, rows })

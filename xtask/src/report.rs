@@ -14,6 +14,7 @@ pub fn markdown(
     rows: &[Row],
     files: &[(String, String)],
     study: &str,
+    sobol: &str,
     ride: &str,
 ) -> String {
     let mut m = String::new();
@@ -90,7 +91,17 @@ pub fn markdown(
     m.push_str(
         "| Fig 15 (network λ over γ) | [fig15.svg](figures/fig15.svg): heat maps with samples | \
          [fig15_grid.csv](figures/fig15_grid.csv), \
-         [fig15_samples.csv](figures/fig15_samples.csv) |\n\n",
+         [fig15_samples.csv](figures/fig15_samples.csv) |\n",
+    );
+    m.push_str(
+        "| Fig 15 / N4 (the trade-off) | [fig15_pareto.svg](figures/fig15_pareto.svg): the \
+         NSGA-II front of λ_cab against λ_car, both minimized | \
+         [fig15_pareto.csv](figures/fig15_pareto.csv) |\n",
+    );
+    m.push_str(
+        "| Table 2 beside Sobol indices | the section after Table 2: top ten by ST against \
+         top ten by contribution | [sobol_top10.csv](figures/sobol_top10.csv), \
+         [sobol_indices.csv](figures/sobol_indices.csv) |\n\n",
     );
 
     let section = |m: &mut String, title: &str, intro: &str, pred: &dyn Fn(&Row) -> bool| {
@@ -120,6 +131,7 @@ pub fn markdown(
     section(&mut m, "Contributions (§4.4, Table 2)", study, &|r| {
         r.id.starts_with("T2")
     });
+    m.push_str(sobol);
     section(
         &mut m,
         "Attenuation and the neural network (§4.8, Fig 15)",

@@ -26,6 +26,8 @@ pub struct StudyOut {
     pub summary: String,
     /// Our contribution of each study variable to `γ_car`, %.
     pub car_contributions: Vec<(String, f64)>,
+    /// Our contribution of each study variable to `γ_cab` and to `γ_car`, %, in file order.
+    pub contributions: Vec<(String, [f64; 2])>,
 }
 
 /// The samples' coefficients, with the study variables.
@@ -325,12 +327,19 @@ pub fn run(s: &Settings) -> Result<StudyOut> {
         .cloned()
         .zip(car.contributions.iter().copied())
         .collect();
+    let contributions = sm
+        .vars
+        .iter()
+        .enumerate()
+        .map(|(i, v)| (v.clone(), [cab.contributions[i], car.contributions[i]]))
+        .collect();
     Ok(StudyOut {
         files,
         table2_rows,
         n_rows,
         summary,
         car_contributions,
+        contributions,
     })
 }
 
