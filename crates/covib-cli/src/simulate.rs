@@ -23,7 +23,7 @@ const RUN_KEYS: [&str; 7] = [
 /// the road, which the linear model lets pull instead.
 const G: f64 = 9.80665;
 
-/// Steps of a run long enough for a progress bar (about 2 s of integration).
+/// Steps of a run that gets a progress bar rather than a spinner (200 s at 1 ms).
 const BAR_STEPS: usize = 200_000;
 
 /// Arguments of `covib simulate`.
