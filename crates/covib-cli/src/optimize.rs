@@ -47,7 +47,7 @@ pub struct Args {
     #[arg(long, default_value_t = 100, value_parser = crate::args::count("generations", 1, Some(MAX_SIZE)))]
     generations: usize,
     /// Seed of the initial population, the selection and the variation.
-    #[arg(long, default_value_t = 1, value_parser = crate::args::seed)]
+    #[arg(long, default_value_t = covib_study::DEFAULT_SEED, value_parser = crate::args::seed)]
     seed: u64,
     #[command(flatten)]
     system: crate::system::SystemArgs,

@@ -16,7 +16,7 @@ pub struct Args {
     #[arg(long, value_name = "M", default_value_t = 0.05, value_parser = crate::limits::road_dx())]
     dx: f64,
     /// Seed of the random phases (ChaCha20).
-    #[arg(long, default_value_t = 1, value_parser = crate::args::seed)]
+    #[arg(long, default_value_t = covib_study::DEFAULT_SEED, value_parser = crate::args::seed)]
     seed: u64,
     /// Output format: csv (header x_m,left_m,right_m) or json.
     #[arg(long, value_parser = output::formats(&[Format::Csv, Format::Json]), default_value = "csv")]

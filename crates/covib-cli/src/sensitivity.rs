@@ -26,7 +26,7 @@ pub struct Args {
     #[arg(long, value_name = "N", value_parser = crate::args::count("base samples", 2, Some(MAX_BASE_SAMPLES)))]
     samples: usize,
     /// Seed of the scrambled Sobol' sequence and of the bootstrap.
-    #[arg(long, default_value_t = 1, value_parser = crate::args::seed)]
+    #[arg(long, default_value_t = covib_study::DEFAULT_SEED, value_parser = crate::args::seed)]
     seed: u64,
     #[command(flatten)]
     system: crate::system::SystemArgs,

@@ -42,7 +42,7 @@ pub struct Args {
     #[arg(long, value_name = "S", default_value_t = 0.001, value_parser = crate::limits::time_step())]
     dt: f64,
     /// Seed of the road's random phases (ChaCha20).
-    #[arg(long, default_value_t = 1, value_parser = crate::args::seed)]
+    #[arg(long, default_value_t = covib_study::DEFAULT_SEED, value_parser = crate::args::seed)]
     seed: u64,
     #[command(flatten)]
     system: SystemArgs,

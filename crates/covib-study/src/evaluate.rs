@@ -1,9 +1,11 @@
 //! The parallel evaluation of `γ` and `λ` over the rows of a design, shared by the Latin
 //! hypercube study and the Saltelli design.
 //!
-//! Each row is computed alone with a per-thread workspace (no allocation per row after the
-//! first), written into its own slot of the result, so the numbers do not depend on the
-//! number of threads. The error reported is that of the **first** failing row in design
+//! The rows go in batches of 64 through the batched coupling path
+//! (`CouplingRunner::coefficients_batch`: Lyapunov solves of several designs in the lanes of
+//! one SIMD register), with per-thread workspaces; each row's numbers depend on that row
+//! only (not on its batch-mates), and are written into its own slot of the result, so they
+//! do not depend on the number of threads, on the batching, or on a shard's first row. The error reported is that of the **first** failing row in design
 //! order, whatever the thread count: rows below the smallest failure found so far are
 //! always evaluated, rows above it are skipped.
 
@@ -17,6 +19,10 @@ use covib_system::{CouplingRunner, SystemError, SystemModel};
 
 use crate::error::{Result, StudyError};
 use crate::space::StudySpace;
+
+/// Rows per call of the batched coupling path (`CouplingRunner::coefficients_batch`): a
+/// design's numbers do not depend on the rows it is batched with, so neither does any file.
+const BATCH: usize = 64;
 
 /// `γ` and `λ` of every subsystem (row-major, `2·subsystems` per row: every `γ_i`, then
 /// every `λ_i`) at the rows `rows` of a design.
@@ -46,38 +52,58 @@ where
     let done = AtomicUsize::new(0);
     let first_failure = AtomicUsize::new(usize::MAX);
     let failure: Mutex<Option<(usize, StudyError)>> = Mutex::new(None);
-    y.par_chunks_mut(nr.max(1)).enumerate().for_each_init(
-        || (CouplingRunner::new(), base.to_vec(), vec![0.0; d]),
-        |(runner, values, x), (i, out)| {
-            let k = first + i;
-            if k > first_failure.load(Ordering::Relaxed) {
-                return;
-            }
-            row(k, x);
-            for (&p, &v) in space.index.iter().zip(x.iter()) {
-                values[p] = v;
-            }
-            match runner.coefficients(model, values) {
-                Ok(c) => {
-                    let (g, l) = out.split_at_mut(nr / 2);
-                    g.copy_from_slice(&c.gamma);
-                    l.copy_from_slice(&c.lambda);
-                }
-                Err(e) => {
-                    first_failure.fetch_min(k, Ordering::Relaxed);
-                    let mut slot = failure.lock().unwrap_or_else(|p| p.into_inner());
-                    if slot.as_ref().is_none_or(|(j, _)| k < *j) {
-                        *slot = Some((k, fail(k, e)));
-                    }
+    y.par_chunks_mut(nr.max(1) * BATCH)
+        .enumerate()
+        .for_each_init(
+            || {
+                (
+                    CouplingRunner::new(),
+                    vec![base.to_vec(); BATCH],
+                    vec![0.0; d],
+                    Vec::with_capacity(BATCH),
+                )
+            },
+            |(runner, values, x, results), (c, out)| {
+                let k0 = first + c * BATCH;
+                if k0 > first_failure.load(Ordering::Relaxed) {
                     return;
                 }
-            }
-            let n = done.fetch_add(1, Ordering::Relaxed) + 1;
-            if n.is_multiple_of(64) || n == len {
-                progress(n);
-            }
-        },
-    );
+                let m = out.len() / nr.max(1);
+                for (j, v) in values.iter_mut().take(m).enumerate() {
+                    row(k0 + j, x);
+                    for (&p, &xv) in space.index.iter().zip(x.iter()) {
+                        v[p] = xv;
+                    }
+                }
+                runner.coefficients_batch(
+                    model,
+                    values.iter().take(m).map(|v| v.as_slice()),
+                    results,
+                );
+                for (j, (r, out)) in results.drain(..).zip(out.chunks_mut(nr.max(1))).enumerate() {
+                    let k = k0 + j;
+                    match r {
+                        Ok(c) => {
+                            let (g, l) = out.split_at_mut(nr / 2);
+                            g.copy_from_slice(&c.gamma);
+                            l.copy_from_slice(&c.lambda);
+                        }
+                        Err(e) => {
+                            first_failure.fetch_min(k, Ordering::Relaxed);
+                            let mut slot = failure.lock().unwrap_or_else(|p| p.into_inner());
+                            if slot.as_ref().is_none_or(|(j, _)| k < *j) {
+                                *slot = Some((k, fail(k, e)));
+                            }
+                            return;
+                        }
+                    }
+                }
+                let n = done.fetch_add(m, Ordering::Relaxed) + m;
+                if n / 64 != (n - m) / 64 || n == len {
+                    progress(n);
+                }
+            },
+        );
     match failure.into_inner().unwrap_or_else(|p| p.into_inner()) {
         Some((_, e)) => Err(e),
         None => Ok(y),

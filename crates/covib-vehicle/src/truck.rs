@@ -17,15 +17,6 @@ pub fn assemble(p: &Params) -> Result<Assembly> {
         .expect("the truck file has a [coupling] section"))
 }
 
-/// The diagonal of the 9-DOF mass matrix, `diag(m, I_x, I_y)` of chassis, cab and carriage
-/// in state order (eqs 35, 42, 47).
-pub fn mass_diagonal(p: &Params) -> [f64; 9] {
-    let names = [
-        "m_cha", "ix_cha", "iy_cha", "m_cab", "ix_cab", "iy_cab", "m_car", "ix_car", "iy_car",
-    ];
-    names.map(|n| p[n])
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -99,11 +90,16 @@ mod tests {
 
     #[test]
     fn mass_matrix_is_eqs_35_42_47() {
+        // diag(m, I_x, I_y) of chassis, cab and carriage in state order.
         let p = Params::baseline();
         let a = assemble(&p).unwrap();
+        let names = [
+            "m_cha", "ix_cha", "iy_cha", "m_cab", "ix_cab", "iy_cab", "m_car", "ix_car", "iy_car",
+        ];
+        let diag = names.map(|n| p[n]);
         assert_eq!(
             a.m,
-            DMatrix::from_diagonal(&nalgebra::DVector::from_row_slice(&mass_diagonal(&p)))
+            DMatrix::from_diagonal(&nalgebra::DVector::from_row_slice(&diag))
         );
     }
 }
