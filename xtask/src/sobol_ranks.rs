@@ -86,13 +86,13 @@ fn compare(sens: &Sensitivity, contributions: &[(String, [f64; 2])]) -> Result<S
         "output",
         "rank",
         "parameter_by_st",
-        "st",
-        "st_conf",
-        "s1",
+        "ST",
+        "ST_conf",
+        "S1",
         "parameter_by_contribution",
         "contribution_pct",
     ]);
-    let mut all = Csv::new(&["output", "parameter", "s1", "s1_conf", "st", "st_conf"]);
+    let mut all = Csv::new(&["output", "parameter", "S1", "S1_conf", "ST", "ST_conf"]);
     let mut md = String::from("## Sobol indices beside Table 2 (variance-based sensitivity)\n\n");
     md.push_str(&format!(
         "Total indices `ST` (Jansen 1999) and first-order `S1` (Saltelli et al. 2010) of \

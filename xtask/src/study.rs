@@ -225,10 +225,10 @@ fn table2(sm: &Samples, cab: &Fit, car: &Fit) -> (String, String, Vec<Row>, Pair
     }
     let mut all = Csv::new(&[
         "variable",
-        "contribution_gamma_cab_pct",
-        "contribution_gamma_car_pct",
-        "rank_gamma_cab",
-        "rank_gamma_car",
+        "gamma_cab_pct",
+        "gamma_car_pct",
+        "rank_cab",
+        "rank_car",
     ]);
     let rk_cab = covib_doe::ranks(&cab.contributions);
     let rk_car = covib_doe::ranks(&car.contributions);

@@ -23,7 +23,7 @@ pub struct Csv {
 pub enum Cell<'a> {
     /// Text, quoted by [`field`] where needed.
     Text(&'a str),
-    /// A number, formatted by [`stable`](crate::stable).
+    /// A number, formatted by [`stable`].
     Num(f64),
 }
 
