@@ -64,14 +64,7 @@ fn analyze_table_is_for_people() {
         .nth(1)
         .and_then(|r| r.split("damped modes").next())
         .unwrap();
-    let rows: Vec<&str> = grid
-        .lines()
-        .filter(|l| {
-            l.split_whitespace()
-                .next()
-                .is_some_and(|w| w.parse::<usize>().is_ok())
-        })
-        .collect();
+    let rows = covib_tests::mode_rows(grid);
     assert_eq!(rows.len(), 15, "{grid}");
     assert!(rows.iter().all(|l| l.matches('*').count() == 1), "{grid}");
     assert!(t.contains("static state under gravity") && t.contains("cab_mount_1"));

@@ -232,3 +232,23 @@ fn absurd_config_values_are_quoted_short_and_named_in_the_error() {
         );
     }
 }
+
+#[test]
+fn a_sweep_of_a_value_the_coupling_does_not_read_warns() {
+    let o = run(&["sweep", "--param", "c_tyre1", "--steps", "3"]);
+    assert!(o.status.success(), "{}", covib_tests::stderr(&o));
+    let err = covib_tests::stderr(&o);
+    has(
+        &err,
+        &["warning: parameter `c_tyre1` does not enter the coupling analysis"],
+    );
+    assert!(!stdout(&o).is_empty());
+}
+
+#[test]
+fn a_parameter_given_twice_in_a_config_is_an_error() {
+    let f = covib_tests::temp_file(r#"{"l11": 1.0, "l11": 1.1}"#);
+    let path = f.path().to_str().unwrap().to_string();
+    let e = err(&["analyze", "--config", &path]);
+    has(&e, &[&path, "parameter `l11`", "is given more than once"]);
+}

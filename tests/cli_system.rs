@@ -129,14 +129,7 @@ fn powertrain_table_has_the_energy_grid_statics_and_forces() {
     // 12 modes, each with one dominant DOF marked.
     let grid = t.split("normal modes of the whole system").nth(1).unwrap();
     let grid = grid.split("damped modes").next().unwrap();
-    let rows: Vec<&str> = grid
-        .lines()
-        .filter(|l| {
-            l.split_whitespace()
-                .next()
-                .is_some_and(|w| w.parse::<usize>().is_ok())
-        })
-        .collect();
+    let rows = covib_tests::mode_rows(grid);
     assert_eq!(rows.len(), 12, "{grid}");
     assert!(rows.iter().all(|l| l.matches('*').count() == 1), "{grid}");
 }

@@ -197,3 +197,15 @@ pub fn temp_file(text: &str) -> tempfile::NamedTempFile {
     f.write_all(text.as_bytes()).expect("write temp file");
     f
 }
+
+/// The rows of an energy grid (`covib analyze`'s table): the lines that start with a mode
+/// number.
+pub fn mode_rows(grid: &str) -> Vec<&str> {
+    grid.lines()
+        .filter(|l| {
+            l.split_whitespace()
+                .next()
+                .is_some_and(|w| w.parse::<usize>().is_ok())
+        })
+        .collect()
+}

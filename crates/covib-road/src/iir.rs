@@ -91,14 +91,7 @@ impl Weighting {
         let h = 1.0 / fs;
         let warp = |f: f64| TAU * f.min(0.1 * fs);
         let q = FRAC_1_SQRT_2;
-        let (w1, w2, w3, w4, w5, w6) = (
-            TAU * self.f1,
-            TAU * self.f2,
-            TAU * self.f3,
-            TAU * self.f4,
-            TAU * self.f5,
-            TAU * self.f6,
-        );
+        let [w1, w2, w3, w4, w5, w6] = self.angular_frequencies();
         // High pass s²/(s² + s ω1/Q + ω1²); low pass ω2²/(s² + s ω2/Q + ω2²);
         // a-v transition (1 + s/ω3)/(1 + s/(Q4 ω4) + s²/ω4²), numerator and denominator
         // times ω4²; upward step (s² + s ω5/Q5 + ω5²)/(s² + s ω6/Q6 + ω6²).

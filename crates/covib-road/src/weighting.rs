@@ -46,18 +46,16 @@ pub const W_K: Weighting = Weighting {
 };
 
 impl Weighting {
+    /// `2π f_i`, `i = 1..6`: the corner frequencies in rad/s.
+    pub fn angular_frequencies(&self) -> [f64; 6] {
+        [self.f1, self.f2, self.f3, self.f4, self.f5, self.f6].map(|f| TAU * f)
+    }
+
     /// The complex response `H_h H_l H_t H_s` at `f` Hz.
     pub fn response(&self, f: f64) -> Complex64 {
         let s = Complex64::new(0.0, TAU * f);
         let q12 = std::f64::consts::FRAC_1_SQRT_2;
-        let (w1, w2, w3, w4, w5, w6) = (
-            TAU * self.f1,
-            TAU * self.f2,
-            TAU * self.f3,
-            TAU * self.f4,
-            TAU * self.f5,
-            TAU * self.f6,
-        );
+        let [w1, w2, w3, w4, w5, w6] = self.angular_frequencies();
         let hh = s * s / (s * s + s * (w1 / q12) + w1 * w1);
         let hl = w2 * w2 / (s * s + s * (w2 / q12) + w2 * w2);
         let ht = (1.0 + s / w3) / (1.0 + s / (self.q4 * w4) + s * s / (w4 * w4));
