@@ -2,32 +2,20 @@
 //! thread count, its designs re-analysed by `covib analyze`, and every bad input.
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
-use covib_tests::{assert_error, covib, run, stderr, stdout, temp_file};
+use covib_tests::{assert_error, run, stdout, temp_file};
 
 fn optimize(dir: &Path, args: &[&str], threads: &str) -> Output {
-    Command::new(covib())
-        .arg("optimize")
-        .args(args)
-        .arg("--out")
-        .arg(dir)
-        .env("RAYON_NUM_THREADS", threads)
-        .output()
-        .unwrap()
+    covib_tests::run_into("optimize", dir, args, threads)
 }
 
 fn ok(o: &Output) -> String {
-    assert!(o.status.success(), "{}", stderr(o));
-    assert!(o.stderr.is_empty(), "not a terminal: silent stderr");
-    stdout(o)
+    covib_tests::silent_ok(o)
 }
 
 fn powertrain() -> String {
-    format!(
-        "{}/../examples/systems/powertrain.toml",
-        env!("CARGO_MANIFEST_DIR")
-    )
+    covib_tests::example_system("powertrain.toml")
 }
 
 /// `pareto.csv` as its header and rows of numbers.

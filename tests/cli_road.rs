@@ -1,4 +1,4 @@
-//! End-to-end tests of `covib road` and `covib simulate` against `shared/spec/CLI.md`.
+//! End-to-end tests of `covib road` and `covib simulate` against docs/CLI.md.
 
 use covib_tests::{assert_error, run, stdout, temp_file};
 use serde_json::Value;

@@ -2,25 +2,16 @@
 //! count, the indices against cases whose answer is known, and every bad input.
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
-use covib_tests::{assert_error, covib, run, stderr, stdout};
+use covib_tests::{assert_error, run, stderr};
 
 fn sensitivity(dir: &Path, args: &[&str], threads: &str) -> Output {
-    Command::new(covib())
-        .arg("sensitivity")
-        .args(args)
-        .arg("--out")
-        .arg(dir)
-        .env("RAYON_NUM_THREADS", threads)
-        .output()
-        .unwrap()
+    covib_tests::run_into("sensitivity", dir, args, threads)
 }
 
 fn ok(o: &Output) -> String {
-    assert!(o.status.success(), "{}", stderr(o));
-    assert!(o.stderr.is_empty(), "not a terminal: silent stderr");
-    stdout(o)
+    covib_tests::silent_ok(o)
 }
 
 fn names(dir: &Path) -> Vec<String> {
@@ -154,10 +145,7 @@ damping = [0, 0, 3000]
 
 /// The shipped powertrain example.
 fn powertrain() -> String {
-    format!(
-        "{}/../examples/systems/powertrain.toml",
-        env!("CARGO_MANIFEST_DIR")
-    )
+    covib_tests::example_system("powertrain.toml")
 }
 
 fn system_file(text: &str) -> tempfile::TempPath {

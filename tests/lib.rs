@@ -209,3 +209,28 @@ pub fn mode_rows(grid: &str) -> Vec<&str> {
         })
         .collect()
 }
+
+/// Runs `covib SUBCOMMAND ARGS --out DIR` with `RAYON_NUM_THREADS = threads`: the commands
+/// that write a folder, for the byte-identity tests across thread counts.
+pub fn run_into(subcommand: &str, dir: &std::path::Path, args: &[&str], threads: &str) -> Output {
+    Command::new(covib())
+        .arg(subcommand)
+        .args(args)
+        .arg("--out")
+        .arg(dir)
+        .env("RAYON_NUM_THREADS", threads)
+        .output()
+        .unwrap()
+}
+
+/// The stdout of a successful run that was not on a terminal, so said nothing on stderr.
+pub fn silent_ok(o: &Output) -> String {
+    assert!(o.status.success(), "{}", stderr(o));
+    assert!(o.stderr.is_empty(), "not a terminal: silent stderr");
+    stdout(o)
+}
+
+/// The path of a shipped example system, `examples/systems/NAME`.
+pub fn example_system(name: &str) -> String {
+    format!("{}/../examples/systems/{name}", env!("CARGO_MANIFEST_DIR"))
+}
