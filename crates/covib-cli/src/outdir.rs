@@ -327,16 +327,23 @@ impl RunDir {
             );
         }
         let path = self.scratch().join(name);
-        let mut f = File::create(&path)
-            .with_context(|| format!("cannot write {name} in {}", self.dir.display()))?;
-        f.write_all(contents)
-            .and_then(|()| f.sync_all())
-            .with_context(|| format!("cannot write {name} in {}", self.dir.display()))?;
+        // the digest on a second thread while this one writes and syncs the file
+        let (written, sha256) = std::thread::scope(|scope| {
+            let digest = scope.spawn(|| format!("{:x}", sha2::Sha256::digest(contents)));
+            let written = File::create(&path).and_then(|mut f| {
+                f.write_all(contents)?;
+                f.sync_all()
+            });
+            (written, digest.join())
+        });
+        written.with_context(|| format!("cannot write {name} in {}", self.dir.display()))?;
+        let sha256 =
+            sha256.map_err(|_| anyhow::anyhow!("internal error: the digest of {name} failed"))?;
         self.files.retain(|r| r.name != name);
         self.files.push(FileRecord {
             name: name.to_string(),
             bytes: contents.len() as u64,
-            sha256: format!("{:x}", sha2::Sha256::digest(contents)),
+            sha256,
         });
         Ok(())
     }

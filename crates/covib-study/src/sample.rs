@@ -59,29 +59,55 @@ impl StudySamples {
     /// `samples.csv`: every study variable, then the responses; shortest round-trip float
     /// formatting, so the file is the same byte for byte for the same settings.
     pub fn to_csv(&self) -> String {
-        use std::fmt::Write;
+        use rayon::prelude::*;
         let d = self.variables.len();
         let r = self.responses.len();
-        let mut s = String::with_capacity(self.len() * (d + r) * 20);
         let header: Vec<&str> = self
             .variables
             .iter()
             .chain(&self.responses)
             .map(String::as_str)
             .collect();
-        s.push_str(&header.join(","));
+        let mut s = header.join(",");
         s.push('\n');
-        for (xrow, yrow) in self.x.chunks(d.max(1)).zip(self.y.chunks(r.max(1))) {
-            for (j, v) in xrow.iter().chain(yrow).enumerate() {
-                if j > 0 {
-                    s.push(',');
+        // rows formatted in parallel blocks, joined in row order: the same bytes for any
+        // number of threads
+        let rows: Vec<(&[f64], &[f64])> = self
+            .x
+            .chunks(d.max(1))
+            .zip(self.y.chunks(r.max(1)))
+            .collect();
+        let blocks: Vec<String> = rows
+            .par_chunks(CSV_BLOCK_ROWS)
+            .map(|block| {
+                let mut out = String::with_capacity(block.len() * (d + r) * 20);
+                for (xrow, yrow) in block {
+                    csv_row(&mut out, xrow, yrow);
                 }
-                let _ = write!(s, "{v}");
-            }
-            s.push('\n');
+                out
+            })
+            .collect();
+        s.reserve(blocks.iter().map(String::len).sum());
+        for b in &blocks {
+            s.push_str(b);
         }
         s
     }
+}
+
+/// Rows per block of [`StudySamples::to_csv`]'s parallel formatting.
+const CSV_BLOCK_ROWS: usize = 256;
+
+/// One row of `samples.csv`: the design, then the responses, shortest round-trip floats.
+fn csv_row(out: &mut String, xrow: &[f64], yrow: &[f64]) {
+    use std::fmt::Write;
+    for (j, v) in xrow.iter().chain(yrow).enumerate() {
+        if j > 0 {
+            out.push(',');
+        }
+        let _ = write!(out, "{v}");
+    }
+    out.push('\n');
 }
 
 /// Draws the Latin hypercube (seeded) over the study space of `model` and computes every
@@ -234,6 +260,40 @@ mod tests {
         assert!(lines[0].starts_with("l1,l2,"));
         assert!(lines[0].ends_with(",gamma_cab,gamma_car,lambda_cab,lambda_car"));
         assert_eq!(lines[1].split(',').count(), 59);
+    }
+
+    /// The parallel blocks of `to_csv` join to the rows formatted one after the other, in
+    /// order, for more rows than one block and any thread count.
+    #[test]
+    fn csv_blocks_join_in_row_order() {
+        let n = 2 * CSV_BLOCK_ROWS + 17;
+        let s = StudySamples {
+            variables: vec!["a".into(), "b".into()],
+            responses: vec!["gamma_x".into(), "lambda_x".into()],
+            x: (0..2 * n).map(|k| k as f64 / 3.0).collect(),
+            y: (0..2 * n).map(|k| 1e-7 * k as f64).collect(),
+            space: run_with_threads(
+                1,
+                &StudyConfig {
+                    samples: 2,
+                    seed: 1,
+                },
+            )
+            .space,
+        };
+        let mut want = String::from("a,b,gamma_x,lambda_x\n");
+        for i in 0..n {
+            let (x, y) = (&s.x[2 * i..2 * i + 2], &s.y[2 * i..2 * i + 2]);
+            want += &format!("{},{},{},{}\n", x[0], x[1], y[0], y[1]);
+        }
+        for threads in [1, 2, 3] {
+            let got = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| s.to_csv());
+            assert_eq!(got, want, "{threads} threads");
+        }
     }
 
     #[test]

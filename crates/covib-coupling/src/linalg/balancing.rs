@@ -26,20 +26,28 @@ crate::simd::dispatch! {
 #[inline(always)]
 fn balance_slice_impl(d: &mut [f64], n: usize, s: &mut [f64]) {
     const RADIX: f64 = 2.0;
+    let d = &mut d[..n * n];
     s[..n].fill(1.0);
     for _ in 0..100 {
         let mut changed = false;
         for i in 0..n {
-            let (mut c, mut r) = (0.0, 0.0);
-            for j in 0..n {
-                if j != i {
-                    c += d[i * n + j].abs();
-                    r += d[j * n + i].abs();
-                }
-            }
+            // off-diagonal column and row sums, j ascending (column i is contiguous, row i
+            // has stride n)
+            let col = &d[i * n..(i + 1) * n];
+            let c = col[..i]
+                .iter()
+                .chain(&col[i + 1..])
+                .fold(0.0, |c, x| c + x.abs());
+            let r = d[i..]
+                .iter()
+                .step_by(n)
+                .take(i)
+                .chain(d[i..].iter().step_by(n).skip(i + 1))
+                .fold(0.0, |r, x| r + x.abs());
             if c == 0.0 || r == 0.0 {
                 continue;
             }
+            let mut c = c;
             let total = c + r;
             let mut f = 1.0;
             let mut g = r / RADIX;
@@ -55,9 +63,13 @@ fn balance_slice_impl(d: &mut [f64], n: usize, s: &mut [f64]) {
             if (c + r) / f < 0.95 * total {
                 changed = true;
                 s[i] *= f;
-                for j in 0..n {
-                    d[j * n + i] /= f;
-                    d[i * n + j] *= f;
+                // f is a power of two: x / f and x · (1/f) round the same exact quotient
+                let inv_f = 1.0 / f;
+                for x in d[i..].iter_mut().step_by(n) {
+                    *x *= inv_f;
+                }
+                for x in &mut d[i * n..(i + 1) * n] {
+                    *x *= f;
                 }
             }
         }
