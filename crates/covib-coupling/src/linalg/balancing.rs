@@ -31,23 +31,19 @@ fn balance_slice_impl(d: &mut [f64], n: usize, s: &mut [f64]) {
     for _ in 0..100 {
         let mut changed = false;
         for i in 0..n {
-            // off-diagonal column and row sums, j ascending (column i is contiguous, row i
-            // has stride n)
-            let col = &d[i * n..(i + 1) * n];
-            let c = col[..i]
-                .iter()
-                .chain(&col[i + 1..])
-                .fold(0.0, |c, x| c + x.abs());
-            let r = d[i..]
-                .iter()
-                .step_by(n)
-                .take(i)
-                .chain(d[i..].iter().step_by(n).skip(i + 1))
-                .fold(0.0, |r, x| r + x.abs());
+            // off-diagonal column and row sums, j ascending
+            let (mut c, mut r) = (0.0, 0.0);
+            for j in 0..i {
+                c += d[i * n + j].abs();
+                r += d[j * n + i].abs();
+            }
+            for j in i + 1..n {
+                c += d[i * n + j].abs();
+                r += d[j * n + i].abs();
+            }
             if c == 0.0 || r == 0.0 {
                 continue;
             }
-            let mut c = c;
             let total = c + r;
             let mut f = 1.0;
             let mut g = r / RADIX;

@@ -71,6 +71,8 @@ pub(crate) struct SignBatch {
     gj_work: Vec<Lane>,
     /// Balancing scale factors `s`.
     s: Vec<Lane>,
+    /// Their reciprocals (exact: powers of two).
+    inv_s: Vec<Lane>,
     /// `H` of one lane, for its tridiagonalization.
     h: Vec<f64>,
     /// Householder vector and product of the tridiagonalization.
@@ -106,6 +108,7 @@ impl SignBatch {
             self.piv.resize(m, [0; LANES]);
             self.gj_work.resize(4 * m, [0.0; LANES]);
             self.s.resize(m, [1.0; LANES]);
+            self.inv_s.resize(m, [1.0; LANES]);
             for b in [&mut self.v, &mut self.p, &mut self.diag, &mut self.offdiag] {
                 b.resize(m, 0.0);
             }
@@ -221,37 +224,17 @@ impl SignBatch {
             *h = std::array::from_fn(|l| 0.5 * q[l]);
         }
         gemm_nt(&mut self.qn, &self.w, &self.a0, m, false);
-        let (mut r2_bal, mut r2, mut k2, mut h2, mut d2, mut s4) = (
-            [0.0; LANES],
-            [0.0; LANES],
-            [0.0; LANES],
-            [0.0; LANES],
-            [0.0; LANES],
-            [0.0; LANES],
-        );
-        for j in 0..m {
-            for i in 0..m {
-                let (p_ij, p_ji) = (self.qn[j * m + i], self.qn[i * m + j]);
-                let (h, d) = (self.w[j * m + i], self.a0[j * m + i]);
-                for l in 0..LANES {
-                    let s2 = if i == j {
-                        self.s[i][l] * self.s[i][l]
-                    } else {
-                        0.0
-                    };
-                    let r = p_ij[l] + p_ji[l] + s2;
-                    let k = p_ij[l] - p_ji[l];
-                    // to the original coordinates: entry (i, j) over s_i s_j (exact)
-                    let w = 1.0 / (self.s[i][l] * self.s[j][l]);
-                    r2_bal[l] += r * r;
-                    r2[l] += (r * w) * (r * w);
-                    k2[l] += (k * w) * (k * w);
-                    h2[l] += h[l] * h[l];
-                    d2[l] += d[l] * d[l];
-                    s4[l] += s2 * s2;
-                }
-            }
+        // 1/s, exact (powers of two)
+        for (inv, s) in self.inv_s[..m].iter_mut().zip(&self.s[..m]) {
+            *inv = std::array::from_fn(|l| 1.0 / s[l]);
         }
+        let [r2_bal, r2, k2, h2, d2, s4] = residual_sums(
+            &self.qn[..mm],
+            &self.w[..mm],
+            &self.a0[..mm],
+            &self.s[..m],
+            &self.inv_s[..m],
+        );
         for l in 0..LANES {
             if l >= used {
                 out[l] = Outcome::Empty;
@@ -273,7 +256,8 @@ impl SignBatch {
             // H = S⁻¹ H' S⁻¹, its largest eigenvalue, and H ≻ 0
             for j in 0..m {
                 for i in 0..m {
-                    self.h[j * m + i] = self.w[j * m + i][l] / (self.s[i][l] * self.s[j][l]);
+                    self.h[j * m + i] =
+                        self.w[j * m + i][l] * (self.inv_s[i][l] * self.inv_s[j][l]);
                 }
             }
             symmetric::tridiagonalize(
@@ -308,6 +292,55 @@ enum Lane3 {
     Running,
     Converged,
     Failed,
+}
+
+crate::simd::dispatch! {
+    /// The squared Frobenius norms of the checks, per lane, from `P' = H' D'` (`p`),
+    /// `H'` (`h`), `D'ᵀ` (`a0`), the scale factors `s` and their reciprocals `inv_s`: the
+    /// residual `R' = P' + P'ᵀ + S²` balanced and in the original coordinates (entry
+    /// `(i, j)` over `s_i s_j`, exact), `K = P' − P'ᵀ` in the original coordinates, `H'`,
+    /// `D'` and `S²`, in that order.
+    fn residual_sums(p: &[Lane], h: &[Lane], a0: &[Lane], s: &[Lane], inv_s: &[Lane]) -> [Lane; 6] = residual_sums_impl;
+}
+
+/// The body of [`residual_sums`].
+#[inline(always)]
+fn residual_sums_impl(
+    p: &[Lane],
+    h: &[Lane],
+    a0: &[Lane],
+    s: &[Lane],
+    inv_s: &[Lane],
+) -> [Lane; 6] {
+    let m = s.len();
+    let (mut r2_bal, mut r2, mut k2, mut h2, mut d2, mut s4) = (
+        [0.0; LANES],
+        [0.0; LANES],
+        [0.0; LANES],
+        [0.0; LANES],
+        [0.0; LANES],
+        [0.0; LANES],
+    );
+    for j in 0..m {
+        for i in 0..m {
+            let (p_ij, p_ji) = (p[j * m + i], p[i * m + j]);
+            let (h, d) = (h[j * m + i], a0[j * m + i]);
+            for l in 0..LANES {
+                let s2 = if i == j { s[i][l] * s[i][l] } else { 0.0 };
+                let r = p_ij[l] + p_ji[l] + s2;
+                let k = p_ij[l] - p_ji[l];
+                // to the original coordinates: entry (i, j) over s_i s_j (exact)
+                let w = inv_s[i][l] * inv_s[j][l];
+                r2_bal[l] += r * r;
+                r2[l] += (r * w) * (r * w);
+                k2[l] += (k * w) * (k * w);
+                h2[l] += h[l] * h[l];
+                d2[l] += d[l] * d[l];
+                s4[l] += s2 * s2;
+            }
+        }
+    }
+    [r2_bal, r2, k2, h2, d2, s4]
 }
 
 crate::simd::dispatch! {
