@@ -67,8 +67,7 @@ fn stream_avx2(buf: &mut [Lane], b: Lane, c: Lane) {
 
 fn peak(b: Lane, c: Lane) -> Lane {
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-    {
+    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
         // SAFETY: the CPU executes AVX2 and FMA instructions (checked just above).
         return unsafe { peak_avx2(b, c) };
     }
@@ -77,8 +76,7 @@ fn peak(b: Lane, c: Lane) -> Lane {
 
 fn stream(buf: &mut [Lane], b: Lane, c: Lane) {
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-    {
+    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
         // SAFETY: as in `peak`.
         return unsafe { stream_avx2(buf, b, c) };
     }

@@ -6,7 +6,8 @@ use crate::system::SystemArgs;
 /// Arguments of `covib sweep`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Parameter name(s) swept together, comma separated (e.g. k_cab1,k_cab2).
+    /// Parameter name(s) swept together, comma separated (`covib params` lists a system's
+    /// names).
     #[arg(
         long,
         value_name = "NAME[,NAME...]",

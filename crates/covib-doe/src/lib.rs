@@ -106,7 +106,8 @@
 //! crowded comparison and elitist survival of the best `N` of parents and offspring
 //! (§III-C), constrained domination for `g_k(x) ≤ 0` (§VI), simulated binary crossover
 //! (`p_c = 0.9`, `η_c = 20`) and polynomial mutation (`p_m = 1/n`, `η_m = 20`) in their
-//! bounded forms. The caller's function evaluates a whole generation in parallel;
+//! bounded forms. The caller's function evaluates a whole generation in parallel, one
+//! design per call or, through [`nsga2_blocks`], blocks of designs per call;
 //! failures are typed errors naming the design ([`Nsga2Error`]); the result, the
 //! final non-dominated feasible designs ([`ParetoFront`]), is the same for any number of
 //! threads. [`hypervolume`] measures a front against a stated reference point, exactly
@@ -173,7 +174,7 @@ pub use interval::Interval;
 pub use lhs::{Design, MaximinReport, latin_hypercube, maximin_improve};
 pub use mapminmax::MinMax;
 pub use mlp::{Mlp, n_weights, tansig};
-pub use nsga2::{Nsga2Config, Nsga2Error, ParetoFront, Problem, nsga2};
+pub use nsga2::{Nsga2Config, Nsga2Error, ParetoFront, Problem, nsga2, nsga2_blocks};
 pub use quadratic::{HeldOut, QuadraticOptions, QuadraticSurface, fit_quadratic};
 pub use saltelli::{MAX_BASE_SAMPLES, RowKind, SaltelliDesign};
 pub use sobol_indices::{SobolIndices, SobolOptions, sobol_indices};

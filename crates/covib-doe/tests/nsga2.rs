@@ -6,6 +6,7 @@
 
 use covib_doe::{
     DoeError, Interval, Nsga2Config, Nsga2Error, ParetoFront, Problem, hypervolume, nsga2,
+    nsga2_blocks,
 };
 use std::convert::Infallible;
 
@@ -408,5 +409,103 @@ fn bad_settings_are_typed_errors() {
             name: "eta_mutation",
             ..
         }
+    ));
+}
+
+/// Designs handed over in blocks (of 1, 7 and 64, with constraints, on two threads) give
+/// the front of the row-by-row function to the bit, and a failure in a block names the
+/// same design as row by row.
+#[test]
+fn blocks_give_the_row_by_row_result() {
+    let problem = Problem {
+        bounds: vec![
+            Interval::new(0.1, 1.0).unwrap(),
+            Interval::new(0.0, 5.0).unwrap(),
+        ],
+        n_objectives: 2,
+        n_constraints: 2,
+    };
+    let constr = |x: &[f64], f: &mut [f64], g: &mut [f64]| {
+        f[0] = x[0];
+        f[1] = (1.0 + x[1]) / x[0];
+        g[0] = 6.0 - (x[1] + 9.0 * x[0]);
+        g[1] = 1.0 - (-x[1] + 9.0 * x[0]);
+    };
+    let config = Nsga2Config {
+        population: 40,
+        generations: 20,
+        seed: 9,
+        ..Default::default()
+    };
+    let bits = |p: &ParetoFront| {
+        p.x()
+            .iter()
+            .chain(p.objectives())
+            .map(|v| v.to_bits())
+            .collect::<Vec<_>>()
+    };
+    let rows = nsga2(&problem, &config, |x, f, g| -> Result<(), Infallible> {
+        constr(x, f, g);
+        Ok(())
+    })
+    .unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
+    for block in [1, 7, 64] {
+        let got = pool
+            .install(|| {
+                nsga2_blocks(&problem, &config, block, |xs, fs, gs| {
+                    assert!(xs.len() <= 2 * block && xs.len() % 2 == 0);
+                    for ((x, f), g) in xs.chunks(2).zip(fs.chunks_mut(2)).zip(gs.chunks_mut(2)) {
+                        constr(x, f, g);
+                    }
+                    Ok::<(), (usize, Infallible)>(())
+                })
+            })
+            .unwrap();
+        assert_eq!(bits(&got), bits(&rows), "block {block}");
+    }
+    // failures: x1 > 0.9 fails; the row-by-row error against blocks of 7
+    let fails = |x: &[f64]| x[0] > 0.9;
+    let want = match nsga2(&problem, &config, |x, f, g| {
+        if fails(x) {
+            return Err(OutOfRange(x[0]));
+        }
+        constr(x, f, g);
+        Ok(())
+    }) {
+        Err(Nsga2Error::Evaluation { index, x, .. }) => (index, x),
+        other => panic!("{other:?}"),
+    };
+    let got = pool.install(|| {
+        nsga2_blocks(&problem, &config, 7, |xs, fs, gs| {
+            for (j, ((x, f), g)) in xs
+                .chunks(2)
+                .zip(fs.chunks_mut(2))
+                .zip(gs.chunks_mut(2))
+                .enumerate()
+            {
+                if fails(x) {
+                    return Err((j, OutOfRange(x[0])));
+                }
+                constr(x, f, g);
+            }
+            Ok(())
+        })
+    });
+    match got {
+        Err(Nsga2Error::Evaluation { index, x, .. }) => assert_eq!((index, x), want),
+        other => panic!("{other:?}"),
+    }
+    assert!(matches!(
+        nsga2_blocks(
+            &problem,
+            &config,
+            0,
+            |_, _, _| Ok::<(), (usize, Infallible)>(())
+        ),
+        Err(Nsga2Error::Setup(_))
     ));
 }

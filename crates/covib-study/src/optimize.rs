@@ -1,5 +1,7 @@
-//! Multi-objective design: NSGA-II (covib-doe's [`nsga2`]) over the study variables within
-//! their bounds, on any outputs of [`OutputSet`], with constraints on outputs.
+//! Multi-objective design: NSGA-II (covib-doe's [`covib_doe::nsga2_blocks`]) over the
+//! study variables within their bounds, on any outputs of [`OutputSet`], with constraints
+//! on outputs. Each generation is evaluated in blocks of designs, γ and λ through the
+//! batched coupling path (as `covib study` and `covib sensitivity` do).
 //!
 //! An objective is minimized as it is and maximized as its negative; a constraint
 //! `OUT <= V` is `g = OUT − V ≤ 0`, `OUT >= V` is `g = V − OUT ≤ 0`, handled by constrained
@@ -14,12 +16,17 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use rayon::prelude::*;
 
-use covib_doe::{Nsga2Config, Nsga2Error, Problem, hypervolume, nsga2};
+use covib_doe::{Nsga2Config, Nsga2Error, Problem, hypervolume, nsga2_blocks};
 use covib_system::SystemModel;
 
 use crate::error::{Result, StudyError};
 use crate::outputs::{Evaluator, Output, OutputSet};
 use crate::space::StudySpace;
+
+/// Designs per call of the batched evaluation: small enough that a population of 100
+/// splits into blocks for every core, large enough to fill the coupling solver's lanes.
+/// A design's outputs do not depend on its block, so neither does the front.
+const BLOCK: usize = 16;
 
 /// Whether an objective is minimized or maximized.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -277,15 +284,29 @@ pub fn optimize(
         n_constraints: goals.constraints.len(),
     };
     let done = AtomicUsize::new(0);
-    let front = nsga2(&problem, config, |x, f, g| {
-        eval.eval(x, f.iter_mut().chain(g.iter_mut()))?;
-        for (v, o) in f.iter_mut().zip(&goals.objectives) {
-            *v *= o.sense.sign();
+    let (d, k) = (space.dim(), goals.constraints.len());
+    let front = nsga2_blocks(&problem, config, BLOCK, |xs, f, g| {
+        let rows = xs.len() / d;
+        let mut values = vec![0.0; rows * (m + k)];
+        eval.eval_block(xs, &mut values)?;
+        for (j, row) in values.chunks_exact(m + k).enumerate() {
+            let (objectives, constrained) = row.split_at(m);
+            for ((v, o), x) in f[j * m..(j + 1) * m]
+                .iter_mut()
+                .zip(&goals.objectives)
+                .zip(objectives)
+            {
+                *v = x * o.sense.sign();
+            }
+            for ((v, c), x) in g[j * k..(j + 1) * k]
+                .iter_mut()
+                .zip(&goals.constraints)
+                .zip(constrained)
+            {
+                *v = c.g(*x);
+            }
         }
-        for (v, c) in g.iter_mut().zip(&goals.constraints) {
-            *v = c.g(*v);
-        }
-        progress(done.fetch_add(1, Ordering::Relaxed) + 1);
+        progress(done.fetch_add(rows, Ordering::Relaxed) + rows);
         Ok(())
     })
     .map_err(|e| match e {

@@ -4,7 +4,7 @@
 
 use std::cell::RefCell;
 
-use covib_system::{CouplingRunner, SystemError, SystemModel, closest, normal_modes};
+use covib_system::{Coefficients, CouplingRunner, SystemError, SystemModel, closest, normal_modes};
 
 use crate::error::{Result, StudyError};
 
@@ -108,12 +108,16 @@ struct Needs {
     modes: bool,
 }
 
-/// Per-thread workspace of [`Evaluator::eval`].
+/// Per-thread workspace of [`Evaluator::eval`] and [`Evaluator::eval_block`].
 #[derive(Default)]
 struct Work {
     runner: CouplingRunner,
     values: Vec<f64>,
     frequencies: Vec<f64>,
+    /// The parameter vectors of a block.
+    block: Vec<Vec<f64>>,
+    /// The coupling results of a block.
+    results: Vec<std::result::Result<Coefficients, SystemError>>,
 }
 
 thread_local! {
@@ -178,31 +182,114 @@ impl<'a> Evaluator<'a> {
             }
             let ev = self.model.evaluate(&w.values)?;
             if self.needs.modes {
-                let asm = self
-                    .model
-                    .mount_system(&ev)?
-                    .assemble()
-                    .map_err(|e| covib_system::AnalysisError::Assembly(e.to_string()))?;
-                let modes = normal_modes(&asm.m, &asm.k, &self.set.coordinates)?;
-                w.frequencies.clear();
-                w.frequencies.extend(modes.iter().map(|m| m.frequency_hz));
+                self.frequencies_into(&w.values, &mut w.frequencies)?;
             }
             let coefficients = if self.needs.coupling {
                 Some(w.runner.coefficients_evaluated(self.model, &ev)?)
             } else {
                 None
             };
-            for (o, v) in self.outputs.iter().zip(out) {
-                *v = match (*o, coefficients) {
-                    (Output::Gamma(i), Some(c)) => c.gamma[i],
-                    (Output::Lambda(i), Some(c)) => c.lambda[i],
-                    (Output::Frequency(j), _) => w.frequencies[j],
-                    // `needs` covers every output listed.
-                    _ => f64::NAN,
-                };
-            }
+            self.fill(out, coefficients, &w.frequencies);
             Ok(())
         })
+    }
+
+    /// The output values from the coupling coefficients and the frequencies of one design.
+    fn fill<'o>(
+        &self,
+        out: impl IntoIterator<Item = &'o mut f64>,
+        coefficients: Option<&Coefficients>,
+        frequencies: &[f64],
+    ) {
+        for (o, v) in self.outputs.iter().zip(out) {
+            *v = match (*o, coefficients) {
+                (Output::Gamma(i), Some(c)) => c.gamma[i],
+                (Output::Lambda(i), Some(c)) => c.lambda[i],
+                (Output::Frequency(j), _) => frequencies[j],
+                // `needs` covers every output listed.
+                _ => f64::NAN,
+            };
+        }
+    }
+
+    /// [`Evaluator::eval`] for the designs `xs` (row-major, one value per study variable)
+    /// into `out` (row-major, one slot per output): γ and λ of the whole block through the
+    /// batched coupling path (`CouplingRunner::coefficients_batch`: the same γ, λ within
+    /// 1e-11 relative of the one-design path on the truck, each design's numbers
+    /// independent of its block-mates), the frequencies design by design.
+    ///
+    /// # Errors
+    /// The position in the block of the first design that fails, with the error `eval`
+    /// gives for it; the rows after it are not written.
+    pub(crate) fn eval_block(
+        &self,
+        xs: &[f64],
+        out: &mut [f64],
+    ) -> std::result::Result<(), (usize, SystemError)> {
+        let d = self.index.len();
+        let rows = xs.len().checked_div(d).unwrap_or(0);
+        let width = self.outputs.len();
+        WORK.with(|w| {
+            let mut w = w.borrow_mut();
+            let w = &mut *w;
+            if w.block.len() < rows {
+                w.block.resize(rows, Vec::new());
+            }
+            for (v, x) in w.block.iter_mut().zip(xs.chunks_exact(d.max(1))) {
+                v.clear();
+                v.extend_from_slice(self.base);
+                for (&p, &xv) in self.index.iter().zip(x) {
+                    v[p] = xv;
+                }
+            }
+            let mut results = std::mem::take(&mut w.results);
+            if self.needs.coupling {
+                w.runner.coefficients_batch(
+                    self.model,
+                    w.block[..rows].iter().map(Vec::as_slice),
+                    &mut results,
+                );
+            }
+            let mut outcome = Ok(());
+            for (j, o) in out.chunks_exact_mut(width.max(1)).take(rows).enumerate() {
+                if self.needs.modes
+                    && let Err(e) = self.frequencies_into(&w.block[j], &mut w.frequencies)
+                {
+                    outcome = Err((j, e));
+                    break;
+                }
+                let coefficients = match results.get(j) {
+                    Some(Ok(c)) => Some(c),
+                    Some(Err(_)) => {
+                        let e = std::mem::replace(&mut results[j], Ok(Coefficients::default()));
+                        outcome = Err((j, e.expect_err("an error, matched just above")));
+                        break;
+                    }
+                    None => None,
+                };
+                self.fill(o.iter_mut(), coefficients, &w.frequencies);
+            }
+            w.results = results;
+            outcome
+        })
+    }
+
+    /// The normal-mode frequencies of the design with parameter values `values`.
+    fn frequencies_into(
+        &self,
+        values: &[f64],
+        frequencies: &mut Vec<f64>,
+    ) -> std::result::Result<(), SystemError> {
+        let ev = self.model.evaluate(values)?;
+        let asm = self
+            .model
+            .mount_system(&ev)?
+            .assemble()
+            .map_err(|e| covib_system::AnalysisError::Assembly(e.to_string()))?;
+        let modes = normal_modes(&asm.m, &asm.k, &self.set.coordinates)?;
+        frequencies.clear();
+        frequencies.extend(modes.iter().map(|m| m.frequency_hz));
+        Ok(())
     }
 }
 
@@ -246,5 +333,55 @@ mod tests {
         for (j, mode) in a.normal_modes.iter().enumerate() {
             assert_eq!(out[4 + j], mode.frequency_hz);
         }
+    }
+
+    /// A block of designs gives what the designs give one at a time: the same γ and
+    /// frequencies to the bit, λ within 1e-11 relative (the batched solver is another
+    /// algorithm); a design whose masses are negative fails at its own position in the
+    /// block with the error `eval` gives it.
+    #[test]
+    fn blocks_match_one_design_at_a_time() {
+        let m = covib_vehicle::model();
+        let set = OutputSet::of(m);
+        let space = crate::space::StudySpace::of(m).unwrap();
+        let outputs = set.all();
+        let base = m.parameters.baseline();
+        let ev = Evaluator::new(m, &set, &base, &space.index, outputs.clone());
+        let d = space.dim();
+        let rows = 9;
+        // spread over the bounds: the fractional parts of q/φ
+        let xs: Vec<f64> = (0..rows * d)
+            .map(|q| space.bounds[q % d].from_fraction((q as f64 * 0.618_033_988_749_895).fract()))
+            .collect();
+        let w = outputs.len();
+        let mut block = vec![0.0; rows * w];
+        ev.eval_block(&xs, &mut block).unwrap();
+        for j in 0..rows {
+            let mut one = vec![0.0; w];
+            ev.eval(&xs[j * d..(j + 1) * d], one.iter_mut()).unwrap();
+            for (k, o) in outputs.iter().enumerate() {
+                let (a, b) = (one[k], block[j * w + k]);
+                match o {
+                    Output::Lambda(_) => assert!((a - b).abs() <= 1e-11 * a.abs(), "{a} {b}"),
+                    _ => assert_eq!(a.to_bits(), b.to_bits(), "{}", set.name(*o)),
+                }
+            }
+        }
+        // a mass parameter made negative in row 5 of the block
+        let list = m.parameters.list();
+        let (pos, _) = space
+            .index
+            .iter()
+            .enumerate()
+            .find(|(_, k)| list[**k].name.starts_with("m_"))
+            .expect("the truck studies a mass");
+        let mut bad = xs.clone();
+        bad[5 * d + pos] = -1.0;
+        let (at, e) = ev.eval_block(&bad, &mut block).unwrap_err();
+        assert_eq!(at, 5);
+        let want = ev
+            .eval(&bad[5 * d..6 * d], vec![0.0; w].iter_mut())
+            .unwrap_err();
+        assert_eq!(e.to_string(), want.to_string());
     }
 }

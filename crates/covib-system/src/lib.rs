@@ -127,6 +127,8 @@ mod tree;
 
 pub use analysis::{Analysis, CouplingAnalysis, CouplingRunner, SystemError};
 pub use build::{BodyValues, Evaluated, MountValues};
+/// γ and λ of one design, as [`CouplingRunner`] gives them (`covib-coupling`'s type).
+pub use covib_coupling::Coefficients;
 pub use error::AnalysisError;
 pub use expr::{Expr, ExprError, Function};
 pub use model::{

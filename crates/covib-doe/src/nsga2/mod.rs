@@ -243,6 +243,40 @@ where
     E: Send,
     F: Fn(&[f64], &mut [f64], &mut [f64]) -> Result<(), E> + Sync,
 {
+    nsga2_blocks(problem, config, 1, |x, f, g| {
+        eval(x, f, g).map_err(|e| (0, e))
+    })
+}
+
+/// [`nsga2`] with the designs of a generation handed to `eval` in blocks of up to `block`
+/// (for a caller that evaluates several designs at once faster than one at a time):
+/// `eval(xs, objectives, constraints)` receives the row-major designs `xs` of one block
+/// and writes their objectives (`m` per design) and constraint values (`k` per design),
+/// row-major; on failure it returns the position in the block of the first design that
+/// failed, with the error. Rows after a failing one need not be written.
+///
+/// The result is that of [`nsga2`] with the same function applied row by row, for any
+/// block size and thread count, as long as each design's values do not depend on the
+/// other designs of its block.
+///
+/// # Errors
+/// As [`nsga2`]; a `block` of zero is a setup error.
+pub fn nsga2_blocks<E, F>(
+    problem: &Problem,
+    config: &Nsga2Config,
+    block: usize,
+    eval: F,
+) -> Result<ParetoFront, Nsga2Error<E>>
+where
+    E: Send,
+    F: Fn(&[f64], &mut [f64], &mut [f64]) -> Result<(), (usize, E)> + Sync,
+{
+    if block == 0 {
+        return Err(DoeError::ZeroSize {
+            what: "evaluation block",
+        }
+        .into());
+    }
     let p_mut = check(problem, config)?;
     let (n, big_n) = (problem.bounds.len(), config.population);
     let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
@@ -252,11 +286,11 @@ where
             b.from_fraction(rng.random::<f64>())
         })
         .collect();
-    let mut pop = evaluate(problem, x0, 0, &eval)?;
+    let mut pop = evaluate(problem, x0, 0, block, &eval)?;
     let (mut ranking, _) = Ranking::of(&pop.f, &pop.cv, problem.n_objectives);
     for generation in 1..=config.generations {
         let children = offspring(&pop, &ranking, problem, config, p_mut, &mut rng);
-        let q = evaluate(problem, children, generation, &eval)?;
+        let q = evaluate(problem, children, generation, block, &eval)?;
         pop.append(q);
         let (r, fronts) = Ranking::of(&pop.f, &pop.cv, problem.n_objectives);
         let keep = survivors(&fronts, &r, big_n);
@@ -350,17 +384,18 @@ fn offspring(
     x
 }
 
-/// Evaluates the designs `x` (row-major) in parallel, results in population order; the
-/// first failure in that order is the error.
+/// Evaluates the designs `x` (row-major) in parallel, `block` designs per call of `eval`,
+/// results in population order; the first failure in that order is the error.
 fn evaluate<E, F>(
     problem: &Problem,
     x: Vec<f64>,
     generation: usize,
+    block: usize,
     eval: &F,
 ) -> Result<Population, Nsga2Error<E>>
 where
     E: Send,
-    F: Fn(&[f64], &mut [f64], &mut [f64]) -> Result<(), E> + Sync,
+    F: Fn(&[f64], &mut [f64], &mut [f64]) -> Result<(), (usize, E)> + Sync,
 {
     let (n, m, k) = (
         problem.bounds.len(),
@@ -372,15 +407,27 @@ where
     let kc = k.max(1);
     let mut f = vec![0.0; len * m];
     let mut g = vec![0.0; len * kc];
-    let results: Vec<Result<(), E>> = x
-        .par_chunks_exact(n)
-        .zip(f.par_chunks_exact_mut(m))
-        .zip(g.par_chunks_exact_mut(kc))
-        .map(|((xi, fi), gi)| eval(xi, fi, &mut gi[..k]))
+    // per block: its first failure (index in the generation, error), if any; a block's
+    // k·rows constraint values are its rows of k (kc = k when k > 0)
+    let failures: Vec<Option<(usize, E)>> = x
+        .par_chunks(n * block)
+        .zip(f.par_chunks_mut(m * block))
+        .zip(g.par_chunks_mut(kc * block))
+        .enumerate()
+        .map(|(b, ((xb, fb), gb))| {
+            let rows = xb.len() / n;
+            let gb = &mut gb[..rows * k];
+            eval(xb, fb, gb)
+                .err()
+                .map(|(j, e)| (b * block + j.min(rows - 1), e))
+        })
         .collect();
+    // the blocks' failures in block order: the first is the first in population order
+    let mut first_failure = failures.into_iter().flatten().next();
     let design = |i: usize| x[i * n..(i + 1) * n].to_vec();
-    for (index, r) in results.into_iter().enumerate() {
-        if let Err(source) = r {
+    for index in 0..len {
+        if first_failure.as_ref().is_some_and(|(i, _)| *i == index) {
+            let (_, source) = first_failure.take().expect("checked just above");
             return Err(Nsga2Error::Evaluation {
                 generation,
                 index,
