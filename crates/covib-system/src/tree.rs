@@ -69,14 +69,39 @@ impl fmt::Display for Position {
 
 /// The line and column of byte `offset` of `source`.
 pub(crate) fn position(source: &str, offset: usize) -> Position {
-    let mut offset = offset.min(source.len());
-    while !source.is_char_boundary(offset) {
-        offset -= 1;
+    LineIndex::new(source).position(offset)
+}
+
+/// The byte offsets where the lines of a source text start, for positions of many spans
+/// of one file (a binary search each, instead of a scan from the file's start).
+#[derive(Debug, Clone)]
+pub(crate) struct LineIndex<'s> {
+    source: &'s str,
+    starts: Vec<usize>,
+}
+
+impl<'s> LineIndex<'s> {
+    /// The line starts of `source`.
+    pub(crate) fn new(source: &'s str) -> Self {
+        let starts = std::iter::once(0)
+            .chain(source.match_indices('\n').map(|(i, _)| i + 1))
+            .collect();
+        LineIndex { source, starts }
     }
-    let before = &source[..offset];
-    let line = before.matches('\n').count() + 1;
-    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-    Position { line, column }
+
+    /// The one-based line and column (in characters) of byte `offset`, moved back to a
+    /// character boundary; an offset past the end is the end.
+    pub(crate) fn position(&self, offset: usize) -> Position {
+        let mut offset = offset.min(self.source.len());
+        while !self.source.is_char_boundary(offset) {
+            offset -= 1;
+        }
+        // the last line starting at or before offset
+        let line = self.starts.partition_point(|&s| s <= offset);
+        let start = self.starts[line - 1];
+        let column = self.source[start..offset].chars().count() + 1;
+        Position { line, column }
+    }
 }
 
 /// The two formats, chosen by the file's extension.
@@ -259,6 +284,26 @@ mod tests {
         assert_eq!(toml_number("0b101"), Some(5.0));
         assert_eq!(toml_number("inf"), Some(f64::INFINITY));
         assert!(toml_number("nan").unwrap().is_nan());
+    }
+
+    /// The line index gives what counting the newlines before each offset gives, at every
+    /// byte of a text with multi-byte characters, empty lines and no final newline.
+    #[test]
+    fn line_index_matches_a_scan() {
+        let s = "a = 1\n\nbé = \"ü\"\r\n  c = [1,\n2]";
+        let index = LineIndex::new(s);
+        for offset in 0..=s.len() + 2 {
+            let mut o = offset.min(s.len());
+            while !s.is_char_boundary(o) {
+                o -= 1;
+            }
+            let before = &s[..o];
+            let want = Position {
+                line: before.matches('\n').count() + 1,
+                column: before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1,
+            };
+            assert_eq!(index.position(offset), want, "offset {offset}");
+        }
     }
 
     #[test]

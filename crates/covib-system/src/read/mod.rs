@@ -10,7 +10,7 @@ use crate::model::{
 };
 use crate::params::{Parameter, Parameters, Quantity, Role};
 use crate::problem::{Problem, Problems, closest, hint};
-use crate::tree::{self, Format, Key, Node, Position, Value, position};
+use crate::tree::{self, Format, Key, LineIndex, Node, Position, Value};
 
 const TOP_KEYS: [&str; 6] = ["name", "parameters", "body", "mount", "point", "coupling"];
 const PARAM_KEYS: [&str; 7] = [
@@ -71,7 +71,7 @@ pub fn read(source: &str, format: Format, origin: &str) -> Result<SystemModel, P
         )
     })?;
     let mut r = Reader {
-        source,
+        lines: LineIndex::new(source),
         problems: Vec::new(),
         params: Parameters::default(),
     };
@@ -98,7 +98,8 @@ pub fn read(source: &str, format: Format, origin: &str) -> Result<SystemModel, P
 }
 
 struct Reader<'s> {
-    source: &'s str,
+    /// The line starts of the source, for the positions of its spans.
+    lines: LineIndex<'s>,
     problems: Vec<Problem>,
     params: Parameters,
 }

@@ -5,7 +5,7 @@ use super::*;
 
 impl Reader<'_> {
     pub(super) fn pos(&self, span: &Option<std::ops::Range<usize>>) -> Option<Position> {
-        span.as_ref().map(|s| position(self.source, s.start))
+        span.as_ref().map(|s| self.lines.position(s.start))
     }
 
     pub(super) fn problem(&mut self, at: Option<Position>, entry: &str, message: String) {
