@@ -24,9 +24,10 @@ impl ComplexLu {
         let mut perm: Vec<usize> = (0..n).collect();
         let mut min_rel_pivot = f64::INFINITY;
         for k in 0..n {
+            // the largest |a_ik|, compared through |a_ik|² (no square root; the same order)
             let (mut p, mut best) = (k, -1.0);
             for i in k..n {
-                let v = a[(i, k)].norm();
+                let v = a[(i, k)].norm_sqr();
                 if v > best {
                     best = v;
                     p = i;
@@ -47,11 +48,17 @@ impl ComplexLu {
                 continue;
             }
             for i in k + 1..n {
-                let f = a[(i, k)] / piv;
-                a[(i, k)] = f;
-                if f != Complex64::new(0.0, 0.0) {
-                    for j in k + 1..n {
-                        let u = a[(k, j)];
+                a[(i, k)] /= piv;
+            }
+            // a_ij −= f_i u_j, column by column (the storage order; each entry is updated
+            // once per step, so the order does not change a bit); rows with f_i = 0 are
+            // left as they are
+            let zero = Complex64::new(0.0, 0.0);
+            for j in k + 1..n {
+                let u = a[(k, j)];
+                for i in k + 1..n {
+                    let f = a[(i, k)];
+                    if f != zero {
                         a[(i, j)] -= f * u;
                     }
                 }
