@@ -132,6 +132,26 @@ fn zdt2_reaches_the_true_front() {
     assert!((0.99..=1.0).contains(&ratio), "{ratio}");
 }
 
+/// CONSTR's bounds, two objectives and two constraints (see `constr_front_is_found`).
+fn constr_problem() -> Problem {
+    Problem {
+        bounds: vec![
+            Interval::new(0.1, 1.0).unwrap(),
+            Interval::new(0.0, 5.0).unwrap(),
+        ],
+        n_objectives: 2,
+        n_constraints: 2,
+    }
+}
+
+/// CONSTR's objectives `f` and constraints `g ≤ 0` at `x`.
+fn constr(x: &[f64], f: &mut [f64], g: &mut [f64]) {
+    f[0] = x[0];
+    f[1] = (1.0 + x[1]) / x[0];
+    g[0] = 6.0 - (x[1] + 9.0 * x[0]);
+    g[1] = 1.0 - (-x[1] + 9.0 * x[0]);
+}
+
 /// CONSTR (Deb 2001): minimize `f1 = x1`, `f2 = (1 + x2)/x1` on `[0.1, 1] × [0, 5]`
 /// subject to `x2 + 9 x1 ≥ 6` and `−x2 + 9 x1 ≥ 1`. For given `x1`, `f2` is smallest at
 /// the smallest feasible `x2`: `x2 = 6 − 9 x1` while that is positive (`x1 < 2/3`;
@@ -142,19 +162,9 @@ fn zdt2_reaches_the_true_front() {
 ///  = 5 − 7 ln(12/7) + 3 − ln(3/2) = 3.821555…`.
 #[test]
 fn constr_front_is_found() {
-    let problem = Problem {
-        bounds: vec![
-            Interval::new(0.1, 1.0).unwrap(),
-            Interval::new(0.0, 5.0).unwrap(),
-        ],
-        n_objectives: 2,
-        n_constraints: 2,
-    };
+    let problem = constr_problem();
     let eval = |x: &[f64], f: &mut [f64], g: &mut [f64]| -> Result<(), Infallible> {
-        f[0] = x[0];
-        f[1] = (1.0 + x[1]) / x[0];
-        g[0] = 6.0 - (x[1] + 9.0 * x[0]);
-        g[1] = 1.0 - (-x[1] + 9.0 * x[0]);
+        constr(x, f, g);
         Ok(())
     };
     let config = Nsga2Config {
@@ -417,20 +427,7 @@ fn bad_settings_are_typed_errors() {
 /// same design as row by row.
 #[test]
 fn blocks_give_the_row_by_row_result() {
-    let problem = Problem {
-        bounds: vec![
-            Interval::new(0.1, 1.0).unwrap(),
-            Interval::new(0.0, 5.0).unwrap(),
-        ],
-        n_objectives: 2,
-        n_constraints: 2,
-    };
-    let constr = |x: &[f64], f: &mut [f64], g: &mut [f64]| {
-        f[0] = x[0];
-        f[1] = (1.0 + x[1]) / x[0];
-        g[0] = 6.0 - (x[1] + 9.0 * x[0]);
-        g[1] = 1.0 - (-x[1] + 9.0 * x[0]);
-    };
+    let problem = constr_problem();
     let config = Nsga2Config {
         population: 40,
         generations: 20,

@@ -5,9 +5,10 @@
 //! (`CouplingRunner::coefficients_batch`: Lyapunov solves of several designs in the lanes of
 //! one SIMD register), with per-thread workspaces; each row's numbers depend on that row
 //! only (not on its batch-mates), and are written into its own slot of the result, so they
-//! do not depend on the number of threads, on the batching, or on a shard's first row. The error reported is that of the **first** failing row in design
-//! order, whatever the thread count: rows below the smallest failure found so far are
-//! always evaluated, rows above it are skipped.
+//! do not depend on the number of threads, on the batching, or on a shard's first row. The
+//! error reported is that of the **first** failing row in design order, whatever the
+//! thread count: rows below the smallest failure found so far are always evaluated, rows
+//! above it are skipped.
 
 use std::ops::Range;
 use std::sync::Mutex;

@@ -4,7 +4,9 @@
 
 use std::cell::RefCell;
 
-use covib_system::{Coefficients, CouplingRunner, SystemError, SystemModel, closest, normal_modes};
+use covib_system::{
+    Coefficients, CouplingRunner, Evaluated, SystemError, SystemModel, closest, normal_modes,
+};
 
 use crate::error::{Result, StudyError};
 
@@ -182,7 +184,7 @@ impl<'a> Evaluator<'a> {
             }
             let ev = self.model.evaluate(&w.values)?;
             if self.needs.modes {
-                self.frequencies_into(&w.values, &mut w.frequencies)?;
+                self.frequencies_into(&ev, &mut w.frequencies)?;
             }
             let coefficients = if self.needs.coupling {
                 Some(w.runner.coefficients_evaluated(self.model, &ev)?)
@@ -253,7 +255,11 @@ impl<'a> Evaluator<'a> {
             let mut outcome = Ok(());
             for (j, o) in out.chunks_exact_mut(width.max(1)).take(rows).enumerate() {
                 if self.needs.modes
-                    && let Err(e) = self.frequencies_into(&w.block[j], &mut w.frequencies)
+                    && let Err(e) = self
+                        .model
+                        .evaluate(&w.block[j])
+                        .map_err(SystemError::from)
+                        .and_then(|ev| self.frequencies_into(&ev, &mut w.frequencies))
                 {
                     outcome = Err((j, e));
                     break;
@@ -274,16 +280,15 @@ impl<'a> Evaluator<'a> {
         })
     }
 
-    /// The normal-mode frequencies of the design with parameter values `values`.
+    /// The normal-mode frequencies of the evaluated design `ev`.
     fn frequencies_into(
         &self,
-        values: &[f64],
+        ev: &Evaluated,
         frequencies: &mut Vec<f64>,
     ) -> std::result::Result<(), SystemError> {
-        let ev = self.model.evaluate(values)?;
         let asm = self
             .model
-            .mount_system(&ev)?
+            .mount_system(ev)?
             .assemble()
             .map_err(|e| covib_system::AnalysisError::Assembly(e.to_string()))?;
         let modes = normal_modes(&asm.m, &asm.k, &self.set.coordinates)?;

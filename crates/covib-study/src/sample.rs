@@ -272,14 +272,7 @@ mod tests {
             responses: vec!["gamma_x".into(), "lambda_x".into()],
             x: (0..2 * n).map(|k| k as f64 / 3.0).collect(),
             y: (0..2 * n).map(|k| 1e-7 * k as f64).collect(),
-            space: run_with_threads(
-                1,
-                &StudyConfig {
-                    samples: 2,
-                    seed: 1,
-                },
-            )
-            .space,
+            space: crate::space::StudySpace::of(truck()).unwrap(),
         };
         let mut want = String::from("a,b,gamma_x,lambda_x\n");
         for i in 0..n {

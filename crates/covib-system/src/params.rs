@@ -7,7 +7,7 @@ use covib_format::{sig, typed};
 use serde::Serialize;
 
 use crate::problem::{Problem, Problems, closest, hint};
-use crate::tree::{self, Format, Value, position};
+use crate::tree::{self, Format, LineIndex, Value};
 
 /// What a parameter stands for physically; it fixes the values a `--config` may give it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -282,11 +282,12 @@ impl Parameters {
         let mut problems = Vec::new();
         let mut warnings = Vec::new();
         let mut seen: Vec<&str> = Vec::new();
+        let lines = LineIndex::new(text);
         for (key, node) in &entries {
             let entry = format!("parameter `{}`", key.name);
             let mut push = |message: String| {
                 problems.push(Problem {
-                    at: key.span.as_ref().map(|s| position(text, s.start)),
+                    at: key.span.as_ref().map(|s| lines.position(s.start)),
                     entry: entry.clone(),
                     message,
                 })
