@@ -1,0 +1,321 @@
+//! In-place inverses of [`LANES`] matrices at once by Gauss-Jordan elimination with
+//! partial pivoting (Golub & Van Loan, *Matrix Computations*, 4th ed., §3.2 and §3.4), with
+//! `log₂|det|` from the pivots.
+
+use super::{LANES, Lane, fma};
+
+crate::simd::dispatch! {
+    /// Inverts the `LANES` matrices of `a` (`m x m`) in place by Gauss-Jordan elimination
+    /// with partial pivoting, lane by lane. On return `log2_det[l] = log₂|det A_l|` and
+    /// `ok[l]` is `false` where lane `l` met a zero or non-finite pivot (its `a` is then
+    /// garbage). `piv` is workspace of `m` entries (the pivot rows), `work` of `4m`.
+    pub(crate) fn gauss_jordan_inverse(a: &mut [Lane], m: usize, piv: &mut [[usize; LANES]], work: &mut [Lane], log2_det: &mut Lane, ok: &mut [bool; LANES]) = gauss_jordan_inverse_impl;
+}
+
+/// Partial pivoting for column `k`: per lane, the row `p ≥ k` with the largest `|a[p, k]|`
+/// (the first on ties) is swapped with row `k` in every column. Returns the rows. The
+/// search runs on whole lane arrays (compare and select, no branch per lane).
+#[inline(always)]
+fn pivot_rows(a: &mut [Lane], m: usize, k: usize) -> [usize; LANES] {
+    let col = &a[k * m..(k + 1) * m];
+    let mut best: Lane = std::array::from_fn(|l| col[k][l].abs());
+    let mut row_f = [k as f64; LANES];
+    for (i, v) in col.iter().enumerate().skip(k + 1) {
+        for l in 0..LANES {
+            let x = v[l].abs();
+            let gt = x > best[l];
+            best[l] = if gt { x } else { best[l] };
+            row_f[l] = if gt { i as f64 } else { row_f[l] };
+        }
+    }
+    let row: [usize; LANES] = std::array::from_fn(|l| row_f[l] as usize);
+    swap_rows(a, m, k, row);
+    row
+}
+
+/// Swaps row `k` with row `row[l]` in lane `l`, every column (whole lane arrays where all
+/// lanes agree).
+#[inline(always)]
+fn swap_rows(a: &mut [Lane], m: usize, k: usize, row: [usize; LANES]) {
+    if row.iter().all(|&r| r == row[0]) {
+        let p = row[0];
+        if p != k {
+            for col in a.chunks_exact_mut(m) {
+                col.swap(k, p);
+            }
+        }
+    } else {
+        for col in a.chunks_exact_mut(m) {
+            for (l, &p) in row.iter().enumerate() {
+                let t = col[k][l];
+                col[k][l] = col[p][l];
+                col[p][l] = t;
+            }
+        }
+    }
+}
+
+/// `|det|` so far as `2^exp · mant`, times the pivot `p`, on whole lane arrays (lanes with
+/// a zero or non-finite pivot are marked in `ok`). The mantissa is renormalized through
+/// its exponent bits; a subnormal product would be mis-scaled, which only affects the
+/// scale of the sign iteration, never a result.
+#[inline(always)]
+fn accumulate_det(exp: &mut [i64; LANES], mant: &mut Lane, ok: &mut [bool; LANES], p: Lane) {
+    for l in 0..LANES {
+        ok[l] &= p[l] != 0.0 && p[l].is_finite();
+        let x = mant[l] * p[l].abs();
+        let bits = x.to_bits();
+        exp[l] += ((bits >> 52) & 0x7ff) as i64 - 1023;
+        mant[l] = f64::from_bits((bits & ((1 << 52) - 1)) | (1023 << 52));
+    }
+}
+
+/// Negation in every lane.
+#[inline(always)]
+fn neg(x: Lane) -> Lane {
+    std::array::from_fn(|l| -x[l])
+}
+
+/// Product in every lane.
+#[inline(always)]
+fn mul(x: Lane, y: Lane) -> Lane {
+    std::array::from_fn(|l| x[l] * y[l])
+}
+
+/// One Gauss-Jordan step `k` on all columns (the single last step of an odd size).
+#[inline(always)]
+fn single_step(a: &mut [Lane], m: usize, k: usize, inv: Lane) {
+    let (before, rest) = a.split_at_mut(k * m);
+    let (col_k, after) = rest.split_at_mut(m);
+    for part in [before, after] {
+        for col in part.chunks_exact_mut(m) {
+            // row k of the eliminated matrix, scaled by the pivot
+            let r = mul(col[k], inv);
+            col[k] = r;
+            let neg_r = neg(r);
+            for (ci, fi) in col[..k].iter_mut().zip(&col_k[..k]) {
+                *ci = fma(*fi, neg_r, *ci);
+            }
+            for (ci, fi) in col[k + 1..].iter_mut().zip(&col_k[k + 1..]) {
+                *ci = fma(*fi, neg_r, *ci);
+            }
+        }
+    }
+    for (i, ci) in col_k.iter_mut().enumerate() {
+        *ci = if i == k { inv } else { mul(neg(*ci), inv) };
+    }
+}
+
+/// The rank-2 part of steps `k` and `k + 1` (`k` even) on the columns outside the pair:
+/// every entry off rows `k`, `k + 1` of column `j` loses `f_i r_j + g_i s_j`, `f` being
+/// column `k`, `g` column `k + 1` after step `k`, and `nr`, `ns` holding `−r_j`, `−s_j`.
+/// The columns go two by two (the pair `(k, k + 1)` is one of the aligned pairs
+/// `(2p, 2p + 1)`), so `f_i` and `g_i` are loaded once for two columns.
+#[inline(always)]
+fn rank2_update(
+    a: &mut [Lane],
+    m: usize,
+    k: usize,
+    f: &[Lane],
+    g: &[Lane],
+    nr: &[Lane],
+    ns: &[Lane],
+) {
+    let (f0, f1) = (&f[..k], &f[k + 2..m]);
+    let (g0, g1) = (&g[..k], &g[k + 2..m]);
+    let mut pairs = a.chunks_exact_mut(2 * m);
+    for (p, pair) in (&mut pairs).enumerate() {
+        if 2 * p == k {
+            continue;
+        }
+        let (j0, j1) = (2 * p, 2 * p + 1);
+        let (c0, c1) = pair.split_at_mut(m);
+        let (nr0, nr1, ns0, ns1) = (nr[j0], nr[j1], ns[j0], ns[j1]);
+        let (c0_lo, c0_hi) = c0.split_at_mut(k);
+        let (c1_lo, c1_hi) = c1.split_at_mut(k);
+        let parts = [
+            (c0_lo, c1_lo, f0, g0),
+            (&mut c0_hi[2..], &mut c1_hi[2..], f1, g1),
+        ];
+        for (c0, c1, f, g) in parts {
+            for ((x0, x1), (fi, gi)) in c0.iter_mut().zip(c1.iter_mut()).zip(f.iter().zip(g)) {
+                *x0 = fma(*gi, ns0, fma(*fi, nr0, *x0));
+                *x1 = fma(*gi, ns1, fma(*fi, nr1, *x1));
+            }
+        }
+    }
+    let last = pairs.into_remainder();
+    if !last.is_empty() {
+        let j = m - 1;
+        let (nrj, nsj) = (nr[j], ns[j]);
+        let (lo, hi) = last.split_at_mut(k);
+        for (c, (f, g)) in [(lo, (f0, g0)), (&mut hi[2..], (f1, g1))] {
+            for (x, (fi, gi)) in c.iter_mut().zip(f.iter().zip(g)) {
+                *x = fma(*gi, nsj, fma(*fi, nrj, *x));
+            }
+        }
+    }
+}
+
+/// The body of [`gauss_jordan_inverse`]: the steps in pairs (steps `k` and `k + 1` pass
+/// over each other column once, two multiply-adds per entry loaded and stored, instead of
+/// twice), with the same operations in the same order as one step at a time.
+#[inline(always)]
+fn gauss_jordan_inverse_impl(
+    a: &mut [Lane],
+    m: usize,
+    piv: &mut [[usize; LANES]],
+    work: &mut [Lane],
+    log2_det: &mut Lane,
+    ok: &mut [bool; LANES],
+) {
+    let a = &mut a[..m * m];
+    let mut exp = [0i64; LANES];
+    let mut mant = [1.0f64; LANES];
+    *ok = [true; LANES];
+    let mut k = 0;
+    while k < m {
+        piv[k] = pivot_rows(a, m, k);
+        let p0 = a[k * m + k];
+        accumulate_det(&mut exp, &mut mant, ok, p0);
+        let inv0: Lane = std::array::from_fn(|l| 1.0 / p0[l]);
+        if k + 1 == m {
+            single_step(a, m, k, inv0);
+            break;
+        }
+        let k1 = k + 1;
+        // step k on column k + 1 alone
+        {
+            let (col_k, col_k1) = a[k * m..(k + 2) * m].split_at_mut(m);
+            let r = mul(col_k1[k], inv0);
+            col_k1[k] = r;
+            let neg_r = neg(r);
+            for (i, (ci, fi)) in col_k1.iter_mut().zip(col_k.iter()).enumerate() {
+                if i != k {
+                    *ci = fma(*fi, neg_r, *ci);
+                }
+            }
+        }
+        // the pivot of step k + 1, then both steps on every other column
+        piv[k1] = pivot_rows(a, m, k1);
+        let p1 = a[k1 * m + k1];
+        accumulate_det(&mut exp, &mut mant, ok, p1);
+        let inv1: Lane = std::array::from_fn(|l| 1.0 / p1[l]);
+        // f = column k, g = column k + 1 (after step k); r_j, s_j of every other column,
+        // rows k and k + 1 of those columns, then the rank-2 update of the rest
+        let (f, rest) = work.split_at_mut(m);
+        let (g, rest) = rest.split_at_mut(m);
+        let (nr, ns) = rest.split_at_mut(m);
+        f.copy_from_slice(&a[k * m..(k + 1) * m]);
+        g.copy_from_slice(&a[k1 * m..(k1 + 1) * m]);
+        for (j, col) in a.chunks_exact_mut(m).enumerate() {
+            if j == k || j == k1 {
+                continue;
+            }
+            let r = mul(col[k], inv0);
+            let s = mul(fma(f[k1], neg(r), col[k1]), inv1);
+            col[k] = fma(g[k], neg(s), r);
+            col[k1] = s;
+            nr[j] = neg(r);
+            ns[j] = neg(s);
+        }
+        rank2_update(a, m, k, f, g, nr, ns);
+        // column k: step k makes it −f/p0 (and 1/p0 at row k), step k + 1 updates it
+        let s = mul(mul(neg(f[k1]), inv0), inv1);
+        let neg_s = neg(s);
+        for (i, (ci, gi)) in a[k * m..(k + 1) * m].iter_mut().zip(g.iter()).enumerate() {
+            let after_k = if i == k { inv0 } else { mul(neg(*ci), inv0) };
+            *ci = if i == k1 { s } else { fma(*gi, neg_s, after_k) };
+        }
+        // column k + 1 after step k + 1
+        for (i, gi) in a[k1 * m..(k1 + 1) * m].iter_mut().enumerate() {
+            *gi = if i == k1 { inv1 } else { mul(neg(*gi), inv1) };
+        }
+        k += 2;
+    }
+    // undo the row interchanges: A⁻¹ = (P A)⁻¹ P, the column swaps in reverse order
+    for k in (0..m).rev() {
+        let row = piv[k];
+        if row.iter().all(|&r| r == row[0]) {
+            let p = row[0];
+            if p != k {
+                for i in 0..m {
+                    a.swap(k * m + i, p * m + i);
+                }
+            }
+        } else {
+            for (l, &p) in row.iter().enumerate() {
+                if p != k {
+                    for i in 0..m {
+                        let t = a[k * m + i][l];
+                        a[k * m + i][l] = a[p * m + i][l];
+                        a[p * m + i][l] = t;
+                    }
+                }
+            }
+        }
+    }
+    *log2_det = std::array::from_fn(|l| exp[l] as f64 + mant[l].log2());
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::{lane, lanes_of};
+    use super::*;
+    use nalgebra::DMatrix;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// Inverses against nalgebra's LU, `log₂|det|` against its determinant, on seeded
+    /// random matrices where the lanes pivot alike and where they do not (a permuted copy
+    /// in one lane), and a singular lane that does not spoil the others.
+    #[test]
+    fn gauss_jordan_matches_nalgebra() {
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        for m in [1usize, 2, 3, 5, 8, 13, 18, 31] {
+            let mut ms: Vec<DMatrix<f64>> = (0..LANES)
+                .map(|_| DMatrix::from_fn(m, m, |_, _| rng.random_range(-1.0..1.0)))
+                .collect();
+            // lane 1: lane 0 with its rows reversed (different pivots, same |det|)
+            ms[1] = DMatrix::from_fn(m, m, |i, j| ms[0][(m - 1 - i, j)]);
+            let mut a = lanes_of(&ms);
+            let mut piv = vec![[0usize; LANES]; m];
+            let mut work = vec![[0.0; LANES]; 4 * m];
+            let (mut logdet, mut ok) = ([0.0; LANES], [false; LANES]);
+            gauss_jordan_inverse(&mut a, m, &mut piv, &mut work, &mut logdet, &mut ok);
+            for (l, ml) in ms.iter().enumerate() {
+                assert!(ok[l]);
+                let want = ml.clone().try_inverse().unwrap();
+                let got = lane(&a, m, l);
+                let err = (&got - &want).norm() / want.norm();
+                assert!(err < 1e-12, "m = {m}, lane {l}: {err:e}");
+                let det = ml.determinant().abs().log2();
+                assert!(
+                    (logdet[l] - det).abs() < 1e-10 * det.abs().max(1.0),
+                    "m = {m}"
+                );
+            }
+        }
+        // a singular lane is flagged and the others are untouched by it
+        let m = 4;
+        let good = DMatrix::from_fn(
+            m,
+            m,
+            |i, j| if i == j { 2.0 } else { 0.25 * (i + j) as f64 },
+        );
+        let mut ms = vec![good.clone(); LANES];
+        ms[2] = DMatrix::zeros(m, m);
+        let mut a = lanes_of(&ms);
+        let mut piv = vec![[0usize; LANES]; m];
+        let mut work = vec![[0.0; LANES]; 4 * m];
+        let (mut logdet, mut ok) = ([0.0; LANES], [false; LANES]);
+        gauss_jordan_inverse(&mut a, m, &mut piv, &mut work, &mut logdet, &mut ok);
+        assert_eq!(ok, std::array::from_fn(|l| l != 2));
+        let alone = {
+            let mut a = lanes_of(&vec![good.clone(); LANES]);
+            gauss_jordan_inverse(&mut a, m, &mut piv, &mut work, &mut logdet, &mut ok);
+            lane(&a, m, 0)
+        };
+        assert_eq!(lane(&a, m, 3), alone);
+    }
+}
