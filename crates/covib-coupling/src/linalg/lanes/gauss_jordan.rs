@@ -318,4 +318,71 @@ mod tests {
         };
         assert_eq!(lane(&a, m, 3), alone);
     }
+
+    /// The textbook elimination one step at a time on one matrix (column-major), in the
+    /// operation order the lane kernel promises: step `k` divides row `k` of every other
+    /// column by the pivot (`r = a_kj · (1/p)`), subtracts `a_ik r` from its other rows in
+    /// one multiply-add each, and turns column `k` into `−a_ik/p` (`1/p` at row `k`); the
+    /// row interchanges are undone as column interchanges at the end.
+    fn one_step_at_a_time(a: &mut [f64], m: usize) {
+        let mut piv = vec![0; m];
+        for k in 0..m {
+            let mut p = k;
+            for i in k + 1..m {
+                if a[k * m + i].abs() > a[k * m + p].abs() {
+                    p = i;
+                }
+            }
+            piv[k] = p;
+            for j in 0..m {
+                a.swap(j * m + k, j * m + p);
+            }
+            let inv = 1.0 / a[k * m + k];
+            let f: Vec<f64> = a[k * m..(k + 1) * m].to_vec();
+            for j in (0..m).filter(|&j| j != k) {
+                let r = a[j * m + k] * inv;
+                a[j * m + k] = r;
+                for i in (0..m).filter(|&i| i != k) {
+                    a[j * m + i] = f[i].mul_add(-r, a[j * m + i]);
+                }
+            }
+            for i in 0..m {
+                a[k * m + i] = if i == k { inv } else { -f[i] * inv };
+            }
+        }
+        for k in (0..m).rev() {
+            for i in 0..m {
+                a.swap(k * m + i, piv[k] * m + i);
+            }
+        }
+    }
+
+    /// The paired kernel gives the bits of the textbook
+    /// elimination one step at a time, for every size up to 14 and the systems' sizes, with
+    /// lanes that pivot differently (each lane a differently row-permuted matrix).
+    #[test]
+    fn gauss_jordan_is_the_one_step_elimination_to_the_bit() {
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        for m in (1usize..=14).chain([18, 24, 36, 60]) {
+            let base = DMatrix::from_fn(m, m, |_, _| rng.random_range(-1.0..1.0));
+            let ms: Vec<DMatrix<f64>> = (0..LANES)
+                .map(|l| {
+                    DMatrix::from_fn(m, m, |i, j| base[((i + 3 * l) % m, j)] + l as f64 * 0.01)
+                })
+                .collect();
+            let mut a = lanes_of(&ms);
+            let mut piv = vec![[0usize; LANES]; m];
+            let mut work = vec![[0.0; LANES]; 4 * m];
+            let (mut logdet, mut ok) = ([0.0; LANES], [false; LANES]);
+            gauss_jordan_inverse(&mut a, m, &mut piv, &mut work, &mut logdet, &mut ok);
+            for (l, ml) in ms.iter().enumerate() {
+                let mut want = ml.as_slice().to_vec();
+                one_step_at_a_time(&mut want, m);
+                let got = lane(&a, m, l);
+                for (g, w) in got.as_slice().iter().zip(&want) {
+                    assert_eq!(g.to_bits(), w.to_bits(), "m = {m}, lane {l}");
+                }
+            }
+        }
+    }
 }
