@@ -171,3 +171,38 @@ fn batched_coefficients_agree_with_one_design_at_a_time() {
         assert!(out[4].is_err(), "{name}: the broken design");
     }
 }
+
+/// Every damped mode of every example (the truck's 15 DOFs with its stiff tyres and soft
+/// cab mounts included) satisfies the second-order eigen equation
+/// `(s²M + sC + K) φ = 0` to rounding, relative to `|s|²‖M‖ + |s|‖C‖ + ‖K‖` (measured:
+/// at most 2e-13 with the shapes from inverse iteration; shapes from the Schur vectors by
+/// back substitution, tried as a faster path, gave up to 7e-12 and were not taken).
+#[test]
+fn damped_modes_satisfy_the_second_order_eigen_equation() {
+    use nalgebra::DMatrix;
+    use num_complex::Complex64;
+    for name in [
+        "truck.toml",
+        "powertrain.toml",
+        "two_stage.toml",
+        "bus.toml",
+    ] {
+        let m = example(name);
+        let ev = m.evaluate(&m.parameters.baseline()).unwrap();
+        let asm = m.mount_system(&ev).unwrap().assemble().unwrap();
+        let a = m.analyze_evaluated(&ev).unwrap();
+        let cx = |x: &DMatrix<f64>| x.map(|v| Complex64::new(v, 0.0));
+        let (mm, cc, kk) = (cx(&asm.m), cx(&asm.c), cx(&asm.k));
+        for mode in &a.damped_modes {
+            let s = mode.eigenvalue;
+            let r =
+                (&mm * &mode.shape * (s * s) + &cc * &mode.shape * s + &kk * &mode.shape).norm();
+            let scale = s.norm_sqr() * asm.m.norm() + s.norm() * asm.c.norm() + asm.k.norm();
+            assert!(
+                r <= 1e-12 * scale * mode.shape.norm(),
+                "{name}: s = {s}, residual {:e}",
+                r / scale
+            );
+        }
+    }
+}
