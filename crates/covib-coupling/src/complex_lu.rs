@@ -19,7 +19,14 @@ impl ComplexLu {
     /// that size (for inverse iteration, where `a` is singular on purpose).
     pub(crate) fn new(mut a: DMatrix<Complex64>, floor: Option<f64>) -> Self {
         let n = a.nrows();
-        let amax = a.iter().fold(0.0_f64, |m, v| m.max(v.norm()));
+        // max |a_ij| (by `hypot`, as the pivot floor has always used), with `hypot` taken
+        // only for the entries whose |a_ij|² is within rounding of the largest
+        let m2 = a.iter().fold(0.0_f64, |m, v| m.max(v.norm_sqr()));
+        let near = m2 * (1.0 - 16.0 * f64::EPSILON);
+        let amax = a
+            .iter()
+            .filter(|v| v.norm_sqr() >= near)
+            .fold(0.0_f64, |m, v| m.max(v.norm()));
         let amax = if amax > 0.0 { amax } else { 1.0 };
         let mut perm: Vec<usize> = (0..n).collect();
         let mut min_rel_pivot = f64::INFINITY;
@@ -54,12 +61,13 @@ impl ComplexLu {
             // once per step, so the order does not change a bit); rows with f_i = 0 are
             // left as they are
             let zero = Complex64::new(0.0, 0.0);
-            for j in k + 1..n {
-                let u = a[(k, j)];
-                for i in k + 1..n {
-                    let f = a[(i, k)];
+            let (left, right) = a.as_mut_slice().split_at_mut((k + 1) * n);
+            let fk = &left[k * n + k + 1..(k + 1) * n];
+            for col in right.chunks_exact_mut(n) {
+                let u = col[k];
+                for (x, &f) in col[k + 1..].iter_mut().zip(fk) {
                     if f != zero {
-                        a[(i, j)] -= f * u;
+                        *x -= f * u;
                     }
                 }
             }
@@ -74,6 +82,7 @@ impl ComplexLu {
     /// Solves `A X = B` in place.
     pub(crate) fn solve_in_place(&self, b: &mut DMatrix<Complex64>) {
         let n = self.lu.nrows();
+        let lu = self.lu.as_slice();
         let mut tmp = vec![Complex64::new(0.0, 0.0); n];
         for c in 0..b.ncols() {
             for i in 0..n {
@@ -82,16 +91,16 @@ impl ComplexLu {
             for i in 0..n {
                 let mut s = tmp[i];
                 for k in 0..i {
-                    s -= self.lu[(i, k)] * tmp[k];
+                    s -= lu[k * n + i] * tmp[k];
                 }
                 tmp[i] = s;
             }
             for i in (0..n).rev() {
                 let mut s = tmp[i];
                 for k in i + 1..n {
-                    s -= self.lu[(i, k)] * tmp[k];
+                    s -= lu[k * n + i] * tmp[k];
                 }
-                tmp[i] = s / self.lu[(i, i)];
+                tmp[i] = s / lu[i * n + i];
             }
             for i in 0..n {
                 b[(i, c)] = tmp[i];
