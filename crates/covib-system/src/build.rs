@@ -44,6 +44,19 @@ pub struct Evaluated {
     pub points: Vec<Vector3<f64>>,
 }
 
+/// The entry a field belongs to (`body `cab``), written out only for a problem.
+#[derive(Clone, Copy)]
+struct Entry<'a> {
+    kind: &'static str,
+    name: &'a str,
+}
+
+impl std::fmt::Display for Entry<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} `{}`", self.kind, self.name)
+    }
+}
+
 /// Collects field problems while evaluating.
 struct Eval<'a> {
     model: &'a SystemModel,
@@ -53,7 +66,7 @@ struct Eval<'a> {
 
 impl Eval<'_> {
     /// The field's value; a problem if it breaks `rule` (`None`: finite only).
-    fn get(&mut self, entry: &str, f: &Field, rule: Option<Rule>) -> f64 {
+    fn get(&mut self, entry: Entry<'_>, f: &Field, rule: Option<Rule>) -> f64 {
         let v = f.expr.eval(self.values);
         let broken = if !v.is_finite() {
             Some("must be finite")
@@ -88,7 +101,7 @@ impl Eval<'_> {
         v
     }
 
-    fn vec3(&mut self, entry: &str, f: &[Field; 3], rule: Option<Rule>) -> Vector3<f64> {
+    fn vec3(&mut self, entry: Entry<'_>, f: &[Field; 3], rule: Option<Rule>) -> Vector3<f64> {
         Vector3::new(
             self.get(entry, &f[0], rule),
             self.get(entry, &f[1], rule),
@@ -129,11 +142,14 @@ impl SystemModel {
             .mounts
             .iter()
             .map(|m| {
-                let entry = format!("mount `{}`", m.name);
-                let at = e.vec3(&entry, &m.at, None);
-                let stiffness = e.vec3(&entry, &m.stiffness, NON_NEGATIVE);
-                let damping = e.vec3(&entry, &m.damping, NON_NEGATIVE);
-                let deg = e.vec3(&entry, &m.euler_deg, None);
+                let entry = Entry {
+                    kind: "mount",
+                    name: &m.name,
+                };
+                let at = e.vec3(entry, &m.at, None);
+                let stiffness = e.vec3(entry, &m.stiffness, NON_NEGATIVE);
+                let damping = e.vec3(entry, &m.damping, NON_NEGATIVE);
+                let deg = e.vec3(entry, &m.euler_deg, None);
                 let orientation = if deg == Vector3::zeros() || !deg.iter().all(|v| v.is_finite()) {
                     Orientation::identity()
                 } else {
@@ -142,7 +158,7 @@ impl SystemModel {
                 };
                 let weights = [&m.from, &m.to].map(|end| match end {
                     EndDef::Lever(parts) => {
-                        parts.iter().map(|(_, f)| e.get(&entry, f, None)).collect()
+                        parts.iter().map(|(_, f)| e.get(entry, f, None)).collect()
                     }
                     _ => Vec::new(),
                 });
@@ -158,7 +174,13 @@ impl SystemModel {
         let points = self
             .points
             .iter()
-            .map(|p| e.vec3(&format!("point `{}`", p.name), &p.at, None))
+            .map(|p| {
+                let entry = Entry {
+                    kind: "point",
+                    name: &p.name,
+                };
+                e.vec3(entry, &p.at, None)
+            })
             .collect();
         if e.problems.is_empty() {
             Ok(Evaluated {
@@ -208,31 +230,29 @@ impl SystemModel {
             return Err(Problems::new(&self.origin, problems));
         }
         for (m, v) in self.mounts.iter().zip(&ev.mounts) {
+            // an end's parts on kept bodies (a held body acts as the ground)
             let end = |e: &EndDef, weights: &[f64]| -> End {
-                let parts: Vec<(&str, f64, Vector3<f64>)> = match e {
-                    EndDef::Ground => Vec::new(),
-                    EndDef::Body(b) => {
-                        vec![(self.bodies[*b].name.as_str(), 1.0, v.at - ev.bodies[*b].cg)]
-                    }
-                    EndDef::Lever(parts) => parts
-                        .iter()
-                        .zip(weights)
-                        .map(|((b, _), &w)| {
-                            (self.bodies[*b].name.as_str(), w, v.at - ev.bodies[*b].cg)
-                        })
-                        .collect(),
-                };
-                let kept: Vec<_> = parts
-                    .into_iter()
-                    .filter(|(name, _, _)| keep.iter().any(|&k| self.bodies[k].name == *name))
-                    .collect();
-                match (e, kept.len()) {
-                    (_, 0) => End::Ground,
-                    (EndDef::Body(_), _) => {
-                        let (name, _, point) = kept[0];
+                let part =
+                    |b: usize, w: f64| (self.bodies[b].name.as_str(), w, v.at - ev.bodies[b].cg);
+                match e {
+                    EndDef::Body(b) if keep.contains(b) => {
+                        let (name, _, point) = part(*b, 1.0);
                         End::body(name, point)
                     }
-                    _ => End::lever(kept),
+                    EndDef::Lever(parts) => {
+                        let kept: Vec<_> = parts
+                            .iter()
+                            .zip(weights)
+                            .filter(|((b, _), _)| keep.contains(b))
+                            .map(|((b, _), &w)| part(*b, w))
+                            .collect();
+                        if kept.is_empty() {
+                            End::Ground
+                        } else {
+                            End::lever(kept)
+                        }
+                    }
+                    _ => End::Ground,
                 }
             };
             let first = end(&m.from, &v.weights[0]);
@@ -307,16 +327,19 @@ impl SystemModel {
 }
 
 fn body_values(e: &mut Eval<'_>, b: &BodyDef) -> BodyValues {
-    let entry = format!("body `{}`", b.name);
-    let mass = e.get(&entry, &b.mass, POSITIVE);
-    let cg = e.vec3(&entry, &b.cg, None);
+    let entry = Entry {
+        kind: "body",
+        name: &b.name,
+    };
+    let mass = e.get(entry, &b.mass, POSITIVE);
+    let cg = e.vec3(entry, &b.cg, None);
     let inertia = match &b.inertia {
-        InertiaDef::Principal(p) => Matrix3::from_diagonal(&e.vec3(&entry, p, NON_NEGATIVE)),
+        InertiaDef::Principal(p) => Matrix3::from_diagonal(&e.vec3(entry, p, NON_NEGATIVE)),
         InertiaDef::Tensor(t) => {
             let mut m = Matrix3::zeros();
             for (i, row) in t.iter().enumerate() {
                 for (j, f) in row.iter().enumerate() {
-                    m[(i, j)] = e.get(&entry, f, None);
+                    m[(i, j)] = e.get(entry, f, None);
                 }
             }
             m

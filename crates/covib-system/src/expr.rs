@@ -72,6 +72,8 @@ enum Op {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Expr {
     ops: Vec<Op>,
+    /// The most values the program holds on its stack at once.
+    height: usize,
     /// The source text (empty for a plain number given as a number).
     text: String,
 }
@@ -99,6 +101,7 @@ impl Expr {
     pub fn constant(value: f64) -> Expr {
         Expr {
             ops: vec![Op::Const(value)],
+            height: 1,
             text: String::new(),
         }
     }
@@ -138,6 +141,7 @@ impl Expr {
         let mut ops = p.ops;
         fold_constants(&mut ops);
         Ok(Expr {
+            height: stack_height(&ops),
             ops,
             text: text.to_string(),
         })
@@ -183,35 +187,63 @@ impl Expr {
             [Op::Param(i)] => return values[*i],
             _ => {}
         }
-        let mut stack = [0.0f64; MAX_DEPTH + 2];
-        let mut top = 0usize;
-        for op in &self.ops {
-            match *op {
-                Op::Const(v) => {
-                    stack[top] = v;
-                    top += 1;
-                }
-                Op::Param(i) => {
-                    stack[top] = values[i];
-                    top += 1;
-                }
-                Op::Neg => stack[top - 1] = -stack[top - 1],
-                Op::Call(f) => stack[top - 1] = f.apply(stack[top - 1]),
-                Op::Add | Op::Sub | Op::Mul | Op::Div => {
-                    let b = stack[top - 1];
-                    let a = stack[top - 2];
-                    top -= 1;
-                    stack[top - 1] = match *op {
-                        Op::Add => a + b,
-                        Op::Sub => a - b,
-                        Op::Mul => a * b,
-                        _ => a / b,
-                    };
-                }
+        // a small stack for the usual short fields (no 66-entry stack to clear per call)
+        if self.height <= SMALL_STACK {
+            run::<SMALL_STACK>(&self.ops, values)
+        } else {
+            run::<{ MAX_DEPTH + 2 }>(&self.ops, values)
+        }
+    }
+}
+
+/// Stack size for fields whose program needs no more.
+const SMALL_STACK: usize = 8;
+
+/// The most values `ops` holds on the stack at once.
+fn stack_height(ops: &[Op]) -> usize {
+    let (mut top, mut most) = (0usize, 0usize);
+    for op in ops {
+        match op {
+            Op::Const(_) | Op::Param(_) => top += 1,
+            Op::Neg | Op::Call(_) => {}
+            Op::Add | Op::Sub | Op::Mul | Op::Div => top -= 1,
+        }
+        most = most.max(top);
+    }
+    most
+}
+
+/// Runs the postfix program `ops` on a stack of `N` entries (at least its height).
+#[inline(always)]
+fn run<const N: usize>(ops: &[Op], values: &[f64]) -> f64 {
+    let mut stack = [0.0f64; N];
+    let mut top = 0usize;
+    for op in ops {
+        match *op {
+            Op::Const(v) => {
+                stack[top] = v;
+                top += 1;
+            }
+            Op::Param(i) => {
+                stack[top] = values[i];
+                top += 1;
+            }
+            Op::Neg => stack[top - 1] = -stack[top - 1],
+            Op::Call(f) => stack[top - 1] = f.apply(stack[top - 1]),
+            Op::Add | Op::Sub | Op::Mul | Op::Div => {
+                let b = stack[top - 1];
+                let a = stack[top - 2];
+                top -= 1;
+                stack[top - 1] = match *op {
+                    Op::Add => a + b,
+                    Op::Sub => a - b,
+                    Op::Mul => a * b,
+                    _ => a / b,
+                };
             }
         }
-        stack[0]
     }
+    stack[0]
 }
 
 /// Replaces every operation on constants by its value, so that a field such as `"0.5 * 2"`
