@@ -292,7 +292,7 @@ impl Parameters {
                     message,
                 })
             };
-            if seen.contains(&key.name.as_str()) {
+            if seen.contains(&&*key.name) {
                 push("is given more than once; give each parameter once".into());
                 continue;
             }

@@ -9,16 +9,18 @@
 //! gives exactly the numbers of its TOML twin (a property test caught the default
 //! parser rounding the last bit).
 
+use std::borrow::Cow;
 use std::fmt;
 use std::ops::Range;
 
 /// A value of the file.
 #[derive(Debug, Clone, PartialEq)]
-pub(crate) enum Value {
-    Table(Vec<(Key, Node)>),
-    Array(Vec<Node>),
+pub(crate) enum Value<'s> {
+    Table(Vec<(Key<'s>, Node<'s>)>),
+    Array(Vec<Node<'s>>),
     Number(f64),
-    Str(String),
+    /// Borrowed from the source where the format allows (a TOML string without escapes).
+    Str(Cow<'s, str>),
     Bool(bool),
     /// A value of a kind the format has and ours does not use (a TOML date, JSON null).
     Other(&'static str),
@@ -26,19 +28,19 @@ pub(crate) enum Value {
 
 /// A value with its byte range in the source, where the format gives one.
 #[derive(Debug, Clone, PartialEq)]
-pub(crate) struct Node {
-    pub value: Value,
+pub(crate) struct Node<'s> {
+    pub value: Value<'s>,
     pub span: Option<Range<usize>>,
 }
 
 /// A table key with its byte range in the source.
 #[derive(Debug, Clone, PartialEq)]
-pub(crate) struct Key {
-    pub name: String,
+pub(crate) struct Key<'s> {
+    pub name: Cow<'s, str>,
     pub span: Option<Range<usize>>,
 }
 
-impl Value {
+impl Value<'_> {
     /// The kind of value, for messages: "a number", "a string", ...
     pub fn kind(&self) -> &'static str {
         match self {
@@ -121,23 +123,23 @@ pub(crate) struct SyntaxError {
 }
 
 /// Parses `source` into a tree.
-pub(crate) fn parse(source: &str, format: Format) -> Result<Node, SyntaxError> {
+pub(crate) fn parse(source: &str, format: Format) -> Result<Node<'_>, SyntaxError> {
     match format {
         Format::Toml => parse_toml(source),
         Format::Json => parse_json(source),
     }
 }
 
-fn parse_toml(source: &str) -> Result<Node, SyntaxError> {
+fn parse_toml(source: &str) -> Result<Node<'_>, SyntaxError> {
     use toml::de::{DeTable, DeValue};
     let doc = DeTable::parse(source).map_err(|e| SyntaxError {
         at: e.span().map(|s| position(source, s.start)),
         message: e.message().trim().to_string(),
     })?;
-    fn convert(source: &str, v: &toml::Spanned<DeValue<'_>>) -> Node {
+    fn convert<'s>(source: &'s str, v: &toml::Spanned<DeValue<'s>>) -> Node<'s> {
         let span = v.span();
         let value = match v.get_ref() {
-            DeValue::String(s) => Value::Str(s.to_string()),
+            DeValue::String(s) => Value::Str(s.clone()),
             // The parser keeps numbers as text: read the exact source text back.
             DeValue::Integer(_) | DeValue::Float(_) => toml_number(&source[span.clone()])
                 .map_or(Value::Other("a number out of range"), Value::Number),
@@ -151,12 +153,12 @@ fn parse_toml(source: &str) -> Result<Node, SyntaxError> {
             span: Some(span),
         }
     }
-    fn table(source: &str, t: &DeTable<'_>) -> Vec<(Key, Node)> {
+    fn table<'s>(source: &'s str, t: &DeTable<'s>) -> Vec<(Key<'s>, Node<'s>)> {
         t.iter()
             .map(|(k, v)| {
                 (
                     Key {
-                        name: k.get_ref().to_string(),
+                        name: k.get_ref().clone(),
                         span: Some(k.span()),
                     },
                     convert(source, v),
@@ -173,10 +175,18 @@ fn parse_toml(source: &str) -> Result<Node, SyntaxError> {
 /// A TOML integer or float from its source text (underscores, signs, `0x`/`0o`/`0b`,
 /// `inf`, `nan`).
 fn toml_number(text: &str) -> Option<f64> {
-    let t: String = text.chars().filter(|&c| c != '_').collect();
+    let t: std::borrow::Cow<'_, str> = if text.contains('_') {
+        text.chars()
+            .filter(|&c| c != '_')
+            .collect::<String>()
+            .into()
+    } else {
+        text.into()
+    };
+    let t: &str = &t;
     let (sign, body) = match t.strip_prefix('-') {
         Some(b) => (-1.0, b),
-        None => (1.0, t.strip_prefix('+').unwrap_or(&t)),
+        None => (1.0, t.strip_prefix('+').unwrap_or(t)),
     };
     for (prefix, radix) in [("0x", 16), ("0o", 8), ("0b", 2)] {
         if let Some(digits) = body.strip_prefix(prefix) {
@@ -186,7 +196,7 @@ fn toml_number(text: &str) -> Option<f64> {
     body.parse::<f64>().ok().map(|v| sign * v)
 }
 
-fn parse_json(source: &str) -> Result<Node, SyntaxError> {
+fn parse_json(source: &str) -> Result<Node<'_>, SyntaxError> {
     let mut de = serde_json::Deserializer::from_str(source);
     let node: JsonNode = serde::Deserialize::deserialize(&mut de).map_err(|e| json_error(&e))?;
     de.end().map_err(|e| json_error(&e))?;
@@ -208,9 +218,9 @@ fn json_error(e: &serde_json::Error) -> SyntaxError {
 }
 
 /// A JSON value read into a [`Node`], keeping repeated keys.
-struct JsonNode(Node);
+struct JsonNode<'de>(Node<'de>);
 
-impl<'de> serde::Deserialize<'de> for JsonNode {
+impl<'de> serde::Deserialize<'de> for JsonNode<'de> {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         d.deserialize_any(JsonVisitor)
     }
@@ -218,50 +228,59 @@ impl<'de> serde::Deserialize<'de> for JsonNode {
 
 struct JsonVisitor;
 
-fn plain(value: Value) -> JsonNode {
+fn plain(value: Value<'_>) -> JsonNode<'_> {
     JsonNode(Node { value, span: None })
 }
 
 impl<'de> serde::de::Visitor<'de> for JsonVisitor {
-    type Value = JsonNode;
+    type Value = JsonNode<'de>;
 
     fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str("a JSON value")
     }
-    fn visit_bool<E>(self, v: bool) -> Result<JsonNode, E> {
+    fn visit_bool<E>(self, v: bool) -> Result<JsonNode<'de>, E> {
         Ok(plain(Value::Bool(v)))
     }
-    fn visit_i64<E>(self, v: i64) -> Result<JsonNode, E> {
+    fn visit_i64<E>(self, v: i64) -> Result<JsonNode<'de>, E> {
         Ok(plain(Value::Number(v as f64)))
     }
-    fn visit_u64<E>(self, v: u64) -> Result<JsonNode, E> {
+    fn visit_u64<E>(self, v: u64) -> Result<JsonNode<'de>, E> {
         Ok(plain(Value::Number(v as f64)))
     }
-    fn visit_f64<E>(self, v: f64) -> Result<JsonNode, E> {
+    fn visit_f64<E>(self, v: f64) -> Result<JsonNode<'de>, E> {
         Ok(plain(Value::Number(v)))
     }
-    fn visit_str<E>(self, v: &str) -> Result<JsonNode, E> {
-        Ok(plain(Value::Str(v.to_string())))
+    fn visit_borrowed_str<E>(self, v: &'de str) -> Result<JsonNode<'de>, E> {
+        Ok(plain(Value::Str(Cow::Borrowed(v))))
     }
-    fn visit_string<E>(self, v: String) -> Result<JsonNode, E> {
-        Ok(plain(Value::Str(v)))
+    fn visit_str<E>(self, v: &str) -> Result<JsonNode<'de>, E> {
+        Ok(plain(Value::Str(Cow::Owned(v.to_string()))))
     }
-    fn visit_unit<E>(self) -> Result<JsonNode, E> {
+    fn visit_string<E>(self, v: String) -> Result<JsonNode<'de>, E> {
+        Ok(plain(Value::Str(Cow::Owned(v))))
+    }
+    fn visit_unit<E>(self) -> Result<JsonNode<'de>, E> {
         Ok(plain(Value::Other("null")))
     }
-    fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<JsonNode, A::Error> {
+    fn visit_seq<A: serde::de::SeqAccess<'de>>(
+        self,
+        mut seq: A,
+    ) -> Result<JsonNode<'de>, A::Error> {
         let mut items = Vec::new();
         while let Some(JsonNode(n)) = seq.next_element()? {
             items.push(n);
         }
         Ok(plain(Value::Array(items)))
     }
-    fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<JsonNode, A::Error> {
+    fn visit_map<A: serde::de::MapAccess<'de>>(
+        self,
+        mut map: A,
+    ) -> Result<JsonNode<'de>, A::Error> {
         let mut entries = Vec::new();
-        while let Some((k, JsonNode(v))) = map.next_entry::<String, JsonNode>()? {
+        while let Some((k, JsonNode(v))) = map.next_entry::<String, JsonNode<'de>>()? {
             entries.push((
                 Key {
-                    name: k,
+                    name: Cow::Owned(k),
                     span: None,
                 },
                 v,
@@ -316,7 +335,7 @@ mod tests {
 
     #[test]
     fn toml_and_json_give_the_same_tree_without_spans() {
-        fn strip(n: &Node) -> Node {
+        fn strip<'s>(n: &Node<'s>) -> Node<'s> {
             let value = match &n.value {
                 Value::Table(t) => Value::Table(
                     t.iter()

@@ -12,7 +12,7 @@ impl Reader<'_> {
         let (base, base_name) = match &base_node.value {
             Value::Str(s) => (
                 vec![self.body_ref(base_node, entry, "base", names)?],
-                s.clone(),
+                s.to_string(),
             ),
             Value::Array(_) => {
                 let b = self.body_list(base_node, "coupling, `base`", names)?;
@@ -68,13 +68,13 @@ impl Reader<'_> {
                         .and_then(|n| self.body_list(n, &sub_entry, names));
                     let label = match st.get("label") {
                         Some(n) => self.string(n, &sub_entry, "label"),
-                        None => Some(key.name.clone()),
+                        None => Some(key.name.to_string()),
                     };
                     (bodies, label)
                 }
                 _ => (
                     self.body_list(value, &sub_entry, names),
-                    Some(key.name.clone()),
+                    Some(key.name.to_string()),
                 ),
             };
             let (Some(bodies), Some(label)) = (bodies, label) else {
@@ -89,7 +89,7 @@ impl Reader<'_> {
                 continue;
             }
             subsystems.push(SubsystemDef {
-                name: key.name.clone(),
+                name: key.name.to_string(),
                 label,
                 bodies,
             });

@@ -106,12 +106,12 @@ struct Reader<'s> {
 
 /// A table's entries, checked for unknown and repeated keys.
 struct Table<'n> {
-    entries: &'n [(Key, Node)],
+    entries: &'n [(Key<'n>, Node<'n>)],
     at: Option<Position>,
 }
 
 impl<'n> Table<'n> {
-    fn get(&self, key: &str) -> Option<&'n Node> {
+    fn get(&self, key: &str) -> Option<&'n Node<'n>> {
         self.entries
             .iter()
             .find(|(k, _)| k.name == key)

@@ -19,13 +19,13 @@ impl Reader<'_> {
     /// `node` as a table whose keys are among `allowed`.
     pub(super) fn table<'n>(
         &mut self,
-        node: &'n Node,
+        node: &'n Node<'n>,
         entry: &str,
         allowed: &[&str],
     ) -> Option<Table<'n>> {
         let t = self.entries(node, entry)?;
         for (k, _) in t.entries {
-            if !allowed.contains(&k.name.as_str()) {
+            if !allowed.contains(&&*k.name) {
                 let at = self.pos(&k.span);
                 self.problem(
                     at,
@@ -43,7 +43,7 @@ impl Reader<'_> {
     }
 
     /// `node` as a table with any keys, each given once.
-    pub(super) fn entries<'n>(&mut self, node: &'n Node, entry: &str) -> Option<Table<'n>> {
+    pub(super) fn entries<'n>(&mut self, node: &'n Node<'n>, entry: &str) -> Option<Table<'n>> {
         let Value::Table(entries) = &node.value else {
             let at = self.pos(&node.span);
             self.problem(
@@ -74,7 +74,7 @@ impl Reader<'_> {
         t: &Table<'n>,
         key: &str,
         entry: &str,
-    ) -> Option<&'n Node> {
+    ) -> Option<&'n Node<'n>> {
         let v = t.get(key);
         if v.is_none() {
             self.problem(t.at, entry, format!("the required key `{key}` is missing"));
@@ -84,7 +84,7 @@ impl Reader<'_> {
 
     pub(super) fn string(&mut self, node: &Node, entry: &str, key: &str) -> Option<String> {
         match &node.value {
-            Value::Str(s) => Some(s.clone()),
+            Value::Str(s) => Some(s.to_string()),
             v => {
                 let at = self.pos(&node.span);
                 self.problem(
