@@ -57,8 +57,8 @@ fn analyze_table_is_for_people() {
         .filter(|l| l.split("  ").any(|c| c.trim() == "oscillatory"))
         .count();
     assert_eq!(rows, 7);
-    // The energy grid: one row per normal mode of the 15-DOF truck, each with one dominant
-    // DOF marked.
+    // The energy grid: one row per normal mode of the 15-DOF truck, each with its dominant
+    // DOF marked (two where the tandem axles share a mode equally: they are the same axle).
     let grid = t
         .split("normal modes of the whole system")
         .nth(1)
@@ -66,7 +66,16 @@ fn analyze_table_is_for_people() {
         .unwrap();
     let rows = covib_tests::mode_rows(grid);
     assert_eq!(rows.len(), 15, "{grid}");
-    assert!(rows.iter().all(|l| l.matches('*').count() == 1), "{grid}");
+    for l in &rows {
+        let starred: Vec<&str> = l
+            .split_whitespace()
+            .filter_map(|c| c.strip_prefix('*'))
+            .collect();
+        assert!(
+            starred.len() == 1 || (starred.len() == 2 && starred[0] == starred[1]),
+            "{l}"
+        );
+    }
     assert!(t.contains("static state under gravity") && t.contains("cab_mount_1"));
 }
 

@@ -361,3 +361,42 @@ fn config_over_a_system_file() {
         "{err}"
     );
 }
+
+/// The truck's middle and rear axles are the same axle on either side of the tandem's
+/// centre, so the modes in which they move in opposition share the energy equally between
+/// them: the energy grid marks both, and the mode tables name both, whichever share the
+/// rounding makes larger.
+#[test]
+fn modes_the_tandem_axles_share_equally_name_both() {
+    let o = run(&["analyze"]);
+    assert!(o.status.success());
+    let out = stdout(&o);
+    let grid_rows: Vec<&str> = out
+        .lines()
+        .filter(|l| l.contains(" |") && l.matches("*50.0").count() == 2)
+        .collect();
+    assert!(grid_rows.len() >= 2, "{out}");
+    assert!(
+        out.contains("middle_axle bounce, rear_axle bounce (50 % each)"),
+        "{out}"
+    );
+    assert!(
+        out.contains("middle_axle roll, rear_axle roll (50 % each)"),
+        "{out}"
+    );
+    // the JSON's one dominant coordinate of such a mode is the first of the two
+    let v = json(&["analyze", "--format", "json"]);
+    let tied: Vec<&Value> = v["normal_modes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|m| {
+            let e = &m["energy_pct"];
+            (e["middle_axle.z"].as_f64().unwrap_or(0.0) - 50.0).abs() < 1e-6
+        })
+        .collect();
+    assert!(!tied.is_empty());
+    for m in tied {
+        assert_eq!(m["dominant"], "middle_axle.z", "{m}");
+    }
+}

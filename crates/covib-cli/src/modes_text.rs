@@ -26,16 +26,18 @@ pub fn split(label: &str) -> (&str, &str) {
     label.rsplit_once('.').unwrap_or((label, ""))
 }
 
-/// The coordinate with the largest kinetic-energy share of a (complex) mode shape over the
-/// coordinates `labels` with mass matrix `m`, and that share (0..1).
-pub fn dominant<'a>(m: &DMatrix<f64>, labels: &'a [String], mode: &Mode) -> (&'a str, f64) {
+/// The coordinates with the largest kinetic-energy share of a (complex) mode shape over the
+/// coordinates `labels` with mass matrix `m`, and that share (0..1): the first of them, then
+/// any that tie with it (see [`tied`]), in coordinate order.
+pub fn dominant<'a>(m: &DMatrix<f64>, labels: &'a [String], mode: &Mode) -> (Vec<&'a str>, f64) {
     let e = complex_energy_shares(m, &mode.shape);
-    let (j, share) = e
+    let top = tied(&e);
+    let share = top.first().map_or(0.0, |&j| e[j]);
+    let names = top
         .iter()
-        .enumerate()
-        .max_by(|a, b| a.1.total_cmp(b.1))
-        .map_or((0, 0.0), |(j, s)| (j, *s));
-    (labels.get(j).map_or("", String::as_str), share)
+        .map(|&j| labels.get(j).map_or("", String::as_str))
+        .collect();
+    (names, share)
 }
 
 /// The JSON of a mode of a first-order form (`D_coupled`, or the whole system's).
@@ -46,8 +48,8 @@ pub fn mode_json(m: &DMatrix<f64>, labels: &[String], mode: &Mode) -> serde_json
         "oscillatory": mode.oscillatory,
         "eigenvalue": { "re": mode.eigenvalue.re, "im": mode.eigenvalue.im },
     });
-    let (label, share) = dominant(m, labels, mode);
-    let (body, dof) = split(label);
+    let (labels, share) = dominant(m, labels, mode);
+    let (body, dof) = split(labels.first().copied().unwrap_or(""));
     v["dominant"] = serde_json::json!({
         "body": body,
         "dof": dof,
@@ -75,8 +77,15 @@ pub fn mode_table(m: &DMatrix<f64>, labels: &[String], modes: &[Mode]) -> String
         &[true, true, true, false, true, false],
     );
     for (i, mode) in modes.iter().enumerate() {
-        let (label, share) = dominant(m, labels, mode);
-        let (body, dof) = split(label);
+        let (top, share) = dominant(m, labels, mode);
+        let motions: Vec<String> = top
+            .iter()
+            .map(|l| {
+                let (body, dof) = split(l);
+                format!("{body} {}", motion(dof))
+            })
+            .collect();
+        let each = if top.len() > 1 { " each" } else { "" };
         t.row(vec![
             (i + 1).to_string(),
             covib_format::sig(mode.frequency_hz, 4),
@@ -89,23 +98,30 @@ pub fn mode_table(m: &DMatrix<f64>, labels: &[String], modes: &[Mode]) -> String
             .into(),
             mode.time_constant
                 .map_or(String::new(), |t| covib_format::sig(t, 3)),
-            format!("{body} {} ({:.0} %)", motion(dof), 100.0 * share),
+            format!("{} ({:.0} %{each})", motions.join(", "), 100.0 * share),
         ]);
     }
     t.render()
 }
 
-/// The index of the largest entry.
+/// The index of the largest entry; of entries that tie (see [`tied`]), the first.
 pub fn argmax(v: &[f64]) -> usize {
-    v.iter()
-        .enumerate()
-        .max_by(|a, b| a.1.total_cmp(b.1))
-        .map_or(0, |(j, _)| j)
+    tied(v).first().copied().unwrap_or(0)
+}
+
+/// The indices of the entries equal to the largest up to rounding (within `1e-9` of it,
+/// relatively), in order. A mode that two symmetric coordinates share equally (the tandem
+/// axles of a truck bouncing in opposition) gives both, so the dominant coordinate does not
+/// hang on the last bit of a computed share.
+pub fn tied(v: &[f64]) -> Vec<usize> {
+    let max = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let floor = max - 1e-9 * max.abs();
+    (0..v.len()).filter(|&j| v[j] >= floor).collect()
 }
 
 /// The normal modes' kinetic-energy distribution as a compact grid: one row per mode, one
 /// column per DOF grouped under its body, percentages to 0.1, `.` below 0.05 %, the dominant
-/// DOF of each mode marked `*`.
+/// DOF of each mode marked `*` (each of them where two tie, see [`tied`]).
 pub fn energy_grid(labels: &[String], modes: &[NormalMode]) -> String {
     const W: usize = 6;
     // Groups of consecutive coordinates of one body.
@@ -135,7 +151,7 @@ pub fn energy_grid(labels: &[String], modes: &[NormalMode]) -> String {
     out.push_str(head2.trim_end());
     out.push('\n');
     for (j, mode) in modes.iter().enumerate() {
-        let top = argmax(&mode.energy_pct);
+        let top = tied(&mode.energy_pct);
         let mut line = format!(
             "{:>4}  {:>8}",
             j + 1,
@@ -151,7 +167,11 @@ pub fn energy_grid(labels: &[String], modes: &[NormalMode]) -> String {
                 } else {
                     format!("{e:.1}")
                 };
-                let cell = if k == top { format!("*{cell}") } else { cell };
+                let cell = if top.contains(&k) {
+                    format!("*{cell}")
+                } else {
+                    cell
+                };
                 line.push_str(&format!("{cell:>W$} "));
                 k += 1;
             }
@@ -160,4 +180,23 @@ pub fn energy_grid(labels: &[String], modes: &[NormalMode]) -> String {
         out.push('\n');
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Shares equal up to rounding tie, whichever carries the larger last bit; the first
+    /// of them is the dominant one. A real difference does not tie.
+    #[test]
+    fn ties_are_rounding_level_and_the_first_wins() {
+        let half = 0.5f64;
+        let up = f64::from_bits(half.to_bits() + 3);
+        assert_eq!(tied(&[0.1, half, up]), vec![1, 2]);
+        assert_eq!(argmax(&[0.1, half, up]), 1);
+        assert_eq!(argmax(&[0.1, up, half]), 1);
+        assert_eq!(tied(&[0.5, 0.5 + 1e-6, 0.1]), vec![1]);
+        assert_eq!(argmax(&[]), 0);
+        assert_eq!(argmax(&[f64::NAN, 2.0]), 1);
+    }
 }
