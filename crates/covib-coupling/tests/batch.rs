@@ -49,12 +49,32 @@ fn assert_close(got: &[f64], want: &[f64], tol: f64, what: &str) {
     }
 }
 
+/// The first-order bound on the relative error of `‖H‖₂` from a backward-stable solve,
+/// `ε κ` with `κ = 2‖D‖_F ‖H(D)‖₂` (the Lyapunov operator's condition estimate), the
+/// largest over `D_coupled` and the `D − A_i` of the design.
+fn conditioning_tolerance(asm: &Assembly, basis: &str, sprung: &[&str]) -> f64 {
+    let ss = StateSpace::new(asm, basis, sprung).unwrap();
+    let d = ss.d_coupled();
+    let kappa = |m: &nalgebra::DMatrix<f64>| 2.0 * m.norm() * kronecker_norm(m);
+    let worst = (0..ss.n_couplings())
+        .map(|i| kappa(&(d - ss.a(i).unwrap())))
+        .fold(kappa(d), f64::max);
+    f64::EPSILON * worst
+}
+
 /// Checks a batch against `analyze`, design by design, and the first `oracle` designs
-/// against the Kronecker solve too (it costs `O(n⁶)`).
-fn check_batch(asms: &[Assembly], basis: &str, sprung: &[&str], oracle: usize, tol: f64) {
+/// against the Kronecker solve too (it costs `O(n⁶)`), `λ` within `tol(design)` relative.
+fn check_batch(
+    asms: &[Assembly],
+    basis: &str,
+    sprung: &[&str],
+    oracle: usize,
+    tol: &dyn Fn(&Assembly) -> f64,
+) {
     let got = batch(asms, basis, sprung);
     assert_eq!(got.len(), asms.len());
     for (k, (asm, got)) in asms.iter().zip(&got).enumerate() {
+        let tol = tol(asm);
         let want = single(asm, basis, sprung).unwrap();
         let got = got.as_ref().unwrap();
         let g: Vec<u64> = got.gamma.iter().map(|v| v.to_bits()).collect();
@@ -86,7 +106,9 @@ fn trucks_match_analyze_and_the_kronecker_solve() {
         .map(|k| truck_with(0.6 + 0.1 * k as f64, 0.5 + 0.25 * k as f64))
         .chain([truck()])
         .collect();
-    check_batch(&asms, "chassis", &["cab", "carriage"], asms.len(), 1e-11);
+    check_batch(&asms, "chassis", &["cab", "carriage"], asms.len(), &|_| {
+        1e-11
+    });
 }
 
 #[test]
@@ -102,7 +124,7 @@ fn body_chains_of_every_size_match() {
             &basis,
             &sprung,
             if bodies < 6 { 5 } else { 1 },
-            1e-11,
+            &|_| 1e-11,
         );
     }
 }
@@ -111,14 +133,18 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(12))]
 
     /// Random layouts of mixed body sizes, several per batch. Their damping ratios reach
-    /// about 4·10⁻³, where the condition number of `H` is about 4·10⁶ and the Schur path
-    /// and the Kronecker solve themselves differ by 4·10⁻¹¹ relative (seed
-    /// 16614462192499621258): hence 1e-9 here.
+    /// 10⁻³ and below, where the three solves (batch, Schur path, Kronecker) differ by up
+    /// to 1.4·10⁻⁹ relative: at seed 12930388768563821996 (nb 1, sizes 2 and 3, six
+    /// designs) design 4 has ζ_min = 1.2·10⁻³, `εκ` = 6·10⁻⁷, batch − Kronecker 3.9·10⁻¹⁰
+    /// and Schur − Kronecker 1.0·10⁻⁹, so a fixed 1e-9 failed on the reference path's own
+    /// error. Hence the first-order bound `εκ` of [`conditioning_tolerance`], never below
+    /// 1e-11 (well-damped designs are held to that).
     #[test]
     fn random_layouts_match(seed in any::<u64>(), nb in 1usize..4, n1 in 1usize..4, n2 in 1usize..4, count in 1usize..7) {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let asms: Vec<Assembly> = (0..count).map(|_| random_layout(&mut rng, nb, &[n1, n2])).collect();
-        check_batch(&asms, "basis", &["s0", "s1"], asms.len(), 1e-9);
+        let tol = |a: &Assembly| conditioning_tolerance(a, "basis", &["s0", "s1"]).max(1e-11);
+        check_batch(&asms, "basis", &["s0", "s1"], asms.len(), &tol);
     }
 }
 
@@ -201,4 +227,16 @@ fn output_has_the_length_of_the_batch() {
     assert!(out.is_empty());
     an.analyze_batch(&[truck()], "chassis", &["cab", "carriage"], &mut out);
     assert_eq!(out.len(), 1);
+}
+
+/// The layout the property test above failed on with a fixed 1e-9 (its design 4 has
+/// ζ_min = 1.2·10⁻³): every design within its conditioning bound.
+#[test]
+fn a_lightly_damped_random_layout_stays_within_its_conditioning_bound() {
+    let mut rng = ChaCha8Rng::seed_from_u64(12930388768563821996);
+    let asms: Vec<Assembly> = (0..6)
+        .map(|_| random_layout(&mut rng, 1, &[2, 3]))
+        .collect();
+    let tol = |a: &Assembly| conditioning_tolerance(a, "basis", &["s0", "s1"]).max(1e-11);
+    check_batch(&asms, "basis", &["s0", "s1"], asms.len(), &tol);
 }
