@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{random_layout, truck, truck_with};
+use common::{conditioning_tolerance, random_layout, truck, truck_with};
 use covib_coupling::{Analyzer, Coefficients, StateSpace};
 use covib_mount::Assembly;
 use covib_testkit::kronecker_norm;
@@ -47,19 +47,6 @@ fn assert_close(got: &[f64], want: &[f64], tol: f64, what: &str) {
     for (g, w) in got.iter().zip(want) {
         assert!((g - w).abs() <= tol * w.abs(), "{what}: {g} vs {w}");
     }
-}
-
-/// The first-order bound on the relative error of `‖H‖₂` from a backward-stable solve,
-/// `ε κ` with `κ = 2‖D‖_F ‖H(D)‖₂` (the Lyapunov operator's condition estimate), the
-/// largest over `D_coupled` and the `D − A_i` of the design.
-fn conditioning_tolerance(asm: &Assembly, basis: &str, sprung: &[&str]) -> f64 {
-    let ss = StateSpace::new(asm, basis, sprung).unwrap();
-    let d = ss.d_coupled();
-    let kappa = |m: &nalgebra::DMatrix<f64>| 2.0 * m.norm() * kronecker_norm(m);
-    let worst = (0..ss.n_couplings())
-        .map(|i| kappa(&(d - ss.a(i).unwrap())))
-        .fold(kappa(d), f64::max);
-    f64::EPSILON * worst
 }
 
 /// Checks a batch against `analyze`, design by design, and the first `oracle` designs

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{random_hurwitz, random_layout};
+use common::{conditioning_tolerance, random_hurwitz, random_layout};
 use covib_coupling::{Analyzer, LyapunovWorkspace, StateSpace, inspection_matrix, inspection_norm};
 use covib_mount::Assembly;
 use nalgebra::{DMatrix, DVector};
@@ -43,11 +43,14 @@ proptest! {
         let mut an = Analyzer::new();
         let a = an.analyze(&asm, "basis", &["s0", "s1"]).unwrap();
         let b = an.analyze(&flipped, "basis", &["s0", "s1"]).unwrap();
+        // λ to 1e-9, or to the first-order bound εκ where a lightly damped layout makes it
+        // larger (see tests/batch.rs)
+        let tol = conditioning_tolerance(&asm, "basis", &["s0", "s1"]).max(1e-9);
         prop_assert!(close(&a.gamma, &b.gamma, 1e-12));
-        prop_assert!(close(&a.lambda, &b.lambda, 1e-9));
+        prop_assert!(close(&a.lambda, &b.lambda, tol));
         let ss = StateSpace::new(&flipped, "basis", &["s0", "s1"]).unwrap();
         prop_assert!(close(&ss.coupling_coefficients(), &a.gamma, 1e-12));
-        prop_assert!(close(&ss.attenuation_coefficients().unwrap(), &a.lambda, 1e-9));
+        prop_assert!(close(&ss.attenuation_coefficients().unwrap(), &a.lambda, tol));
     }
 
     #[test]
@@ -61,9 +64,10 @@ proptest! {
         let mut an = Analyzer::new();
         let base = an.analyze(&asm, "basis", &names).unwrap();
         let other = an.analyze(&asm, "basis", &listed).unwrap();
+        let tol = conditioning_tolerance(&asm, "basis", &names).max(1e-9);
         for (k, &i) in order.iter().enumerate() {
             prop_assert!((other.gamma[k] - base.gamma[i]).abs() <= 1e-12 * base.gamma[i]);
-            prop_assert!((other.lambda[k] - base.lambda[i]).abs() <= 1e-9 * base.lambda[i]);
+            prop_assert!((other.lambda[k] - base.lambda[i]).abs() <= tol * base.lambda[i]);
         }
     }
 

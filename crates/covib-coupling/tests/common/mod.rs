@@ -2,7 +2,9 @@
 //! covib-testkit's Kronecker form).
 #![allow(dead_code)]
 
+use covib_coupling::StateSpace;
 use covib_mount::Assembly;
+use covib_testkit::kronecker_norm;
 pub use covib_testkit::systems::{add_mount, assembly};
 use nalgebra::DMatrix;
 use rand::Rng;
@@ -153,4 +155,17 @@ pub fn random_hurwitz(rng: &mut ChaCha8Rng, n: usize, shift: f64) -> DMatrix<f64
 /// Relative difference `‖a - b‖_F / ‖b‖_F`.
 pub fn rel(a: &DMatrix<f64>, b: &DMatrix<f64>) -> f64 {
     (a - b).norm() / b.norm()
+}
+
+/// The first-order bound on the relative error of `‖H‖₂` from a backward-stable solve,
+/// `ε κ` with `κ = 2‖D‖_F ‖H(D)‖₂` (the Lyapunov operator's condition estimate), the
+/// largest over `D_coupled` and the `D − A_i` of the design.
+pub fn conditioning_tolerance(asm: &Assembly, basis: &str, sprung: &[&str]) -> f64 {
+    let ss = StateSpace::new(asm, basis, sprung).unwrap();
+    let d = ss.d_coupled();
+    let kappa = |m: &DMatrix<f64>| 2.0 * m.norm() * kronecker_norm(m);
+    let worst = (0..ss.n_couplings())
+        .map(|i| kappa(&(d - ss.a(i).unwrap())))
+        .fold(kappa(d), f64::max);
+    f64::EPSILON * worst
 }
