@@ -48,8 +48,8 @@ pub fn mode_json(m: &DMatrix<f64>, labels: &[String], mode: &Mode) -> serde_json
         "oscillatory": mode.oscillatory,
         "eigenvalue": { "re": mode.eigenvalue.re, "im": mode.eigenvalue.im },
     });
-    let (labels, share) = dominant(m, labels, mode);
-    let (body, dof) = split(labels.first().copied().unwrap_or(""));
+    let (top, share) = dominant(m, labels, mode);
+    let (body, dof) = split(top.first().copied().unwrap_or(""));
     v["dominant"] = serde_json::json!({
         "body": body,
         "dof": dof,

@@ -3,6 +3,14 @@
 
 use covib_system::{Format, GRAVITY, SystemModel, read};
 
+/// Every shipped example.
+const EXAMPLES: [&str; 4] = [
+    "truck.toml",
+    "powertrain.toml",
+    "two_stage.toml",
+    "bus.toml",
+];
+
 fn example(name: &str) -> SystemModel {
     let path = format!(
         "{}/../../examples/systems/{name}",
@@ -48,12 +56,7 @@ fn ground_reaction_balances_the_weight(m: &SystemModel) {
 
 #[test]
 fn every_example_reads_and_balances() {
-    for name in [
-        "truck.toml",
-        "powertrain.toml",
-        "two_stage.toml",
-        "bus.toml",
-    ] {
+    for name in EXAMPLES {
         let m = example(name);
         ground_reaction_balances_the_weight(&m);
         let a = m.analyze(&m.parameters.baseline()).unwrap();
@@ -181,12 +184,7 @@ fn batched_coefficients_agree_with_one_design_at_a_time() {
 fn damped_modes_satisfy_the_second_order_eigen_equation() {
     use nalgebra::DMatrix;
     use num_complex::Complex64;
-    for name in [
-        "truck.toml",
-        "powertrain.toml",
-        "two_stage.toml",
-        "bus.toml",
-    ] {
+    for name in EXAMPLES {
         let m = example(name);
         let ev = m.evaluate(&m.parameters.baseline()).unwrap();
         let asm = m.mount_system(&ev).unwrap().assemble().unwrap();

@@ -266,6 +266,18 @@ mod tests {
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
+    /// The kernel on the `LANES` matrices `ms`: the inverses (lane matrix), `log₂|det|`
+    /// and the lanes that met no zero or non-finite pivot.
+    fn invert(ms: &[DMatrix<f64>]) -> (Vec<Lane>, Lane, [bool; LANES]) {
+        let m = ms[0].nrows();
+        let mut a = lanes_of(ms);
+        let mut piv = vec![[0usize; LANES]; m];
+        let mut work = vec![[0.0; LANES]; 4 * m];
+        let (mut logdet, mut ok) = ([0.0; LANES], [false; LANES]);
+        gauss_jordan_inverse(&mut a, m, &mut piv, &mut work, &mut logdet, &mut ok);
+        (a, logdet, ok)
+    }
+
     /// Inverses against nalgebra's LU, `log₂|det|` against its determinant, on seeded
     /// random matrices where the lanes pivot alike and where they do not (a permuted copy
     /// in one lane), and a singular lane that does not spoil the others.
@@ -278,11 +290,7 @@ mod tests {
                 .collect();
             // lane 1: lane 0 with its rows reversed (different pivots, same |det|)
             ms[1] = DMatrix::from_fn(m, m, |i, j| ms[0][(m - 1 - i, j)]);
-            let mut a = lanes_of(&ms);
-            let mut piv = vec![[0usize; LANES]; m];
-            let mut work = vec![[0.0; LANES]; 4 * m];
-            let (mut logdet, mut ok) = ([0.0; LANES], [false; LANES]);
-            gauss_jordan_inverse(&mut a, m, &mut piv, &mut work, &mut logdet, &mut ok);
+            let (a, logdet, ok) = invert(&ms);
             for (l, ml) in ms.iter().enumerate() {
                 assert!(ok[l]);
                 let want = ml.clone().try_inverse().unwrap();
@@ -305,17 +313,9 @@ mod tests {
         );
         let mut ms = vec![good.clone(); LANES];
         ms[2] = DMatrix::zeros(m, m);
-        let mut a = lanes_of(&ms);
-        let mut piv = vec![[0usize; LANES]; m];
-        let mut work = vec![[0.0; LANES]; 4 * m];
-        let (mut logdet, mut ok) = ([0.0; LANES], [false; LANES]);
-        gauss_jordan_inverse(&mut a, m, &mut piv, &mut work, &mut logdet, &mut ok);
+        let (a, _, ok) = invert(&ms);
         assert_eq!(ok, std::array::from_fn(|l| l != 2));
-        let alone = {
-            let mut a = lanes_of(&vec![good.clone(); LANES]);
-            gauss_jordan_inverse(&mut a, m, &mut piv, &mut work, &mut logdet, &mut ok);
-            lane(&a, m, 0)
-        };
+        let alone = lane(&invert(&vec![good.clone(); LANES]).0, m, 0);
         assert_eq!(lane(&a, m, 3), alone);
     }
 
@@ -357,9 +357,9 @@ mod tests {
         }
     }
 
-    /// The paired kernel gives the bits of the textbook
-    /// elimination one step at a time, for every size up to 14 and the systems' sizes, with
-    /// lanes that pivot differently (each lane a differently row-permuted matrix).
+    /// The paired kernel gives the bits of the textbook elimination one step at a time, for
+    /// every size up to 14 and the systems' sizes, with lanes that pivot differently (each
+    /// lane a differently row-permuted matrix).
     #[test]
     fn gauss_jordan_is_the_one_step_elimination_to_the_bit() {
         let mut rng = ChaCha8Rng::seed_from_u64(3);
@@ -370,11 +370,7 @@ mod tests {
                     DMatrix::from_fn(m, m, |i, j| base[((i + 3 * l) % m, j)] + l as f64 * 0.01)
                 })
                 .collect();
-            let mut a = lanes_of(&ms);
-            let mut piv = vec![[0usize; LANES]; m];
-            let mut work = vec![[0.0; LANES]; 4 * m];
-            let (mut logdet, mut ok) = ([0.0; LANES], [false; LANES]);
-            gauss_jordan_inverse(&mut a, m, &mut piv, &mut work, &mut logdet, &mut ok);
+            let (a, _, _) = invert(&ms);
             for (l, ml) in ms.iter().enumerate() {
                 let mut want = ml.as_slice().to_vec();
                 one_step_at_a_time(&mut want, m);
