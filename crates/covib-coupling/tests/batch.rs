@@ -6,10 +6,9 @@
 
 mod common;
 
-use common::{conditioning_tolerance, random_layout, truck, truck_with};
-use covib_coupling::{Analyzer, Coefficients, StateSpace};
+use common::{KroneckerNorms, random_layout, truck, truck_with};
+use covib_coupling::{Analyzer, Coefficients};
 use covib_mount::Assembly;
-use covib_testkit::kronecker_norm;
 use covib_testkit::systems::{body_chain, chain_names};
 use proptest::prelude::*;
 use rand::SeedableRng;
@@ -32,16 +31,6 @@ fn single(asm: &Assembly, basis: &str, sprung: &[&str]) -> Outcome {
         .map_err(|e| e.to_string())
 }
 
-/// `λ_i = ‖H(D)‖₂ / ‖H(D − A_i)‖₂` (eq 30) by the Kronecker oracle.
-fn kronecker_lambda(asm: &Assembly, basis: &str, sprung: &[&str]) -> Vec<f64> {
-    let ss = StateSpace::new(asm, basis, sprung).unwrap();
-    let d = ss.d_coupled();
-    let h = kronecker_norm(d);
-    (0..ss.n_couplings())
-        .map(|i| h / kronecker_norm(&(d - ss.a(i).unwrap())))
-        .collect()
-}
-
 fn assert_close(got: &[f64], want: &[f64], tol: f64, what: &str) {
     assert_eq!(got.len(), want.len(), "{what}");
     for (g, w) in got.iter().zip(want) {
@@ -49,19 +38,26 @@ fn assert_close(got: &[f64], want: &[f64], tol: f64, what: &str) {
     }
 }
 
+/// The relative tolerance on `λ`.
+#[derive(Clone, Copy)]
+enum Tol {
+    Fixed(f64),
+    /// The design's conditioning bound `εκ`, never below 1e-11 (needs the oracle).
+    Conditioning,
+}
+
 /// Checks a batch against `analyze`, design by design, and the first `oracle` designs
-/// against the Kronecker solve too (it costs `O(n⁶)`), `λ` within `tol(design)` relative.
-fn check_batch(
-    asms: &[Assembly],
-    basis: &str,
-    sprung: &[&str],
-    oracle: usize,
-    tol: &dyn Fn(&Assembly) -> f64,
-) {
+/// against the Kronecker solve too (it costs `O(n⁶)`).
+fn check_batch(asms: &[Assembly], basis: &str, sprung: &[&str], oracle: usize, tol: Tol) {
     let got = batch(asms, basis, sprung);
     assert_eq!(got.len(), asms.len());
     for (k, (asm, got)) in asms.iter().zip(&got).enumerate() {
-        let tol = tol(asm);
+        let kron = (k < oracle).then(|| KroneckerNorms::of(asm, basis, sprung));
+        let tol = match (tol, &kron) {
+            (Tol::Fixed(t), _) => t,
+            (Tol::Conditioning, Some(kron)) => kron.conditioning_tolerance().max(1e-11),
+            (Tol::Conditioning, None) => panic!("design {k}: the conditioning needs the oracle"),
+        };
         let want = single(asm, basis, sprung).unwrap();
         let got = got.as_ref().unwrap();
         let g: Vec<u64> = got.gamma.iter().map(|v| v.to_bits()).collect();
@@ -73,11 +69,10 @@ fn check_batch(
             tol,
             &format!("design {k}: λ vs Schur"),
         );
-        if k < oracle {
-            let want = kronecker_lambda(asm, basis, sprung);
+        if let Some(kron) = kron {
             assert_close(
                 &got.lambda,
-                &want,
+                &kron.lambda(),
                 tol,
                 &format!("design {k}: λ vs Kronecker"),
             );
@@ -93,9 +88,13 @@ fn trucks_match_analyze_and_the_kronecker_solve() {
         .map(|k| truck_with(0.6 + 0.1 * k as f64, 0.5 + 0.25 * k as f64))
         .chain([truck()])
         .collect();
-    check_batch(&asms, "chassis", &["cab", "carriage"], asms.len(), &|_| {
-        1e-11
-    });
+    check_batch(
+        &asms,
+        "chassis",
+        &["cab", "carriage"],
+        asms.len(),
+        Tol::Fixed(1e-11),
+    );
 }
 
 #[test]
@@ -111,7 +110,7 @@ fn body_chains_of_every_size_match() {
             &basis,
             &sprung,
             if bodies < 6 { 5 } else { 1 },
-            &|_| 1e-11,
+            Tol::Fixed(1e-11),
         );
     }
 }
@@ -124,14 +123,14 @@ proptest! {
     /// to 1.4·10⁻⁹ relative: at seed 12930388768563821996 (nb 1, sizes 2 and 3, six
     /// designs) design 4 has ζ_min = 1.2·10⁻³, `εκ` = 6·10⁻⁷, batch − Kronecker 3.9·10⁻¹⁰
     /// and Schur − Kronecker 1.0·10⁻⁹, so a fixed 1e-9 failed on the reference path's own
-    /// error. Hence the first-order bound `εκ` of [`conditioning_tolerance`], never below
-    /// 1e-11 (well-damped designs are held to that).
+    /// error (proptest replays that case first, from `batch.proptest-regressions`). Hence
+    /// the first-order bound `εκ` ([`KroneckerNorms::conditioning_tolerance`]), never below 1e-11
+    /// (well-damped designs are held to that).
     #[test]
     fn random_layouts_match(seed in any::<u64>(), nb in 1usize..4, n1 in 1usize..4, n2 in 1usize..4, count in 1usize..7) {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let asms: Vec<Assembly> = (0..count).map(|_| random_layout(&mut rng, nb, &[n1, n2])).collect();
-        let tol = |a: &Assembly| conditioning_tolerance(a, "basis", &["s0", "s1"]).max(1e-11);
-        check_batch(&asms, "basis", &["s0", "s1"], asms.len(), &tol);
+        check_batch(&asms, "basis", &["s0", "s1"], asms.len(), Tol::Conditioning);
     }
 }
 
@@ -214,16 +213,4 @@ fn output_has_the_length_of_the_batch() {
     assert!(out.is_empty());
     an.analyze_batch(&[truck()], "chassis", &["cab", "carriage"], &mut out);
     assert_eq!(out.len(), 1);
-}
-
-/// The layout the property test above failed on with a fixed 1e-9 (its design 4 has
-/// ζ_min = 1.2·10⁻³): every design within its conditioning bound.
-#[test]
-fn a_lightly_damped_random_layout_stays_within_its_conditioning_bound() {
-    let mut rng = ChaCha8Rng::seed_from_u64(12930388768563821996);
-    let asms: Vec<Assembly> = (0..6)
-        .map(|_| random_layout(&mut rng, 1, &[2, 3]))
-        .collect();
-    let tol = |a: &Assembly| conditioning_tolerance(a, "basis", &["s0", "s1"]).max(1e-11);
-    check_batch(&asms, "basis", &["s0", "s1"], asms.len(), &tol);
 }

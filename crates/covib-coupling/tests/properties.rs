@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{conditioning_tolerance, random_hurwitz, random_layout};
+use common::{KroneckerNorms, random_hurwitz, random_layout};
 use covib_coupling::{Analyzer, LyapunovWorkspace, StateSpace, inspection_matrix, inspection_norm};
 use covib_mount::Assembly;
 use nalgebra::{DMatrix, DVector};
@@ -45,7 +45,9 @@ proptest! {
         let b = an.analyze(&flipped, "basis", &["s0", "s1"]).unwrap();
         // λ to 1e-9, or to the first-order bound εκ where a lightly damped layout makes it
         // larger (see tests/batch.rs)
-        let tol = conditioning_tolerance(&asm, "basis", &["s0", "s1"]).max(1e-9);
+        let tol = KroneckerNorms::of(&asm, "basis", &["s0", "s1"])
+            .conditioning_tolerance()
+            .max(1e-9);
         prop_assert!(close(&a.gamma, &b.gamma, 1e-12));
         prop_assert!(close(&a.lambda, &b.lambda, tol));
         let ss = StateSpace::new(&flipped, "basis", &["s0", "s1"]).unwrap();
@@ -64,7 +66,9 @@ proptest! {
         let mut an = Analyzer::new();
         let base = an.analyze(&asm, "basis", &names).unwrap();
         let other = an.analyze(&asm, "basis", &listed).unwrap();
-        let tol = conditioning_tolerance(&asm, "basis", &names).max(1e-9);
+        let tol = KroneckerNorms::of(&asm, "basis", &names)
+            .conditioning_tolerance()
+            .max(1e-9);
         for (k, &i) in order.iter().enumerate() {
             prop_assert!((other.gamma[k] - base.gamma[i]).abs() <= 1e-12 * base.gamma[i]);
             prop_assert!((other.lambda[k] - base.lambda[i]).abs() <= tol * base.lambda[i]);

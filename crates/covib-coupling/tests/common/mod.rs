@@ -157,15 +157,36 @@ pub fn rel(a: &DMatrix<f64>, b: &DMatrix<f64>) -> f64 {
     (a - b).norm() / b.norm()
 }
 
-/// The first-order bound on the relative error of `‖H‖₂` from a backward-stable solve,
-/// `ε κ` with `κ = 2‖D‖_F ‖H(D)‖₂` (the Lyapunov operator's condition estimate), the
-/// largest over `D_coupled` and the `D − A_i` of the design.
-pub fn conditioning_tolerance(asm: &Assembly, basis: &str, sprung: &[&str]) -> f64 {
-    let ss = StateSpace::new(asm, basis, sprung).unwrap();
-    let d = ss.d_coupled();
-    let kappa = |m: &DMatrix<f64>| 2.0 * m.norm() * kronecker_norm(m);
-    let worst = (0..ss.n_couplings())
-        .map(|i| kappa(&(d - ss.a(i).unwrap())))
-        .fold(kappa(d), f64::max);
-    f64::EPSILON * worst
+/// `‖H‖₂` by the Kronecker solve for `D_coupled` and then each `D − A_i` of a design, each
+/// with `κ = 2‖D‖_F ‖H(D)‖₂`, the Lyapunov operator's condition estimate.
+pub struct KroneckerNorms {
+    /// `(‖H‖₂, κ)`, `D_coupled` first.
+    pub norms: Vec<(f64, f64)>,
+}
+
+impl KroneckerNorms {
+    pub fn of(asm: &Assembly, basis: &str, sprung: &[&str]) -> Self {
+        let ss = StateSpace::new(asm, basis, sprung).unwrap();
+        let d = ss.d_coupled();
+        let one = |m: &DMatrix<f64>| {
+            let h = kronecker_norm(m);
+            (h, 2.0 * m.norm() * h)
+        };
+        let norms = std::iter::once(one(d))
+            .chain((0..ss.n_couplings()).map(|i| one(&(d - ss.a(i).unwrap()))))
+            .collect();
+        KroneckerNorms { norms }
+    }
+
+    /// `λ_i = ‖H(D)‖₂ / ‖H(D − A_i)‖₂` (eq 30).
+    pub fn lambda(&self) -> Vec<f64> {
+        let h = self.norms[0].0;
+        self.norms[1..].iter().map(|(hi, _)| h / hi).collect()
+    }
+
+    /// The first-order bound on the relative error of `‖H‖₂` from a backward-stable solve,
+    /// `ε κ`, the largest over the design's matrices.
+    pub fn conditioning_tolerance(&self) -> f64 {
+        f64::EPSILON * self.norms.iter().map(|n| n.1).fold(0.0, f64::max)
+    }
 }
