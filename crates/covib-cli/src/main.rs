@@ -59,7 +59,7 @@ enum Command {
     Merge(merge::Args),
     /// An ISO 8608 two-track road profile.
     Road(road::Args),
-    /// The 15-DOF time response on an ISO 8608 road.
+    /// The ride of a system on an ISO 8608 road: time and frequency-domain response.
     Simulate(simulate::Args),
 }
 
