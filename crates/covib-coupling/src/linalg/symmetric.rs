@@ -92,10 +92,11 @@ fn tridiagonalize_impl(
     d[n - 1] = a[(n - 1) * n + n - 1];
 }
 
-/// The largest eigenvalue of the symmetric tridiagonal matrix with diagonal `d` and
-/// subdiagonal `e[..n − 1]` (`n = d.len()`, `e` at least `n` long).
-pub(crate) fn max_eigenvalue_tridiagonal(d: &[f64], e: &[f64]) -> f64 {
-    max_eigenvalue_tridiagonal_impl(d, e)
+crate::simd::dispatch! {
+    /// The largest eigenvalue of the symmetric tridiagonal matrix with diagonal `d` and
+    /// subdiagonal `e[..n − 1]` (`n = d.len()`, `e` at least `n` long). Built with FMA where
+    /// the CPU has it: without, every `mul_add` of Laguerre's sums is a call to libm's `fma`.
+    pub(crate) fn max_eigenvalue_tridiagonal(d: &[f64], e: &[f64]) -> f64 = max_eigenvalue_tridiagonal_impl;
 }
 
 /// The number of eigenvalues below `x` of the symmetric tridiagonal matrix with diagonal
