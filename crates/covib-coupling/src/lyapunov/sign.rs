@@ -106,7 +106,7 @@ impl SignBatch {
         }
         if self.s.len() < m {
             self.piv.resize(m, [0; LANES]);
-            self.gj_work.resize(4 * m, [0.0; LANES]);
+            self.gj_work.resize(2 * m, [0.0; LANES]);
             self.s.resize(m, [1.0; LANES]);
             self.inv_s.resize(m, [1.0; LANES]);
             for b in [&mut self.v, &mut self.p, &mut self.diag, &mut self.offdiag] {
@@ -162,9 +162,10 @@ impl SignBatch {
         let mut scaled = [true; LANES];
         let mut state = [Lane3::Running; LANES];
         self.steps = 0;
+        self.inv[..mm].copy_from_slice(&self.a[..mm]);
         for _ in 0..MAX_STEPS {
             self.steps += 1;
-            self.inv[..mm].copy_from_slice(&self.a[..mm]);
+            // inv holds A_k here (step_a writes it there), and is inverted in place
             let (mut log2_det, mut ok) = ([0.0; LANES], [true; LANES]);
             gauss_jordan_inverse(
                 &mut self.inv,
@@ -183,10 +184,11 @@ impl SignBatch {
             });
             let half_c: Lane = std::array::from_fn(|l| 0.5 * c[l]);
             let half_inv_c: Lane = std::array::from_fn(|l| 0.5 / c[l]);
-            let (diff2, norm2) = step_a(&mut self.a[..mm], &self.inv[..mm], half_c, half_inv_c);
             gemm_nt(&mut self.w, &self.inv, &self.q, m, false);
             gemm_nt(&mut self.qn, &self.w, &self.inv, m, true);
             step_q(&mut self.q[..mm], &self.qn[..mm], half_c, half_inv_c);
+            // after the products, which need A_k⁻¹: A_{k+1} into a and inv
+            let (diff2, norm2) = step_a(&mut self.a[..mm], &mut self.inv[..mm], half_c, half_inv_c);
             let mut running = false;
             for l in 0..LANES {
                 if state[l] != Lane3::Running {
@@ -344,14 +346,15 @@ fn residual_sums_impl(
 }
 
 crate::simd::dispatch! {
-    /// `A ← c/2 · A + 1/(2c) · A⁻¹` in every lane; returns `‖A_new − A‖_F²` and
-    /// `‖A_new‖_F²` per lane.
-    fn step_a(a: &mut [Lane], inv: &[Lane], half_c: Lane, half_inv_c: Lane) -> (Lane, Lane) = step_a_impl;
+    /// `A ← c/2 · A + 1/(2c) · A⁻¹` in every lane, the new `A` written over `A⁻¹` too (the
+    /// next inverse starts from it, without a copy of its own); returns `‖A_new − A‖_F²`
+    /// and `‖A_new‖_F²` per lane.
+    fn step_a(a: &mut [Lane], inv: &mut [Lane], half_c: Lane, half_inv_c: Lane) -> (Lane, Lane) = step_a_impl;
 }
 
 /// The body of [`step_a`].
 #[inline(always)]
-fn step_a_impl(a: &mut [Lane], inv: &[Lane], half_c: Lane, half_inv_c: Lane) -> (Lane, Lane) {
+fn step_a_impl(a: &mut [Lane], inv: &mut [Lane], half_c: Lane, half_inv_c: Lane) -> (Lane, Lane) {
     let (mut diff2, mut norm2) = ([0.0; LANES], [0.0; LANES]);
     for (x, y) in a.iter_mut().zip(inv) {
         let new: Lane = std::array::from_fn(|l| half_c[l].mul_add(x[l], half_inv_c[l] * y[l]));
@@ -361,6 +364,7 @@ fn step_a_impl(a: &mut [Lane], inv: &[Lane], half_c: Lane, half_inv_c: Lane) -> 
             norm2[l] = new[l].mul_add(new[l], norm2[l]);
         }
         *x = new;
+        *y = new;
     }
     (diff2, norm2)
 }

@@ -134,7 +134,7 @@ fn sign_timing() {
         }
         let (mut inv, mut c) = (a.clone(), a.clone());
         let mut piv = vec![[0usize; LANES]; n];
-        let mut work: Vec<Lane> = vec![[0.0; LANES]; 4 * n];
+        let mut work: Vec<Lane> = vec![[0.0; LANES]; 2 * n];
         let (mut ld, mut ok) = ([0.0; LANES], [true; LANES]);
         time(&format!("{n}: Gauss-Jordan of {LANES}"), 2000, || {
             inv.copy_from_slice(&a);

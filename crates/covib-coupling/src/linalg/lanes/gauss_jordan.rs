@@ -8,7 +8,7 @@ crate::simd::dispatch! {
     /// Inverts the `LANES` matrices of `a` (`m x m`) in place by Gauss-Jordan elimination
     /// with partial pivoting, lane by lane. On return `log2_det[l] = log₂|det A_l|` and
     /// `ok[l]` is `false` where lane `l` met a zero or non-finite pivot (its `a` is then
-    /// garbage). `piv` is workspace of `m` entries (the pivot rows), `work` of `4m`.
+    /// garbage). `piv` is workspace of `m` entries (the pivot rows), `work` of `2m`.
     pub(crate) fn gauss_jordan_inverse(a: &mut [Lane], m: usize, piv: &mut [[usize; LANES]], work: &mut [Lane], log2_det: &mut Lane, ok: &mut [bool; LANES]) = gauss_jordan_inverse_impl;
 }
 
@@ -106,14 +106,16 @@ fn single_step(a: &mut [Lane], m: usize, k: usize, inv: Lane) {
     }
 }
 
-/// The rank-2 part of steps `k` and `k + 1` (`k` even) on the columns outside the pair:
-/// every entry off rows `k`, `k + 1` of column `j` loses `f_i r_j + g_i s_j`, `f` being
-/// column `k`, `g` column `k + 1` after step `k`, and `nr`, `ns` holding `−r_j`, `−s_j`.
-/// The columns go two by two (the pair `(k, k + 1)` is one of the aligned pairs
-/// `(2p, 2p + 1)`), so `f_i` and `g_i` are loaded once for two columns.
+/// The rank-2 part of steps `k` and `k + 1` (`k` even) on `cols`, a run of whole columns
+/// outside the pair, the first of them column `j_start` (even): every entry off rows `k`,
+/// `k + 1` of column `j` loses `f_i r_j + g_i s_j`, `f` being column `k`, `g` column `k + 1`
+/// after step `k`, and `nr`, `ns` holding `−r_j`, `−s_j`. The columns go two by two, so
+/// `f_i` and `g_i` are loaded once for two columns.
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 fn rank2_update(
-    a: &mut [Lane],
+    cols: &mut [Lane],
+    j_start: usize,
     m: usize,
     k: usize,
     f: &[Lane],
@@ -123,12 +125,9 @@ fn rank2_update(
 ) {
     let (f0, f1) = (&f[..k], &f[k + 2..m]);
     let (g0, g1) = (&g[..k], &g[k + 2..m]);
-    let mut pairs = a.chunks_exact_mut(2 * m);
+    let mut pairs = cols.chunks_exact_mut(2 * m);
     for (p, pair) in (&mut pairs).enumerate() {
-        if 2 * p == k {
-            continue;
-        }
-        let (j0, j1) = (2 * p, 2 * p + 1);
+        let (j0, j1) = (j_start + 2 * p, j_start + 2 * p + 1);
         let (c0, c1) = pair.split_at_mut(m);
         let (nr0, nr1, ns0, ns1) = (nr[j0], nr[j1], ns[j0], ns[j1]);
         let (c0_lo, c0_hi) = c0.split_at_mut(k);
@@ -201,34 +200,40 @@ fn gauss_jordan_inverse_impl(
         let p1 = a[k1 * m + k1];
         accumulate_det(&mut exp, &mut mant, ok, p1);
         let inv1: Lane = std::array::from_fn(|l| 1.0 / p1[l]);
-        // f = column k, g = column k + 1 (after step k); r_j, s_j of every other column,
-        // rows k and k + 1 of those columns, then the rank-2 update of the rest
-        let (f, rest) = work.split_at_mut(m);
-        let (g, rest) = rest.split_at_mut(m);
-        let (nr, ns) = rest.split_at_mut(m);
-        f.copy_from_slice(&a[k * m..(k + 1) * m]);
-        g.copy_from_slice(&a[k1 * m..(k1 + 1) * m]);
-        for (j, col) in a.chunks_exact_mut(m).enumerate() {
-            if j == k || j == k1 {
-                continue;
+        // f = column k, g = column k + 1 (after step k), read in place: the other columns
+        // come before and after the pair. r_j, s_j of every other column, rows k and
+        // k + 1 of those columns, then the rank-2 update of the rest
+        let (before, rest) = a.split_at_mut(k * m);
+        let (pair, after) = rest.split_at_mut(2 * m);
+        let (nr, ns) = work.split_at_mut(m);
+        {
+            let (f, g) = pair.split_at(m);
+            let (fk1, gk) = (f[k1], g[k]);
+            for (cols, j_start) in [(&mut *before, 0), (&mut *after, k + 2)] {
+                let nr = &mut nr[j_start..];
+                let ns = &mut ns[j_start..];
+                for ((col, nrj), nsj) in cols.chunks_exact_mut(m).zip(nr).zip(ns) {
+                    let r = mul(col[k], inv0);
+                    let s = mul(fma(fk1, neg(r), col[k1]), inv1);
+                    col[k] = fma(gk, neg(s), r);
+                    col[k1] = s;
+                    *nrj = neg(r);
+                    *nsj = neg(s);
+                }
             }
-            let r = mul(col[k], inv0);
-            let s = mul(fma(f[k1], neg(r), col[k1]), inv1);
-            col[k] = fma(g[k], neg(s), r);
-            col[k1] = s;
-            nr[j] = neg(r);
-            ns[j] = neg(s);
+            rank2_update(before, 0, m, k, f, g, nr, ns);
+            rank2_update(after, k + 2, m, k, f, g, nr, ns);
         }
-        rank2_update(a, m, k, f, g, nr, ns);
         // column k: step k makes it −f/p0 (and 1/p0 at row k), step k + 1 updates it
-        let s = mul(mul(neg(f[k1]), inv0), inv1);
+        let (col_k, col_k1) = pair.split_at_mut(m);
+        let s = mul(mul(neg(col_k[k1]), inv0), inv1);
         let neg_s = neg(s);
-        for (i, (ci, gi)) in a[k * m..(k + 1) * m].iter_mut().zip(g.iter()).enumerate() {
+        for (i, (ci, gi)) in col_k.iter_mut().zip(col_k1.iter()).enumerate() {
             let after_k = if i == k { inv0 } else { mul(neg(*ci), inv0) };
             *ci = if i == k1 { s } else { fma(*gi, neg_s, after_k) };
         }
         // column k + 1 after step k + 1
-        for (i, gi) in a[k1 * m..(k1 + 1) * m].iter_mut().enumerate() {
+        for (i, gi) in col_k1.iter_mut().enumerate() {
             *gi = if i == k1 { inv1 } else { mul(neg(*gi), inv1) };
         }
         k += 2;
@@ -272,7 +277,7 @@ mod tests {
         let m = ms[0].nrows();
         let mut a = lanes_of(ms);
         let mut piv = vec![[0usize; LANES]; m];
-        let mut work = vec![[0.0; LANES]; 4 * m];
+        let mut work = vec![[0.0; LANES]; 2 * m];
         let (mut logdet, mut ok) = ([0.0; LANES], [false; LANES]);
         gauss_jordan_inverse(&mut a, m, &mut piv, &mut work, &mut logdet, &mut ok);
         (a, logdet, ok)
