@@ -108,21 +108,20 @@ fn single_step(a: &mut [Lane], m: usize, k: usize, inv: Lane) {
 
 /// The rank-2 part of steps `k` and `k + 1` (`k` even) on `cols`, a run of whole columns
 /// outside the pair, the first of them column `j_start` (even): every entry off rows `k`,
-/// `k + 1` of column `j` loses `f_i r_j + g_i s_j`, `f` being column `k`, `g` column `k + 1`
-/// after step `k`, and `nr`, `ns` holding `−r_j`, `−s_j`. The columns go two by two, so
-/// `f_i` and `g_i` are loaded once for two columns.
+/// `k + 1` of column `j` loses `f_i r_j + g_i s_j`, `f` and `g` being the two columns of
+/// `pair` (columns `k` and `k + 1` after step `k`), and `nr`, `ns` holding `−r_j`, `−s_j`.
+/// The columns go two by two, so `f_i` and `g_i` are loaded once for two columns.
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
 fn rank2_update(
     cols: &mut [Lane],
     j_start: usize,
-    m: usize,
     k: usize,
-    f: &[Lane],
-    g: &[Lane],
+    pair: &[Lane],
     nr: &[Lane],
     ns: &[Lane],
 ) {
+    let m = pair.len() / 2;
+    let (f, g) = pair.split_at(m);
     let (f0, f1) = (&f[..k], &f[k + 2..m]);
     let (g0, g1) = (&g[..k], &g[k + 2..m]);
     let mut pairs = cols.chunks_exact_mut(2 * m);
@@ -221,8 +220,8 @@ fn gauss_jordan_inverse_impl(
                     *nsj = neg(s);
                 }
             }
-            rank2_update(before, 0, m, k, f, g, nr, ns);
-            rank2_update(after, k + 2, m, k, f, g, nr, ns);
+            rank2_update(before, 0, k, pair, nr, ns);
+            rank2_update(after, k + 2, k, pair, nr, ns);
         }
         // column k: step k makes it −f/p0 (and 1/p0 at row k), step k + 1 updates it
         let (col_k, col_k1) = pair.split_at_mut(m);
