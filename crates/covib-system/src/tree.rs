@@ -175,7 +175,7 @@ fn parse_toml(source: &str) -> Result<Node<'_>, SyntaxError> {
 /// A TOML integer or float from its source text (underscores, signs, `0x`/`0o`/`0b`,
 /// `inf`, `nan`).
 fn toml_number(text: &str) -> Option<f64> {
-    let t: std::borrow::Cow<'_, str> = if text.contains('_') {
+    let t: Cow<'_, str> = if text.contains('_') {
         text.chars()
             .filter(|&c| c != '_')
             .collect::<String>()
