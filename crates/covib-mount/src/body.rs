@@ -42,12 +42,7 @@ impl Body {
         if name.is_empty() {
             return Err(Error::EmptyName { what: "body" });
         }
-        if !(mass.is_finite() && mass > 0.0) {
-            return Err(Error::InvalidMass {
-                body: name,
-                value: mass,
-            });
-        }
+        check_mass(&name, mass)?;
         let dofs = match DofSet::from_slice(dofs) {
             Ok(d) => d,
             Err(dof) => return Err(Error::DuplicateDof { body: name, dof }),
@@ -55,66 +50,7 @@ impl Body {
         if dofs.is_empty() {
             return Err(Error::NoDofs { body: name });
         }
-        for row in 0..3 {
-            for col in 0..3 {
-                let value = inertia[(row, col)];
-                if !value.is_finite() {
-                    return Err(Error::NonFiniteInertia {
-                        body: name,
-                        row,
-                        col,
-                        value,
-                    });
-                }
-            }
-        }
-        let scale = inertia.amax();
-        for row in 0..3 {
-            for col in row + 1..3 {
-                let (upper, lower) = (inertia[(row, col)], inertia[(col, row)]);
-                if (upper - lower).abs() > 1e-12 * scale {
-                    return Err(Error::AsymmetricInertia {
-                        body: name,
-                        row,
-                        col,
-                        upper,
-                        lower,
-                    });
-                }
-            }
-        }
-        // Positive definiteness of the restriction to the kept rotations: a Cholesky
-        // factorization (no allocation); the eigenvalues only for the error message.
-        let (idx, n) = dofs.indices();
-        let mut rot = [0usize; 3];
-        let mut nrot = 0;
-        for &d in idx[..n].iter().filter(|&&d| d >= 3) {
-            rot[nrot] = d - 3;
-            nrot += 1;
-        }
-        let rot = &rot[..nrot];
-        if !rot.is_empty() {
-            let mut sub = Matrix3::identity();
-            for (i, &ri) in rot.iter().enumerate() {
-                for (j, &rj) in rot.iter().enumerate() {
-                    sub[(i, j)] = inertia[(ri, rj)];
-                }
-            }
-            if sub.cholesky().is_none() {
-                let restricted = DMatrix::from_fn(rot.len(), rot.len(), |i, j| sub[(i, j)]);
-                let min_eigenvalue = SymmetricEigen::new(restricted).eigenvalues.min();
-                let rotations: Vec<&str> = dofs
-                    .iter()
-                    .filter(|d| d.is_rotation())
-                    .map(Dof::name)
-                    .collect();
-                return Err(Error::InertiaNotPositiveDefinite {
-                    body: name,
-                    rotations: rotations.join(", "),
-                    min_eigenvalue,
-                });
-            }
-        }
+        check_inertia(&name, &inertia, dofs)?;
         Ok(Body {
             name,
             mass,
@@ -143,19 +79,41 @@ impl Body {
         )
     }
 
+    /// Replaces the mass and the inertia tensor, keeping the name, the DOFs and the
+    /// position: for re-evaluating a built system at other parameter values without
+    /// building it again.
+    ///
+    /// # Errors
+    /// As [`Body::new`] for the mass and the tensor; the body is then unchanged.
+    pub fn set_mass_properties(&mut self, mass: f64, inertia: Matrix3<f64>) -> Result<()> {
+        check_mass(&self.name, mass)?;
+        check_inertia(&self.name, &inertia, self.dofs)?;
+        self.mass = mass;
+        self.inertia = inertia;
+        Ok(())
+    }
+
+    /// Replaces the global position of the CoG (m), as [`Body::at`] in place.
+    ///
+    /// # Errors
+    /// As [`Body::at`]; the body is then unchanged.
+    pub fn set_position(&mut self, position: Vector3<f64>) -> Result<()> {
+        if !position.iter().all(|v| v.is_finite()) {
+            return Err(Error::NonFinitePosition {
+                body: self.name.clone(),
+                value: position.into(),
+            });
+        }
+        self.position = position;
+        Ok(())
+    }
+
     /// Sets the global position of the CoG (m). Default: the origin.
     ///
     /// # Errors
     /// [`Error::NonFinitePosition`] if a coordinate is NaN or infinite.
     pub fn at(mut self, position: impl Into<Vector3<f64>>) -> Result<Body> {
-        let position = position.into();
-        if !position.iter().all(|v| v.is_finite()) {
-            return Err(Error::NonFinitePosition {
-                body: self.name,
-                value: position.into(),
-            });
-        }
-        self.position = position;
+        self.set_position(position.into())?;
         Ok(self)
     }
 
@@ -211,6 +169,83 @@ impl Body {
     pub fn transform(&self, point: &Vector3<f64>) -> Matrix3xX<f64> {
         displacement_transform_set(point, self.dofs)
     }
+}
+
+/// The mass rule of [`Body::new`]: finite and > 0.
+fn check_mass(name: &str, mass: f64) -> Result<()> {
+    if !(mass.is_finite() && mass > 0.0) {
+        return Err(Error::InvalidMass {
+            body: name.to_owned(),
+            value: mass,
+        });
+    }
+    Ok(())
+}
+
+/// The inertia rules of [`Body::new`]: finite, symmetric, positive definite on the kept
+/// rotations.
+fn check_inertia(name: &str, inertia: &Matrix3<f64>, dofs: DofSet) -> Result<()> {
+    for row in 0..3 {
+        for col in 0..3 {
+            let value = inertia[(row, col)];
+            if !value.is_finite() {
+                return Err(Error::NonFiniteInertia {
+                    body: name.to_owned(),
+                    row,
+                    col,
+                    value,
+                });
+            }
+        }
+    }
+    let scale = inertia.amax();
+    for row in 0..3 {
+        for col in row + 1..3 {
+            let (upper, lower) = (inertia[(row, col)], inertia[(col, row)]);
+            if (upper - lower).abs() > 1e-12 * scale {
+                return Err(Error::AsymmetricInertia {
+                    body: name.to_owned(),
+                    row,
+                    col,
+                    upper,
+                    lower,
+                });
+            }
+        }
+    }
+    // Positive definiteness of the restriction to the kept rotations: a Cholesky
+    // factorization (no allocation); the eigenvalues only for the error message.
+    let (idx, n) = dofs.indices();
+    let mut rot = [0usize; 3];
+    let mut nrot = 0;
+    for &d in idx[..n].iter().filter(|&&d| d >= 3) {
+        rot[nrot] = d - 3;
+        nrot += 1;
+    }
+    let rot = &rot[..nrot];
+    if !rot.is_empty() {
+        let mut sub = Matrix3::identity();
+        for (i, &ri) in rot.iter().enumerate() {
+            for (j, &rj) in rot.iter().enumerate() {
+                sub[(i, j)] = inertia[(ri, rj)];
+            }
+        }
+        if sub.cholesky().is_none() {
+            let restricted = DMatrix::from_fn(rot.len(), rot.len(), |i, j| sub[(i, j)]);
+            let min_eigenvalue = SymmetricEigen::new(restricted).eigenvalues.min();
+            let rotations: Vec<&str> = dofs
+                .iter()
+                .filter(|d| d.is_rotation())
+                .map(Dof::name)
+                .collect();
+            return Err(Error::InertiaNotPositiveDefinite {
+                body: name.to_owned(),
+                rotations: rotations.join(", "),
+                min_eigenvalue,
+            });
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]

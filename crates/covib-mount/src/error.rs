@@ -152,6 +152,17 @@ pub enum Error {
         /// `"the ground"` or `"body `name`"`.
         end: String,
     },
+    /// New numbers for a built mount or system do not match its parts (one point per
+    /// part of both ends, one weight per lever part), or name an index it does not have.
+    #[error("{what}: expected {expected}, got {got}")]
+    CountMismatch {
+        /// What was counted, with the mount or system it belongs to.
+        what: String,
+        /// How many there are.
+        expected: usize,
+        /// How many were given.
+        got: usize,
+    },
     /// A body with this name is already in the system.
     #[error("body `{name}` is already in the system; body names must be unique")]
     DuplicateBody {

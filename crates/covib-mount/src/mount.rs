@@ -147,49 +147,18 @@ impl Mount {
         }
         let stiffness = stiffness.into();
         let damping = damping.into();
-        for (i, axis) in ['x', 'y', 'z'].into_iter().enumerate() {
-            let value = stiffness[i];
-            if !(value.is_finite() && value >= 0.0) {
-                return Err(Error::InvalidStiffness {
-                    mount: name,
-                    axis,
-                    value,
-                });
-            }
-        }
-        for (i, axis) in ['x', 'y', 'z'].into_iter().enumerate() {
-            let value = damping[i];
-            if !(value.is_finite() && value >= 0.0) {
-                return Err(Error::InvalidDamping {
-                    mount: name,
-                    axis,
-                    value,
-                });
-            }
-        }
+        check_rates(&name, &stiffness, &damping)?;
         for end in [&first, &second] {
             if let End::Lever { parts } = end {
                 if parts.is_empty() {
                     return Err(Error::EmptyLever { mount: name });
                 }
                 for p in parts {
-                    if !p.weight.is_finite() {
-                        return Err(Error::InvalidLeverWeight {
-                            mount: name,
-                            body: p.name.clone(),
-                            value: p.weight,
-                        });
-                    }
+                    check_weight(&name, &p.name, p.weight)?;
                 }
             }
             for (body, _, point) in end.parts() {
-                if !point.iter().all(|v| v.is_finite()) {
-                    return Err(Error::NonFinitePoint {
-                        mount: name,
-                        body: body.to_owned(),
-                        value: (*point).into(),
-                    });
-                }
+                check_point(&name, body, point)?;
             }
         }
         if matches!((&first, &second), (End::Ground, End::Ground)) {
@@ -243,6 +212,76 @@ impl Mount {
         )
     }
 
+    /// Replaces the mount's numbers, keeping its name and the bodies of its ends: for
+    /// re-evaluating a built system at other parameter values without building it again.
+    /// `points[i]` is the attachment point of the `i`-th part of
+    /// `first().parts().chain(second().parts())` (relative to that body's CoG, m), and
+    /// `weights` holds the lever weights, one per part of a lever end in the same order
+    /// (none for a plain end, whose weight stays 1).
+    ///
+    /// # Errors
+    /// As [`Mount::new`] for the numbers, and [`Error::CountMismatch`] if `points` or
+    /// `weights` has the wrong length; the mount is then unchanged.
+    pub fn set_numbers(
+        &mut self,
+        orientation: Orientation,
+        stiffness: Vector3<f64>,
+        damping: Vector3<f64>,
+        points: &[Vector3<f64>],
+        weights: &[f64],
+    ) -> Result<()> {
+        let name = &self.name;
+        check_rates(name, &stiffness, &damping)?;
+        let (mut n_points, mut n_weights) = (0, 0);
+        for end in &self.ends {
+            n_points += end.parts().count();
+            if let End::Lever { parts } = end {
+                n_weights += parts.len();
+            }
+        }
+        for (what, expected, got) in [
+            ("attachment points", n_points, points.len()),
+            ("lever weights", n_weights, weights.len()),
+        ] {
+            if expected != got {
+                return Err(Error::CountMismatch {
+                    what: format!("{what} of mount `{name}`"),
+                    expected,
+                    got,
+                });
+            }
+        }
+        let lever_parts = self.ends.iter().flat_map(|end| match end {
+            End::Lever { parts } => parts.as_slice(),
+            _ => &[],
+        });
+        for (p, w) in lever_parts.zip(weights) {
+            check_weight(name, &p.name, *w)?;
+        }
+        for ((body, _, _), point) in self.ends.iter().flat_map(End::parts).zip(points) {
+            check_point(name, body, point)?;
+        }
+        let (mut points, mut weights) = (points.iter(), weights.iter());
+        for end in &mut self.ends {
+            match end {
+                End::Ground => {}
+                End::Body { point, .. } => *point = *points.next().expect("counted"),
+                End::Lever { parts } => {
+                    for p in parts {
+                        p.point = *points.next().expect("counted");
+                        p.weight = *weights.next().expect("counted");
+                    }
+                }
+            }
+        }
+        self.k_global = orientation.to_global(&stiffness);
+        self.c_global = orientation.to_global(&damping);
+        self.orientation = orientation;
+        self.stiffness = stiffness;
+        self.damping = damping;
+        Ok(())
+    }
+
     /// The mount's name.
     pub fn name(&self) -> &str {
         &self.name
@@ -282,6 +321,55 @@ impl Mount {
     pub fn global_damping(&self) -> &Matrix3<f64> {
         &self.c_global
     }
+}
+
+/// The rate rules of [`Mount::new`]: every principal stiffness and damping finite and >= 0.
+fn check_rates(name: &str, stiffness: &Vector3<f64>, damping: &Vector3<f64>) -> Result<()> {
+    for (i, axis) in ['x', 'y', 'z'].into_iter().enumerate() {
+        let value = stiffness[i];
+        if !(value.is_finite() && value >= 0.0) {
+            return Err(Error::InvalidStiffness {
+                mount: name.to_owned(),
+                axis,
+                value,
+            });
+        }
+    }
+    for (i, axis) in ['x', 'y', 'z'].into_iter().enumerate() {
+        let value = damping[i];
+        if !(value.is_finite() && value >= 0.0) {
+            return Err(Error::InvalidDamping {
+                mount: name.to_owned(),
+                axis,
+                value,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// A lever weight must be finite.
+fn check_weight(name: &str, body: &str, value: f64) -> Result<()> {
+    if !value.is_finite() {
+        return Err(Error::InvalidLeverWeight {
+            mount: name.to_owned(),
+            body: body.to_owned(),
+            value,
+        });
+    }
+    Ok(())
+}
+
+/// An attachment point must be finite.
+fn check_point(name: &str, body: &str, point: &Vector3<f64>) -> Result<()> {
+    if !point.iter().all(|v| v.is_finite()) {
+        return Err(Error::NonFinitePoint {
+            mount: name.to_owned(),
+            body: body.to_owned(),
+            value: (*point).into(),
+        });
+    }
+    Ok(())
 }
 
 #[cfg(test)]

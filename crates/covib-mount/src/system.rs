@@ -121,6 +121,68 @@ impl System {
         Ok(self.mounts.len() - 1)
     }
 
+    /// Replaces the numbers of body `index` (see [`Body::set_mass_properties`] and
+    /// [`Body::set_position`]), keeping its name and DOFs: for re-evaluating a built system
+    /// at other parameter values; the assembly of the result is the one of a system built
+    /// with these numbers.
+    ///
+    /// # Errors
+    /// As [`Body::new`] and [`Body::at`], or [`Error::CountMismatch`] for an index out of
+    /// range; the system is then unchanged.
+    pub fn set_body_numbers(
+        &mut self,
+        index: usize,
+        mass: f64,
+        inertia: nalgebra::Matrix3<f64>,
+        position: Vector3<f64>,
+    ) -> Result<()> {
+        let count = self.bodies.len();
+        let body = self.bodies.get_mut(index).ok_or(Error::CountMismatch {
+            what: format!("body index {index} of the system"),
+            expected: count,
+            got: index + 1,
+        })?;
+        let before = *body.position();
+        body.set_position(position)?;
+        body.set_mass_properties(mass, inertia).inspect_err(|_| {
+            // cannot fail: it held this position
+            let _ = body.set_position(before);
+        })
+    }
+
+    /// Replaces the numbers of mount `index` (see [`Mount::set_numbers`]), keeping its name
+    /// and the bodies of its ends; the assembly of the result is the one of a system built
+    /// with these numbers.
+    ///
+    /// # Errors
+    /// As [`Mount::set_numbers`], or [`Error::CountMismatch`] for an index out of range; the
+    /// system is then unchanged.
+    pub fn set_mount_numbers(
+        &mut self,
+        index: usize,
+        orientation: crate::Orientation,
+        stiffness: Vector3<f64>,
+        damping: Vector3<f64>,
+        points: &[Vector3<f64>],
+        weights: &[f64],
+    ) -> Result<()> {
+        let count = self.mounts.len();
+        let mount = self.mounts.get_mut(index).ok_or(Error::CountMismatch {
+            what: format!("mount index {index} of the system"),
+            expected: count,
+            got: index + 1,
+        })?;
+        mount.set_numbers(orientation, stiffness, damping, points, weights)?;
+        let parts = [(mount.first(), 1.0), (mount.second(), -1.0)]
+            .into_iter()
+            .flat_map(|(end, sign)| end.parts().map(move |(_, w, p)| (sign * w, *p)));
+        for (link, (sign, point)) in self.links[index].iter_mut().zip(parts) {
+            link.sign = sign;
+            link.point = point;
+        }
+        Ok(())
+    }
+
     /// The bodies, in coordinate order.
     pub fn bodies(&self) -> &[Body] {
         &self.bodies
@@ -178,24 +240,54 @@ impl System {
     /// # Errors
     /// [`Error::EmptySystem`] if there are no bodies.
     pub fn assemble(&self) -> Result<Assembly> {
+        let mut out = Assembly {
+            bodies: Vec::new(),
+            m: DMatrix::zeros(0, 0),
+            c: DMatrix::zeros(0, 0),
+            k: DMatrix::zeros(0, 0),
+        };
+        self.assemble_into(&mut out)?;
+        Ok(out)
+    }
+
+    /// As [`System::assemble`], into `out`, reusing its matrices and names where their
+    /// sizes allow (no allocation when `out` holds an assembly of the same shape): the same
+    /// numbers, bit for bit.
+    ///
+    /// # Errors
+    /// As [`System::assemble`]; `out` is then unchanged.
+    pub fn assemble_into(&self, out: &mut Assembly) -> Result<()> {
         if self.bodies.is_empty() {
             return Err(Error::EmptySystem);
         }
-        let mut blocks = Vec::with_capacity(self.bodies.len());
+        out.bodies.truncate(self.bodies.len());
         let mut offset = 0;
-        for b in &self.bodies {
-            blocks.push(BodyBlock {
-                name: b.name().to_owned(),
-                offset,
-                ndof: b.ndof(),
-            });
+        for (i, b) in self.bodies.iter().enumerate() {
+            match out.bodies.get_mut(i) {
+                Some(blk) => {
+                    blk.name.clear();
+                    blk.name.push_str(b.name());
+                    blk.offset = offset;
+                    blk.ndof = b.ndof();
+                }
+                None => out.bodies.push(BodyBlock {
+                    name: b.name().to_owned(),
+                    offset,
+                    ndof: b.ndof(),
+                }),
+            }
             offset += b.ndof();
         }
         let n = offset;
-        let mut m = DMatrix::zeros(n, n);
-        let mut c = DMatrix::zeros(n, n);
-        let mut k = DMatrix::zeros(n, n);
-        for (b, blk) in self.bodies.iter().zip(&blocks) {
+        for x in [&mut out.m, &mut out.c, &mut out.k] {
+            if x.shape() == (n, n) {
+                x.fill(0.0);
+            } else {
+                *x = DMatrix::zeros(n, n);
+            }
+        }
+        let (m, c, k) = (&mut out.m, &mut out.c, &mut out.k);
+        for (b, blk) in self.bodies.iter().zip(&out.bodies) {
             let m6 = b.mass_matrix_full();
             let (idx, nd) = b.dofs().indices();
             for i in 0..nd {
@@ -208,18 +300,17 @@ impl System {
         for (mount, link) in self.mounts.iter().zip(&self.links) {
             sides.clear();
             sides.extend(link.iter().map(|l| {
-                let side = Side::new(blocks[l.body].offset, self.bodies[l.body].dofs(), &l.point);
+                let side = Side::new(
+                    out.bodies[l.body].offset,
+                    self.bodies[l.body].dofs(),
+                    &l.point,
+                );
                 (side, l.sign)
             }));
-            add_mount(&mut k, mount.global_stiffness(), &sides);
-            add_mount(&mut c, mount.global_damping(), &sides);
+            add_mount(k, mount.global_stiffness(), &sides);
+            add_mount(c, mount.global_damping(), &sides);
         }
-        Ok(Assembly {
-            bodies: blocks,
-            m,
-            c,
-            k,
-        })
+        Ok(())
     }
 }
 

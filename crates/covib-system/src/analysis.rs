@@ -3,8 +3,8 @@
 //! `D_coupled`.
 
 use covib_coupling::{Analyzer, Coefficients, CouplingError, Mode, StateSpace};
-use covib_mount::Assembly;
-use nalgebra::DMatrix;
+use covib_mount::{Assembly, System};
+use nalgebra::{DMatrix, Vector3};
 
 use crate::build::Evaluated;
 use crate::error::AnalysisError;
@@ -157,8 +157,16 @@ impl SystemModel {
 pub struct CouplingRunner {
     analyzer: Analyzer,
     out: Coefficients,
-    /// The assemblies of a batch that built ...
+    /// The assemblies of a batch that built (the first `batch_designs.len()`; the rest are
+    /// kept for their matrices) ...
     batch: Vec<Assembly>,
+    /// The coupling set's system of the batch's last design that built, refilled with the
+    /// next design's numbers instead of built again.
+    system: Option<System>,
+    /// Scratch for [`SystemModel::refill_system`].
+    points: Vec<Vector3<f64>>,
+    /// See `points`.
+    weights: Vec<f64>,
     /// ... and the design each one is.
     batch_designs: Vec<usize>,
     /// The batch's coefficients, in `batch` order.
@@ -206,6 +214,44 @@ impl CouplingRunner {
         Ok(&self.out)
     }
 
+    /// Evaluates `model` at `values` and assembles its coupling set into `self.batch[slot]`
+    /// (grown to hold it):
+    /// the numbers of [`SystemModel::coupling_assembly`], bit for bit, with the system of the
+    /// previous design refilled rather than built again.
+    fn assemble_coupling_set(
+        &mut self,
+        model: &SystemModel,
+        values: &[f64],
+        keep: &[usize],
+        slot: usize,
+    ) -> Result<(), SystemError> {
+        let ev = model.evaluate(values)?;
+        let refilled = self.system.as_mut().is_some_and(|sys| {
+            model
+                .refill_system(sys, &ev, keep, &mut self.points, &mut self.weights)
+                .is_ok()
+        });
+        if !refilled {
+            // the first design, or a number the refill rejects: build it (and its error)
+            self.system = None;
+            self.system = Some(model.system_of(&ev, keep)?);
+        }
+        let sys = self.system.as_ref().expect("built above");
+        while self.batch.len() <= slot {
+            self.batch.push(Assembly {
+                bodies: Vec::new(),
+                m: DMatrix::zeros(0, 0),
+                c: DMatrix::zeros(0, 0),
+                k: DMatrix::zeros(0, 0),
+            });
+        }
+        let asm = &mut self.batch[slot];
+        sys.assemble_into(asm)
+            .map_err(|e| model.assembly_problem(&e))?;
+        model.group_coupling_blocks(asm);
+        Ok(())
+    }
+
     /// γ and λ of many designs at once, `out[k]` for the design `rows[k]` (each a full
     /// vector of parameter values): `covib-coupling`'s batched path
     /// ([`Analyzer::analyze_batch`]), about 0.7 times the time of one
@@ -221,8 +267,9 @@ impl CouplingRunner {
         out: &mut Vec<Result<Coefficients, SystemError>>,
     ) {
         out.clear();
-        self.batch.clear();
         self.batch_designs.clear();
+        // a system from another model must not be refilled
+        self.system = None;
         let Some(c) = &model.coupling else {
             out.extend(
                 rows.into_iter()
@@ -230,25 +277,86 @@ impl CouplingRunner {
             );
             return;
         };
+        let keep = c.bodies();
         for (k, values) in rows.into_iter().enumerate() {
-            let asm = model
-                .evaluate(values)
-                .and_then(|ev| model.coupling_assembly(&ev));
-            out.push(match asm {
-                Ok(Some(a)) => {
-                    self.batch.push(a);
+            let slot = self.batch_designs.len();
+            match self.assemble_coupling_set(model, values, &keep, slot) {
+                Ok(()) => {
                     self.batch_designs.push(k);
-                    Ok(Coefficients::default())
+                    out.push(Ok(Coefficients::default()));
                 }
-                Ok(None) => Err(AnalysisError::NoCoupling.into()),
-                Err(p) => Err(p.into()),
-            });
+                Err(e) => out.push(Err(e)),
+            }
         }
         let names: Vec<&str> = c.subsystems.iter().map(|s| s.name.as_str()).collect();
-        self.analyzer
-            .analyze_batch(&self.batch, &c.base_name, &names, &mut self.batch_out);
+        self.analyzer.analyze_batch(
+            &self.batch[..self.batch_designs.len()],
+            &c.base_name,
+            &names,
+            &mut self.batch_out,
+        );
         for (&k, r) in self.batch_designs.iter().zip(self.batch_out.drain(..)) {
             out[k] = r.map_err(SystemError::from);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Format, read};
+
+    /// The batched path's assemblies (one system per batch, refilled design after design)
+    /// are [`SystemModel::coupling_assembly`]'s, bit for bit, for every example with a
+    /// `[coupling]` section, also after a design that fails and for the design after it.
+    #[test]
+    fn refilled_assemblies_are_the_built_ones() {
+        for name in [
+            "truck.toml",
+            "powertrain.toml",
+            "bus.toml",
+            "two_stage.toml",
+        ] {
+            let path = format!(
+                "{}/../../examples/systems/{name}",
+                env!("CARGO_MANIFEST_DIR")
+            );
+            let text = std::fs::read_to_string(&path).unwrap();
+            let model = read(&text, Format::Toml, name).unwrap();
+            let Some(c) = &model.coupling else {
+                continue;
+            };
+            let keep = c.bodies();
+            let list = model.parameters.list();
+            let mut state = 11u64;
+            let mut runner = CouplingRunner::new();
+            for design in 0..12 {
+                let mut values: Vec<f64> = list
+                    .iter()
+                    .map(|p| {
+                        state = state
+                            .wrapping_mul(6364136223846793005)
+                            .wrapping_add(1442695040888963407);
+                        let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+                        p.lower() + u * (p.upper() - p.lower())
+                    })
+                    .collect();
+                if design == 5 {
+                    values[0] = f64::NAN;
+                }
+                let got = runner.assemble_coupling_set(&model, &values, &keep, 0);
+                let want = model
+                    .evaluate(&values)
+                    .map_err(SystemError::from)
+                    .and_then(|ev| Ok(model.coupling_assembly(&ev)?.unwrap()));
+                match want {
+                    Ok(want) => {
+                        got.unwrap();
+                        assert_eq!(runner.batch[0], want, "{name} design {design}");
+                    }
+                    Err(e) => assert_eq!(got.unwrap_err().to_string(), e.to_string()),
+                }
+            }
         }
     }
 }

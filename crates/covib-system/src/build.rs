@@ -1,7 +1,7 @@
 //! Evaluating a [`SystemModel`] at parameter values and building the `covib-mount` system:
 //! the whole system, or the coupling set with every other body held.
 
-use covib_mount::{Assembly, Body, BodyBlock, End, Mount, Orientation, System};
+use covib_mount::{Assembly, Body, End, Mount, Orientation, System};
 use nalgebra::{Matrix3, Vector3};
 
 use crate::model::{BodyDef, EndDef, Field, InertiaDef, SystemModel};
@@ -232,19 +232,15 @@ impl SystemModel {
         for (m, v) in self.mounts.iter().zip(&ev.mounts) {
             // an end's parts on kept bodies (a held body acts as the ground)
             let end = |e: &EndDef, weights: &[f64]| -> End {
-                let part =
-                    |b: usize, w: f64| (self.bodies[b].name.as_str(), w, v.at - ev.bodies[b].cg);
+                let name = |b: usize| self.bodies[b].name.as_str();
                 match e {
-                    EndDef::Body(b) if keep.contains(b) => {
-                        let (name, _, point) = part(*b, 1.0);
-                        End::body(name, point)
-                    }
-                    EndDef::Lever(parts) => {
-                        let kept: Vec<_> = parts
-                            .iter()
-                            .zip(weights)
-                            .filter(|((b, _), _)| keep.contains(b))
-                            .map(|((b, _), &w)| part(*b, w))
+                    EndDef::Body(_) => match kept_parts(e, weights, v, ev, keep).next() {
+                        Some((b, _, point)) => End::body(name(b), point),
+                        None => End::Ground,
+                    },
+                    EndDef::Lever(_) => {
+                        let kept: Vec<_> = kept_parts(e, weights, v, ev, keep)
+                            .map(|(b, w, point)| (name(b), w.unwrap_or(1.0), point))
                             .collect();
                         if kept.is_empty() {
                             End::Ground
@@ -252,7 +248,7 @@ impl SystemModel {
                             End::lever(kept)
                         }
                     }
-                    _ => End::Ground,
+                    EndDef::Ground => End::Ground,
                 }
             };
             let first = end(&m.from, &v.weights[0]);
@@ -284,6 +280,95 @@ impl SystemModel {
         }
     }
 
+    /// Puts the numbers of `ev` into `sys`, a system that [`SystemModel::system_of`] built
+    /// for the same `keep` at other values, so that it is the system `system_of` builds at
+    /// `ev` (the same bodies, mounts and checks of the numbers, without allocating).
+    /// `points` and `weights` are scratch space.
+    ///
+    /// # Errors
+    /// A number that `system_of` would reject; `sys` may then hold some of the new numbers
+    /// (build it again with `system_of`, which also gives the error in the file's terms).
+    pub(crate) fn refill_system(
+        &self,
+        sys: &mut System,
+        ev: &Evaluated,
+        keep: &[usize],
+        points: &mut Vec<Vector3<f64>>,
+        weights: &mut Vec<f64>,
+    ) -> covib_mount::Result<()> {
+        for (slot, &b) in keep.iter().enumerate() {
+            let v = &ev.bodies[b];
+            sys.set_body_numbers(slot, v.mass, v.inertia, v.cg)?;
+        }
+        let mut index = 0;
+        for (m, v) in self.mounts.iter().zip(&ev.mounts) {
+            points.clear();
+            weights.clear();
+            for (e, w) in [(&m.from, &v.weights[0]), (&m.to, &v.weights[1])] {
+                for (_, weight, point) in kept_parts(e, w, v, ev, keep) {
+                    points.push(point);
+                    weights.extend(weight);
+                }
+            }
+            if points.is_empty() {
+                // both ends held or ground: `system_of` leaves the mount out
+                continue;
+            }
+            sys.set_mount_numbers(
+                index,
+                v.orientation,
+                v.stiffness,
+                v.damping,
+                points,
+                weights,
+            )?;
+            index += 1;
+        }
+        Ok(())
+    }
+
+    /// An error of the coupling set's assembly, as a problem of the file.
+    pub(crate) fn assembly_problem(&self, e: &covib_mount::Error) -> Problems {
+        Problems::new(
+            &self.origin,
+            vec![Problem {
+                at: None,
+                entry: "coupling".into(),
+                message: e.to_string(),
+            }],
+        )
+    }
+
+    /// Renames and merges the body blocks of an assembly of the coupling set's bodies
+    /// (in [`CouplingDef::bodies`](crate::model::CouplingDef::bodies) order) into one block
+    /// per group, named after the base and the subsystems, in place.
+    pub(crate) fn group_coupling_blocks(&self, asm: &mut Assembly) {
+        let Some(c) = &self.coupling else {
+            return;
+        };
+        let groups = std::iter::once((c.base_name.as_str(), c.base.len())).chain(
+            c.subsystems
+                .iter()
+                .map(|s| (s.name.as_str(), s.bodies.len())),
+        );
+        // group g starts at member `next >= g`, so block g is written after it is read
+        let mut next = 0;
+        let mut count_groups = 0;
+        for (g, (name, count)) in groups.enumerate() {
+            let members = &asm.bodies[next..next + count];
+            let offset = members[0].offset;
+            let ndof = members.iter().map(|b| b.ndof).sum();
+            let block = &mut asm.bodies[g];
+            block.name.clear();
+            block.name.push_str(name);
+            block.offset = offset;
+            block.ndof = ndof;
+            next += count;
+            count_groups = g + 1;
+        }
+        asm.bodies.truncate(count_groups);
+    }
+
     /// The assembly of the coupling set (`[coupling]`): the base's and subsystems' bodies in
     /// that order, every other body held, one block per group (named after the base and the
     /// subsystems), ready for `covib-coupling`. `None` without a `[coupling]` section.
@@ -295,35 +380,39 @@ impl SystemModel {
             return Ok(None);
         };
         let sys = self.system_of(ev, &c.bodies())?;
-        let mut asm = sys.assemble().map_err(|e| {
-            Problems::new(
-                &self.origin,
-                vec![Problem {
-                    at: None,
-                    entry: "coupling".into(),
-                    message: e.to_string(),
-                }],
-            )
-        })?;
-        let groups = std::iter::once((c.base_name.as_str(), c.base.len())).chain(
-            c.subsystems
-                .iter()
-                .map(|s| (s.name.as_str(), s.bodies.len())),
-        );
-        let mut blocks = Vec::with_capacity(c.subsystems.len() + 1);
-        let mut next = 0;
-        for (name, count) in groups {
-            let members = &asm.bodies[next..next + count];
-            blocks.push(BodyBlock {
-                name: name.to_string(),
-                offset: members[0].offset,
-                ndof: members.iter().map(|b| b.ndof).sum(),
-            });
-            next += count;
-        }
-        asm.bodies = blocks;
+        let mut asm = sys.assemble().map_err(|e| self.assembly_problem(&e))?;
+        self.group_coupling_blocks(&mut asm);
         Ok(Some(asm))
     }
+}
+
+/// The parts of end `e` of a mount (its numbers `v`, the end's lever weights `weights`) on
+/// the kept bodies `keep`: `(body, lever weight, point relative to the body's CoG)`, the
+/// weight `None` for a plain end. A held body acts as the ground, so it has no part.
+fn kept_parts<'a>(
+    e: &'a EndDef,
+    weights: &'a [f64],
+    v: &'a MountValues,
+    ev: &'a Evaluated,
+    keep: &'a [usize],
+) -> impl Iterator<Item = (usize, Option<f64>, Vector3<f64>)> + 'a {
+    let (single, lever): (Option<usize>, &[(usize, crate::model::Field)]) = match e {
+        EndDef::Body(b) => (Some(*b), &[]),
+        EndDef::Lever(parts) => (None, parts.as_slice()),
+        EndDef::Ground => (None, &[]),
+    };
+    let point = move |b: usize| v.at - ev.bodies[b].cg;
+    single
+        .filter(|b| keep.contains(b))
+        .map(move |b| (b, None, point(b)))
+        .into_iter()
+        .chain(
+            lever
+                .iter()
+                .zip(weights)
+                .filter(|((b, _), _)| keep.contains(b))
+                .map(move |((b, _), &w)| (*b, Some(w), point(*b))),
+        )
 }
 
 fn body_values(e: &mut Eval<'_>, b: &BodyDef) -> BodyValues {

@@ -36,19 +36,31 @@ impl Components {
         let parent = &mut self.parent;
         parent.clear();
         parent.extend(0..n);
-        for (jj, &j) in idx.iter().enumerate() {
+        // the number of components so far: once it is one, no entry can split anything
+        let mut count = n;
+        'scan: for (jj, &j) in idx.iter().enumerate() {
             for (ii, &i) in idx.iter().enumerate().skip(jj + 1) {
                 if src[j * ld + i] != 0.0 || src[i * ld + j] != 0.0 {
                     let (a, b) = (find(parent, ii), find(parent, jj));
                     // the smaller position becomes the root: roots are first members
                     if a != b {
                         parent[a.max(b)] = a.min(b);
+                        count -= 1;
+                        if count == 1 {
+                            break 'scan;
+                        }
                     }
                 }
             }
         }
         self.order.clear();
         self.bounds.clear();
+        if count == 1 {
+            // one component (every asymmetric design): the index set as it is
+            self.order.extend_from_slice(idx);
+            self.bounds.extend([0, n]);
+            return;
+        }
         for root in 0..n {
             if find(parent, root) != root {
                 continue;
