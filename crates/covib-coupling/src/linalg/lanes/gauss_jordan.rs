@@ -110,7 +110,8 @@ fn single_step(a: &mut [Lane], m: usize, k: usize, inv: Lane) {
 /// outside the pair, the first of them column `j_start` (even): every entry off rows `k`,
 /// `k + 1` of column `j` loses `f_i r_j + g_i s_j`, `f` and `g` being the two columns of
 /// `pair` (columns `k` and `k + 1` after step `k`), and `nr`, `ns` holding `−r_j`, `−s_j`.
-/// The columns go two by two, so `f_i` and `g_i` are loaded once for two columns.
+/// The columns go four by four (then two, then one), so `f_i` and `g_i` are loaded once for
+/// four columns.
 #[inline(always)]
 fn rank2_update(
     cols: &mut [Lane],
@@ -124,9 +125,51 @@ fn rank2_update(
     let (f, g) = pair.split_at(m);
     let (f0, f1) = (&f[..k], &f[k + 2..m]);
     let (g0, g1) = (&g[..k], &g[k + 2..m]);
-    let mut pairs = cols.chunks_exact_mut(2 * m);
+    // four columns at a time where they go (f_i and g_i loaded once for four), then
+    // two, then one: every entry gets the same two multiply-adds in the same order
+    let n_quads = cols.len() / (4 * m);
+    let mut quads = cols.chunks_exact_mut(4 * m);
+    for (p, quad) in (&mut quads).enumerate() {
+        let j = j_start + 4 * p;
+        let (c01, c23) = quad.split_at_mut(2 * m);
+        let (c0, c1) = c01.split_at_mut(m);
+        let (c2, c3) = c23.split_at_mut(m);
+        let (nr0, nr1, nr2, nr3) = (nr[j], nr[j + 1], nr[j + 2], nr[j + 3]);
+        let (ns0, ns1, ns2, ns3) = (ns[j], ns[j + 1], ns[j + 2], ns[j + 3]);
+        let (c0_lo, c0_hi) = c0.split_at_mut(k);
+        let (c1_lo, c1_hi) = c1.split_at_mut(k);
+        let (c2_lo, c2_hi) = c2.split_at_mut(k);
+        let (c3_lo, c3_hi) = c3.split_at_mut(k);
+        let parts = [
+            (c0_lo, c1_lo, c2_lo, c3_lo, f0, g0),
+            (
+                &mut c0_hi[2..],
+                &mut c1_hi[2..],
+                &mut c2_hi[2..],
+                &mut c3_hi[2..],
+                f1,
+                g1,
+            ),
+        ];
+        for (c0, c1, c2, c3, f, g) in parts {
+            let rows = c0
+                .iter_mut()
+                .zip(c1.iter_mut())
+                .zip(c2.iter_mut().zip(c3.iter_mut()))
+                .zip(f.iter().zip(g));
+            for (((x0, x1), (x2, x3)), (fi, gi)) in rows {
+                *x0 = fma(*gi, ns0, fma(*fi, nr0, *x0));
+                *x1 = fma(*gi, ns1, fma(*fi, nr1, *x1));
+                *x2 = fma(*gi, ns2, fma(*fi, nr2, *x2));
+                *x3 = fma(*gi, ns3, fma(*fi, nr3, *x3));
+            }
+        }
+    }
+    let rest = quads.into_remainder();
+    let j_rest = j_start + 4 * n_quads;
+    let mut pairs = rest.chunks_exact_mut(2 * m);
     for (p, pair) in (&mut pairs).enumerate() {
-        let (j0, j1) = (j_start + 2 * p, j_start + 2 * p + 1);
+        let (j0, j1) = (j_rest + 2 * p, j_rest + 2 * p + 1);
         let (c0, c1) = pair.split_at_mut(m);
         let (nr0, nr1, ns0, ns1) = (nr[j0], nr[j1], ns[j0], ns[j1]);
         let (c0_lo, c0_hi) = c0.split_at_mut(k);
