@@ -61,13 +61,14 @@ pub fn latin_hypercube(n: usize, d: usize, seed: u64) -> Result<Design> {
 }
 
 /// Nudges `x` by ulps until `⌊n·x⌋ = k` (rounding of `(k + u)/n` can land on the
-/// next stratum when `u` is within an ulp of 1).
+/// next stratum when `u` is within an ulp of 1). For a whole `k`, `⌊y⌋ > k` is `y ≥ k + 1`
+/// and `⌊y⌋ < k` is `y < k`, so no `floor` is needed.
 fn in_stratum(mut x: f64, k: usize, nf: f64) -> f64 {
     let kf = k as f64;
-    while (x * nf).floor() > kf {
+    while x * nf >= kf + 1.0 {
         x = x.next_down();
     }
-    while (x * nf).floor() < kf {
+    while x * nf < kf {
         x = x.next_up();
     }
     x
