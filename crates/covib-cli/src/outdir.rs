@@ -320,6 +320,29 @@ impl RunDir {
     /// # Errors
     /// `name` is not one of the command's outputs (a bug), or the file cannot be written.
     pub fn write(&mut self, name: &str, contents: &[u8]) -> anyhow::Result<()> {
+        self.write_file(name, contents, None)
+    }
+
+    /// As [`RunDir::write`], for contents whose SHA-256 (lowercase hex) the caller computed
+    /// while making them (`covib study` digests `samples.csv` while the study runs).
+    ///
+    /// # Errors
+    /// As [`RunDir::write`].
+    pub fn write_digested(
+        &mut self,
+        name: &str,
+        contents: &[u8],
+        sha256: String,
+    ) -> anyhow::Result<()> {
+        self.write_file(name, contents, Some(sha256))
+    }
+
+    fn write_file(
+        &mut self,
+        name: &str,
+        contents: &[u8],
+        sha256: Option<String>,
+    ) -> anyhow::Result<()> {
         if !self.outputs.iter().any(|o| o == name) || name == MANIFEST {
             bail!(
                 "internal error: `covib {}` does not declare the output file {name}",
@@ -327,9 +350,12 @@ impl RunDir {
             );
         }
         let path = self.scratch().join(name);
-        // the digest on a second thread while this one writes and syncs the file
+        // the digest (unless given) on a second thread while this one writes and syncs
         let (written, sha256) = std::thread::scope(|scope| {
-            let digest = scope.spawn(|| format!("{:x}", sha2::Sha256::digest(contents)));
+            let digest = scope.spawn(|| match sha256 {
+                Some(d) => d,
+                None => format!("{:x}", sha2::Sha256::digest(contents)),
+            });
             let written = File::create(&path).and_then(|mut f| {
                 f.write_all(contents)?;
                 f.sync_all()

@@ -100,8 +100,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         ));
     }
     let mut dir = crate::outdir::RunDir::open(&args.out, "study", OUTPUTS)?;
-    let samples = sample_with_progress(model, &loaded.values, &config)?;
-    let fit = write_outputs(&mut dir, &samples, &config, args.skip_fit)?;
+    let (samples, csv) = sample_with_progress(model, &loaded.values, &config)?;
+    let fit = write_outputs(&mut dir, &samples, Some(csv), &config, args.skip_fit)?;
     let done = dir.commit(&identity)?;
     output::emit(&crate::summary::study(
         &samples,
@@ -111,20 +111,33 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     ))
 }
 
-/// Writes the study's files from its samples: `samples.csv`, and unless `skip_fit` the
-/// contributions and the network (the single run and `covib merge` both end here).
+/// `samples.csv` as made and digested while the study ran.
+pub struct StreamedCsv {
+    /// The file's text: [`StudySamples::to_csv`] of the study's samples.
+    text: String,
+    /// Its SHA-256, lowercase hex.
+    sha256: String,
+}
+
+/// Writes the study's files from its samples: `samples.csv` (from `csv` when the study
+/// streamed it, else formatted here), and unless `skip_fit` the contributions and the
+/// network (the single run and `covib merge` both end here).
 ///
 /// # Errors
 /// A failed fit or training, or a file that cannot be written.
 pub fn write_outputs(
     dir: &mut crate::outdir::RunDir,
     samples: &StudySamples,
+    csv: Option<StreamedCsv>,
     config: &StudyConfig,
     skip_fit: bool,
 ) -> anyhow::Result<Option<(study::ContributionStudy, covib_doe::TrainedNet)>> {
     let space = &samples.space;
     let d = space.dim();
-    dir.write("samples.csv", samples.to_csv().as_bytes())?;
+    match csv {
+        Some(csv) => dir.write_digested("samples.csv", csv.text.as_bytes(), csv.sha256)?,
+        None => dir.write("samples.csv", samples.to_csv().as_bytes())?,
+    }
     if skip_fit {
         return Ok(None);
     }
@@ -170,11 +183,59 @@ fn sample_with_progress(
     model: &covib_system::SystemModel,
     values: &[f64],
     config: &StudyConfig,
-) -> anyhow::Result<StudySamples> {
+) -> anyhow::Result<(StudySamples, StreamedCsv)> {
+    use sha2::Digest;
+    let space = StudySpace::of(model)?;
+    let responses = space.responses();
+    let (d, r) = (space.dim(), responses.len());
     let bar = Progress::counter("γ and λ of every sample", config.samples as u64, "samples");
-    let samples = study::sample(model, values, config, &|n| bar.set(n as u64))?;
+    // The workers format their samples' lines as they finish them; this thread joins the
+    // lines in sample order and digests them meanwhile, so that `samples.csv` is ready, and
+    // digested, when the last sample is.
+    let (tx, rx) = std::sync::mpsc::channel::<(usize, usize, String)>();
+    let mut text = study::csv_header(&space.names, &responses);
+    text.reserve(config.samples * (d + r) * 20);
+    let mut digest = sha2::Sha256::new();
+    digest.update(text.as_bytes());
+    let mut next = 0;
+    let samples = std::thread::scope(|scope| {
+        let bar = &bar;
+        let worker = scope.spawn(move || {
+            let send = |first: usize, x: &[f64], y: &[f64]| {
+                // the receiver outlives the study; a failed send only means it stopped
+                let _ = tx.send((first, y.len() / r.max(1), study::csv_rows(x, y, d, r)));
+            };
+            study::sample_streaming(
+                model,
+                values,
+                config,
+                0..config.samples,
+                &|n| bar.set(n as u64),
+                &send,
+            )
+        });
+        let mut pending = std::collections::BTreeMap::new();
+        for (first, count, lines) in rx {
+            pending.insert(first, (count, lines));
+            while let Some((count, lines)) = pending.remove(&next) {
+                digest.update(lines.as_bytes());
+                text.push_str(&lines);
+                next += count;
+            }
+        }
+        worker
+            .join()
+            .map_err(|_| anyhow::anyhow!("internal error: the study's thread failed"))
+    })??;
     bar.finish();
-    Ok(samples)
+    if next != samples.len() {
+        anyhow::bail!(
+            "internal error: {next} of the {} samples reached samples.csv",
+            samples.len()
+        );
+    }
+    let sha256 = format!("{:x}", digest.finalize());
+    Ok((samples, StreamedCsv { text, sha256 }))
 }
 
 fn contributions_csv(c: &study::ContributionStudy) -> String {

@@ -28,10 +28,21 @@ const BATCH: usize = 64;
 /// `γ` and `λ` of every subsystem (row-major, `2·subsystems` per row: every `γ_i`, then
 /// every `λ_i`) at the rows `rows` of a design.
 ///
+/// What [`evaluate_rows`] reports while it runs, from any thread.
+pub(crate) struct Hooks<'a> {
+    /// Called with the number of rows done.
+    pub(crate) progress: &'a (dyn Fn(usize) + Sync),
+    /// Called with a run of consecutive rows (global indices) and their results as soon as
+    /// they are done, for every run without a failing row (after a failure the result is
+    /// the error, whatever was handed out). The runs are given to the threads in ascending
+    /// order, so they finish nearly in order, and a consumer of the results in row order
+    /// waits little.
+    pub(crate) on_chunk: &'a (dyn Fn(Range<usize>, &[f64]) + Sync),
+}
+
 /// `row(k, x)` writes design row `k` (global index) in the parameters' units into `x`
 /// (one value per study variable); `fail(k, e)` turns the analysis error of row `k` into
-/// the study's error; `progress(n)` is called with the number of rows done, from any
-/// thread.
+/// the study's error; `hooks` report the progress and the finished rows.
 pub(crate) fn evaluate_rows<R, F>(
     model: &SystemModel,
     base: &[f64],
@@ -39,7 +50,7 @@ pub(crate) fn evaluate_rows<R, F>(
     rows: Range<usize>,
     row: R,
     fail: F,
-    progress: &(dyn Fn(usize) + Sync),
+    hooks: Hooks<'_>,
 ) -> Result<Vec<f64>>
 where
     R: Fn(usize, &mut [f64]) + Sync,
@@ -53,8 +64,10 @@ where
     let done = AtomicUsize::new(0);
     let first_failure = AtomicUsize::new(usize::MAX);
     let failure: Mutex<Option<(usize, StudyError)>> = Mutex::new(None);
-    y.par_chunks_mut(nr.max(1) * BATCH)
+    // in ascending order to whichever thread is free (par_bridge), not split in halves
+    y.chunks_mut(nr.max(1) * BATCH)
         .enumerate()
+        .par_bridge()
         .for_each_init(
             || {
                 (
@@ -99,9 +112,10 @@ where
                         }
                     }
                 }
+                (hooks.on_chunk)(k0..k0 + m, out);
                 let n = done.fetch_add(m, Ordering::Relaxed) + m;
                 if n / 64 != (n - m) / 64 || n == len {
-                    progress(n);
+                    (hooks.progress)(n);
                 }
             },
         );

@@ -58,7 +58,10 @@ pub use error::{Result, StudyError};
 pub use network::attenuation_network;
 pub use optimize::{Constraint, Goals, Objective, Optimum, Relation, Sense, optimize};
 pub use outputs::{Output, OutputSet};
-pub use sample::{StudyConfig, StudySamples, design, sample, sample_rows};
+pub use sample::{
+    OnRows, StudyConfig, StudySamples, csv_header, csv_rows, design, sample, sample_rows,
+    sample_streaming,
+};
 pub use sensitivity::{
     Sensitivity, SensitivityConfig, evaluate_saltelli, saltelli_design, sensitivity, sobol,
 };

@@ -6,7 +6,7 @@ use covib_doe::latin_hypercube;
 use covib_system::SystemModel;
 
 use crate::error::{Result, StudyError};
-use crate::evaluate::evaluate_rows;
+use crate::evaluate::{Hooks, evaluate_rows};
 use crate::space::StudySpace;
 
 /// Settings of a study. The same settings give the same numbers on every machine and for
@@ -62,30 +62,14 @@ impl StudySamples {
         use rayon::prelude::*;
         let d = self.variables.len();
         let r = self.responses.len();
-        let header: Vec<&str> = self
-            .variables
-            .iter()
-            .chain(&self.responses)
-            .map(String::as_str)
-            .collect();
-        let mut s = header.join(",");
-        s.push('\n');
+        let mut s = csv_header(&self.variables, &self.responses);
         // rows formatted in parallel blocks, joined in row order: the same bytes for any
         // number of threads
-        let rows: Vec<(&[f64], &[f64])> = self
+        let blocks: Vec<String> = self
             .x
-            .chunks(d.max(1))
-            .zip(self.y.chunks(r.max(1)))
-            .collect();
-        let blocks: Vec<String> = rows
-            .par_chunks(CSV_BLOCK_ROWS)
-            .map(|block| {
-                let mut out = String::with_capacity(block.len() * (d + r) * 20);
-                for (xrow, yrow) in block {
-                    csv_row(&mut out, xrow, yrow);
-                }
-                out
-            })
+            .par_chunks(d.max(1) * CSV_BLOCK_ROWS)
+            .zip(self.y.par_chunks(r.max(1) * CSV_BLOCK_ROWS))
+            .map(|(x, y)| csv_rows(x, y, d, r))
             .collect();
         s.reserve(blocks.iter().map(String::len).sum());
         for b in &blocks {
@@ -93,6 +77,30 @@ impl StudySamples {
         }
         s
     }
+}
+
+/// The header line of `samples.csv`: the study variables, then the responses.
+pub fn csv_header(variables: &[String], responses: &[String]) -> String {
+    let header: Vec<&str> = variables
+        .iter()
+        .chain(responses)
+        .map(String::as_str)
+        .collect();
+    let mut s = header.join(",");
+    s.push('\n');
+    s
+}
+
+/// Lines of `samples.csv` for consecutive samples: `x` their designs (row-major, `d` per
+/// sample), `y` their responses (`r` per sample). [`StudySamples::to_csv`] is the header
+/// and these lines of all samples.
+pub fn csv_rows(x: &[f64], y: &[f64], d: usize, r: usize) -> String {
+    let rows = x.chunks(d.max(1)).zip(y.chunks(r.max(1)));
+    let mut out = String::with_capacity(x.len().div_ceil(d.max(1)) * (d + r) * 20);
+    for (xrow, yrow) in rows {
+        csv_row(&mut out, xrow, yrow);
+    }
+    out
 }
 
 /// Rows per block of [`StudySamples::to_csv`]'s parallel formatting.
@@ -144,6 +152,29 @@ pub fn sample_rows(
     rows: Range<usize>,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<StudySamples> {
+    sample_streaming(model, base, config, rows, progress, &|_, _, _| {})
+}
+
+/// A receiver of finished samples: `(first, x, y)`, see [`sample_streaming`].
+pub type OnRows<'a> = dyn Fn(usize, &[f64], &[f64]) + Sync + 'a;
+
+/// As [`sample_rows`], also handing out the samples as they are done:
+/// `on_rows(first, x, y)` gets consecutive samples from `first` (an index of the design),
+/// their designs `x` and responses `y` (row-major, as [`StudySamples`] holds them), from any
+/// thread, nearly in ascending order. So a caller can format and digest `samples.csv`
+/// ([`csv_rows`]) while the study runs. If the study fails, what was handed out is not a
+/// result.
+///
+/// # Errors
+/// As [`sample_rows`].
+pub fn sample_streaming(
+    model: &SystemModel,
+    base: &[f64],
+    config: &StudyConfig,
+    rows: Range<usize>,
+    progress: &(dyn Fn(usize) + Sync),
+    on_rows: &OnRows<'_>,
+) -> Result<StudySamples> {
     let space = StudySpace::of(model)?;
     let x = design(&space, config)?;
     if rows.start > rows.end || rows.end > config.samples {
@@ -164,7 +195,10 @@ pub fn sample_rows(
             row: index + 1,
             source,
         },
-        progress,
+        Hooks {
+            progress,
+            on_chunk: &|done, y| on_rows(done.start, &x[done.start * d..done.end * d], y),
+        },
     )?;
     Ok(StudySamples {
         variables: space.names.clone(),
@@ -198,6 +232,51 @@ mod tests {
             .build()
             .unwrap()
             .install(|| sample(truck(), &truck().parameters.baseline(), config, &|_| {}).unwrap())
+    }
+
+    /// The samples handed out while the study runs are each sample once, and joined in
+    /// order after the header they are `samples.csv`, for one and two threads.
+    #[test]
+    fn streamed_rows_are_the_csv() {
+        use std::sync::Mutex;
+        let config = StudyConfig {
+            samples: 300,
+            seed: 3,
+        };
+        for threads in [1, 2] {
+            let got: Mutex<Vec<(usize, String)>> = Mutex::new(Vec::new());
+            let space = StudySpace::of(truck()).unwrap();
+            let (d, r) = (space.dim(), space.responses().len());
+            let samples = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| {
+                    sample_streaming(
+                        truck(),
+                        &truck().parameters.baseline(),
+                        &config,
+                        0..config.samples,
+                        &|_| {},
+                        &|first, x, y| {
+                            assert_eq!(x.len() / d, y.len() / r);
+                            got.lock().unwrap().push((first, csv_rows(x, y, d, r)));
+                        },
+                    )
+                })
+                .unwrap();
+            let mut got = got.into_inner().unwrap();
+            got.sort_by_key(|(first, _)| *first);
+            let mut text = csv_header(&space.names, &space.responses());
+            let mut next = 0;
+            for (first, lines) in &got {
+                assert_eq!(*first, next, "{threads} threads: no gap, no overlap");
+                next += lines.lines().count();
+                text.push_str(lines);
+            }
+            assert_eq!(next, config.samples);
+            assert_eq!(text, samples.to_csv(), "{threads} threads");
+        }
     }
 
     #[test]

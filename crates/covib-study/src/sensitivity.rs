@@ -23,7 +23,7 @@ use covib_doe::{RowKind, SaltelliDesign, SobolIndices, SobolOptions, sobol_indic
 use covib_system::SystemModel;
 
 use crate::error::{Result, StudyError};
-use crate::evaluate::evaluate_rows;
+use crate::evaluate::{Hooks, evaluate_rows};
 use crate::space::StudySpace;
 
 /// Settings of a sensitivity study. The same settings give the same numbers on every
@@ -145,7 +145,10 @@ pub fn evaluate_saltelli(
             what: describe(design.kind(index), &space.names),
             source,
         },
-        progress,
+        Hooks {
+            progress,
+            on_chunk: &|_, _| {},
+        },
     )
 }
 
