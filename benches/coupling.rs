@@ -208,6 +208,32 @@ fn bench_study_designs(c: &mut Criterion) {
             }
         })
     });
+    // what `covib study` runs per batch: `CouplingRunner::coefficients_batch`, whose system
+    // of the coupling set is refilled design after design instead of built again
+    let rows: Vec<Vec<f64>> = x
+        .chunks(d)
+        .map(|row| {
+            let mut v = base.clone();
+            for (&k, &xv) in space.index.iter().zip(row) {
+                v[k] = xv;
+            }
+            v
+        })
+        .collect();
+    let mut runner = covib_system::CouplingRunner::new();
+    let mut runner_out = Vec::new();
+    g.bench_function("study_runner", |b| {
+        b.iter(|| {
+            for batch in rows.chunks(STUDY_BATCH) {
+                runner.coefficients_batch(
+                    model,
+                    batch.iter().map(|r| r.as_slice()),
+                    &mut runner_out,
+                );
+                black_box(&runner_out);
+            }
+        })
+    });
     g.finish();
 }
 

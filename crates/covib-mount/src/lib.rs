@@ -77,6 +77,16 @@
 //!   assembly: attachment points are relative to each body's CoG (eq 6). It serves
 //!   [`System::rigid_motion`].
 //!
+//! # Re-evaluating a built system
+//!
+//! A design study assembles one system at thousands of parameter values. Instead of
+//! building it again each time, [`System::set_body_numbers`] and
+//! [`System::set_mount_numbers`] give a built system new numbers (masses, inertia tensors,
+//! positions, orientations, rates, attachment points, lever weights), checked by the same
+//! rules as [`Body::new`] and [`Mount::new`], and [`System::assemble_into`] assembles into
+//! an earlier [`Assembly`]'s matrices. The result is bit for bit the assembly of a system
+//! built with those numbers.
+//!
 //! # Example: a body on four vertical springs
 //!
 //! ```
