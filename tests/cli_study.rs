@@ -242,3 +242,64 @@ fn bad_study_requests_are_errors() {
     ]));
     assert!(err.contains("output folder"), "{err}");
 }
+
+/// A study whose bounds reach a design the system rejects (a machine mass that can be
+/// negative) fails at the first such sample, whatever the thread count: exit 2, the sample,
+/// its row and the broken rule named once, and no output folder. The Sobol design of the
+/// same space fails the same way.
+#[test]
+fn a_study_that_reaches_a_broken_design_names_the_first_one_and_writes_nothing() {
+    let text = std::fs::read_to_string(covib_tests::example_system("two_stage.toml")).unwrap();
+    let bad = text.replace(
+        "m_mach = { value = 400.0, bounds = [360.0, 440.0]",
+        "m_mach = { value = 400.0, bounds = [-40.0, 440.0]",
+    );
+    assert_ne!(bad, text, "the example's machine mass line");
+    let tmp = tempfile::tempdir().unwrap();
+    let path = tmp.path().join("bad_stage.toml");
+    std::fs::write(&path, bad).unwrap();
+    let system = path.to_str().unwrap();
+    let mut first = None;
+    for threads in ["1", "2"] {
+        let d = tmp.path().join(format!("study{threads}"));
+        let o = covib_tests::run_into(
+            "study",
+            &d,
+            &["--system", system, "--samples", "300", "--skip-fit"],
+            threads,
+        );
+        let err = assert_error(&o);
+        assert!(
+            err.contains("of the study (row ") && err.contains("`mass` must be > 0"),
+            "{err}"
+        );
+        assert_eq!(
+            err.matches("must be > 0").count(),
+            1,
+            "the cause once: {err}"
+        );
+        assert!(!d.exists(), "no folder after a failed study");
+        match &first {
+            None => first = Some(err),
+            Some(e) => assert_eq!(&err, e, "the same first failing sample for 1 and 2 threads"),
+        }
+    }
+    let d = tmp.path().join("sens");
+    let o = covib_tests::run_into(
+        "sensitivity",
+        &d,
+        &["--system", system, "--samples", "64"],
+        "2",
+    );
+    let err = assert_error(&o);
+    assert!(
+        err.contains("of the Saltelli design") && err.contains("`mass` must be > 0"),
+        "{err}"
+    );
+    assert_eq!(
+        err.matches("must be > 0").count(),
+        1,
+        "the cause once: {err}"
+    );
+    assert!(!d.exists(), "no folder after a failed sensitivity study");
+}

@@ -15,12 +15,22 @@ pub enum Format {
 }
 
 /// Prints every line of `e` (and its causes) as `error: ...` on stderr and exits with code 2.
+/// A cause whose text the message already holds (an error that quotes its source) is not
+/// repeated.
 pub fn fail(e: &anyhow::Error) -> ! {
+    fail_lines(&error_text(e))
+}
+
+/// The text of `e` and its causes, each cause once.
+fn error_text(e: &anyhow::Error) -> String {
     let mut text = e.to_string();
     for cause in e.chain().skip(1) {
-        text.push_str(&format!(": {cause}"));
+        let cause = cause.to_string();
+        if !text.contains(&cause) {
+            text.push_str(&format!(": {cause}"));
+        }
     }
-    fail_lines(&text)
+    text
 }
 
 /// Prints each non-empty line of `text` as `error: ...` on stderr and exits with code 2.
