@@ -61,13 +61,18 @@ impl Components {
             self.bounds.extend([0, n]);
             return;
         }
+        // every position's root once (full compression: afterwards parent[ii] is the root)
+        for ii in 0..n {
+            let r = find(parent, ii);
+            parent[ii] = r;
+        }
         for root in 0..n {
-            if find(parent, root) != root {
+            if parent[root] != root {
                 continue;
             }
             self.bounds.push(self.order.len());
             for (ii, &i) in idx.iter().enumerate().skip(root) {
-                if find(parent, ii) == root {
+                if parent[ii] == root {
                     self.order.push(i);
                 }
             }

@@ -45,11 +45,13 @@ fn swap_rows(a: &mut [Lane], m: usize, k: usize, row: [usize; LANES]) {
             }
         }
     } else {
+        // per column: row k gathers each lane's pivot entry, then each lane's old row-k
+        // entry goes to its pivot row (a lane with p = k gets its own entry back)
         for col in a.chunks_exact_mut(m) {
+            let old = col[k];
+            col[k] = std::array::from_fn(|l| col[row[l]][l]);
             for (l, &p) in row.iter().enumerate() {
-                let t = col[k][l];
-                col[k][l] = col[p][l];
-                col[p][l] = t;
+                col[p][l] = old[l];
             }
         }
     }
