@@ -205,7 +205,7 @@ fn spd(n: usize, vals: &[f64], shift: f64) -> DMatrix<f64> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(24))]
+    #![proptest_config(ProptestConfig::with_cases(64))]
     /// Undamped, unforced, average acceleration: ½q̇ᵀMq̇ + ½qᵀKq is conserved to round-off,
     /// for random SPD M and K of random size and any step.
     #[test]
@@ -227,6 +227,34 @@ proptest! {
         for _ in 0..300 {
             nm.step(&z).unwrap();
         }
-        prop_assert!((nm.energy() - e0).abs() <= 1e-11 * e0, "{} vs {}", nm.energy(), e0);
+        // Round-off, accumulated over the steps: a step's update sums terms of size
+        // (ω_max h)² q when the step is long and q / (ω_min h) when it is short, and the
+        // energy weighs the errors by M and K. (A fixed 1e-11 was exceeded: 1.9e-11 by a
+        // 4 x 4 case with cond K = 536, 1.6e-11 by a 1 x 1 case with ω h near 16 and 5.6e-12
+        // relative to a tiny energy by one with ω h = 0.0012.)
+        let (w2_min, w2_max) = omega_squared_range(nm.mass(), nm.stiffness());
+        let scale = 1.0 + w2_max * h * h + 1.0 / (w2_min.sqrt() * h);
+        let conditioning = cond(nm.mass()) + cond(nm.stiffness());
+        let tol = 8.0 * f64::EPSILON * 300.0 * conditioning * scale;
+        prop_assert!(
+            (nm.energy() - e0).abs() <= tol * e0,
+            "{} vs {} (tolerance {tol:e} relative)",
+            nm.energy(),
+            e0
+        );
     }
+}
+
+/// The smallest and largest `ω²` of `K φ = ω² M φ` (`M = L Lᵀ`: the eigenvalues of
+/// `L⁻¹ K L⁻ᵀ`).
+fn omega_squared_range(m: &DMatrix<f64>, k: &DMatrix<f64>) -> (f64, f64) {
+    let li = m.clone().cholesky().unwrap().l().try_inverse().unwrap();
+    let w = nalgebra::SymmetricEigen::new(&li * k * li.transpose()).eigenvalues;
+    (w.min(), w.max())
+}
+
+/// The 2-norm condition number of an SPD matrix.
+fn cond(a: &DMatrix<f64>) -> f64 {
+    let w = nalgebra::SymmetricEigen::new(a.clone()).eigenvalues;
+    w.max() / w.min()
 }
