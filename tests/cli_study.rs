@@ -259,18 +259,14 @@ fn a_study_that_reaches_a_broken_design_names_the_first_one_and_writes_nothing()
     let path = tmp.path().join("bad_stage.toml");
     std::fs::write(&path, bad).unwrap();
     let system = path.to_str().unwrap();
-    let mut first = None;
-    for threads in ["1", "2"] {
-        let d = tmp.path().join(format!("study{threads}"));
-        let o = covib_tests::run_into(
-            "study",
-            &d,
-            &["--system", system, "--samples", "300", "--skip-fit"],
-            threads,
-        );
-        let err = assert_error(&o);
+    // a failed run: the error contract, where it failed, the broken rule once, no folder
+    let failed = |subcommand: &str, args: &[&str], threads: &str, place: &str| -> String {
+        let d = tmp.path().join(format!("{subcommand}{threads}"));
+        let mut all = vec!["--system", system];
+        all.extend(args);
+        let err = assert_error(&covib_tests::run_into(subcommand, &d, &all, threads));
         assert!(
-            err.contains("of the study (row ") && err.contains("`mass` must be > 0"),
+            err.contains(place) && err.contains("`mass` must be > 0"),
             "{err}"
         );
         assert_eq!(
@@ -278,28 +274,20 @@ fn a_study_that_reaches_a_broken_design_names_the_first_one_and_writes_nothing()
             1,
             "the cause once: {err}"
         );
-        assert!(!d.exists(), "no folder after a failed study");
-        match &first {
-            None => first = Some(err),
-            Some(e) => assert_eq!(&err, e, "the same first failing sample for 1 and 2 threads"),
-        }
-    }
-    let d = tmp.path().join("sens");
-    let o = covib_tests::run_into(
-        "sensitivity",
-        &d,
-        &["--system", system, "--samples", "64"],
-        "2",
-    );
-    let err = assert_error(&o);
-    assert!(
-        err.contains("of the Saltelli design") && err.contains("`mass` must be > 0"),
-        "{err}"
-    );
+        assert!(!d.exists(), "no folder after a failed {subcommand}");
+        err
+    };
+    let study = ["--samples", "300", "--skip-fit"];
+    let one = failed("study", &study, "1", "of the study (row ");
+    let two = failed("study", &study, "2", "of the study (row ");
     assert_eq!(
-        err.matches("must be > 0").count(),
-        1,
-        "the cause once: {err}"
+        one, two,
+        "the same first failing sample for 1 and 2 threads"
     );
-    assert!(!d.exists(), "no folder after a failed sensitivity study");
+    failed(
+        "sensitivity",
+        &["--samples", "64"],
+        "2",
+        "of the Saltelli design",
+    );
 }

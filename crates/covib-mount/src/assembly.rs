@@ -39,6 +39,17 @@ pub struct Assembly {
 }
 
 impl Assembly {
+    /// An assembly of no bodies (0 x 0 matrices): a target for
+    /// [`System::assemble_into`](crate::System::assemble_into).
+    pub fn empty() -> Assembly {
+        Assembly {
+            bodies: Vec::new(),
+            m: DMatrix::zeros(0, 0),
+            c: DMatrix::zeros(0, 0),
+            k: DMatrix::zeros(0, 0),
+        }
+    }
+
     /// The total number of coordinates (size of `m`, `c`, `k`).
     pub fn ndof(&self) -> usize {
         self.m.nrows()

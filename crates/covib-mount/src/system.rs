@@ -97,22 +97,20 @@ impl System {
             });
         }
         let mut link = Vec::new();
-        for (end, sign) in [(mount.first(), 1.0), (mount.second(), -1.0)] {
-            for (name, weight, point) in end.parts() {
-                match self.body_index(name) {
-                    Some(i) => link.push(Link {
-                        body: i,
-                        sign: sign * weight,
-                        point: *point,
-                    }),
-                    None => {
-                        let known: Vec<&str> = self.bodies.iter().map(Body::name).collect();
-                        return Err(Error::UnknownBody {
-                            mount: mount.name().to_owned(),
-                            body: name.to_owned(),
-                            known: known.join(", "),
-                        });
-                    }
+        for (name, sign, point) in signed_parts(&mount) {
+            match self.body_index(name) {
+                Some(i) => link.push(Link {
+                    body: i,
+                    sign,
+                    point: *point,
+                }),
+                None => {
+                    let known: Vec<&str> = self.bodies.iter().map(Body::name).collect();
+                    return Err(Error::UnknownBody {
+                        mount: mount.name().to_owned(),
+                        body: name.to_owned(),
+                        known: known.join(", "),
+                    });
                 }
             }
         }
@@ -137,11 +135,10 @@ impl System {
         position: Vector3<f64>,
     ) -> Result<()> {
         let count = self.bodies.len();
-        let body = self.bodies.get_mut(index).ok_or(Error::CountMismatch {
-            what: format!("body index {index} of the system"),
-            expected: count,
-            got: index + 1,
-        })?;
+        let body = self
+            .bodies
+            .get_mut(index)
+            .ok_or_else(|| out_of_range("body", index, count))?;
         let before = *body.position();
         body.set_position(position)?;
         body.set_mass_properties(mass, inertia).inspect_err(|_| {
@@ -167,18 +164,14 @@ impl System {
         weights: &[f64],
     ) -> Result<()> {
         let count = self.mounts.len();
-        let mount = self.mounts.get_mut(index).ok_or(Error::CountMismatch {
-            what: format!("mount index {index} of the system"),
-            expected: count,
-            got: index + 1,
-        })?;
+        let mount = self
+            .mounts
+            .get_mut(index)
+            .ok_or_else(|| out_of_range("mount", index, count))?;
         mount.set_numbers(orientation, stiffness, damping, points, weights)?;
-        let parts = [(mount.first(), 1.0), (mount.second(), -1.0)]
-            .into_iter()
-            .flat_map(|(end, sign)| end.parts().map(move |(_, w, p)| (sign * w, *p)));
-        for (link, (sign, point)) in self.links[index].iter_mut().zip(parts) {
+        for (link, (_, sign, point)) in self.links[index].iter_mut().zip(signed_parts(mount)) {
             link.sign = sign;
-            link.point = point;
+            link.point = *point;
         }
         Ok(())
     }
@@ -240,12 +233,7 @@ impl System {
     /// # Errors
     /// [`Error::EmptySystem`] if there are no bodies.
     pub fn assemble(&self) -> Result<Assembly> {
-        let mut out = Assembly {
-            bodies: Vec::new(),
-            m: DMatrix::zeros(0, 0),
-            c: DMatrix::zeros(0, 0),
-            k: DMatrix::zeros(0, 0),
-        };
+        let mut out = Assembly::empty();
         self.assemble_into(&mut out)?;
         Ok(out)
     }
@@ -311,6 +299,23 @@ impl System {
             add_mount(c, mount.global_damping(), &sides);
         }
         Ok(())
+    }
+}
+
+/// Every body a mount moves with, as `(name, signed weight, point)`: the first end's parts
+/// with `+w`, the second end's with `−w` (eq 7: `Δ = E_s q_s − E_b q_b`).
+fn signed_parts(mount: &Mount) -> impl Iterator<Item = (&str, f64, &Vector3<f64>)> {
+    [(mount.first(), 1.0), (mount.second(), -1.0)]
+        .into_iter()
+        .flat_map(|(end, sign)| end.parts().map(move |(name, w, p)| (name, sign * w, p)))
+}
+
+/// The error for `what` index `index` of a system holding `count` of them.
+fn out_of_range(what: &str, index: usize, count: usize) -> Error {
+    Error::CountMismatch {
+        what: format!("{what} index {index} of the system"),
+        expected: count,
+        got: index + 1,
     }
 }
 

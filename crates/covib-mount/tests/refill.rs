@@ -3,7 +3,7 @@
 //! unchanged; `System::assemble_into` reuses any earlier assembly.
 
 use covib_mount::{Assembly, Body, Dof, End, Error, Mount, Orientation, System};
-use nalgebra::{DMatrix, Matrix3, Vector3};
+use nalgebra::{Matrix3, Vector3};
 use proptest::prelude::*;
 
 /// One end: 0 the ground, `i + 1` body `i`, or a lever over two distinct bodies.
@@ -214,15 +214,6 @@ fn refill(sys: &mut System, case: &Case, n: &Numbers) {
     }
 }
 
-fn empty() -> Assembly {
-    Assembly {
-        bodies: Vec::new(),
-        m: DMatrix::zeros(0, 0),
-        c: DMatrix::zeros(0, 0),
-        k: DMatrix::zeros(0, 0),
-    }
-}
-
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(128))]
 
@@ -336,7 +327,7 @@ fn rejected_numbers_leave_the_system_unchanged() {
         let e = got.unwrap_err().to_string();
         assert!(e.contains(want), "{e} lacks {want}");
     }
-    let mut after = empty();
+    let mut after = Assembly::empty();
     sys.assemble_into(&mut after).unwrap();
     assert_eq!(after, before);
 }

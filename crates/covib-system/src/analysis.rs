@@ -238,12 +238,7 @@ impl CouplingRunner {
         }
         let sys = self.system.as_ref().expect("built above");
         while self.batch.len() <= slot {
-            self.batch.push(Assembly {
-                bodies: Vec::new(),
-                m: DMatrix::zeros(0, 0),
-                c: DMatrix::zeros(0, 0),
-                k: DMatrix::zeros(0, 0),
-            });
+            self.batch.push(Assembly::empty());
         }
         let asm = &mut self.batch[slot];
         sys.assemble_into(asm)
