@@ -5,7 +5,7 @@
 //!
 //! - `truck_18_states`: the baseline and 64 jittered trucks, one design at a time
 //!   ([`Analyzer::analyze_into`], the Schur path) and as one batch
-//!   ([`Analyzer::analyze_batch`], the sign-function path; criterion reports the time per
+//!   ([`Analyzer::analyze_batch`], the squared Smith path; criterion reports the time per
 //!   design through its element throughput);
 //! - `kernel_vs_size`: seeded asymmetric chains of 2, 3, 6 and 10 bodies (covib-testkit's
 //!   `body_chain`: 12, 18, 36 and 60 states, nothing decoupled), both APIs;

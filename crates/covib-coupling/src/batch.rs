@@ -1,10 +1,14 @@
 //! Many designs at once: [`Analyzer::analyze_batch`], the fast path for design studies.
 //!
 //! Every design is prepared as by [`Analyzer::analyze`] (its `D_coupled`, its `γ_i`, its
-//! matrices `D_coupled − A_i`), every matrix is split into its exactly decoupled subsystems
-//! and each subsystem balanced; the subsystems are then grouped by size, and each group
-//! is solved [`LANES`] at a time by the sign-function solver of [`crate::lyapunov`], one
-//! subsystem per SIMD lane. A matrix one of whose subsystems the sign solver hands back
+//! matrices `D_coupled − A_i`), every matrix is split into its exactly decoupled subsystems,
+//! and each subsystem of `D_coupled` is balanced. The subsystems of every `D_coupled − A_i`
+//! take the same scale factors, state by state, instead of being balanced again: they are
+//! `D_coupled`'s diagonal blocks with some coupling entries removed, and in a NumPy model
+//! of the truck's study (200 designs) their `‖H‖₂` and Smith steps came out as with
+//! balancing of their own. The subsystems are then grouped by size, and each group
+//! is solved [`LANES`] at a time by the squared Smith solver of [`crate::lyapunov`], one
+//! subsystem per SIMD lane. A matrix one of whose subsystems the Smith solver hands back
 //! (not converged, residual above its bound, stability not proved) is solved whole by the
 //! Schur path of [`Analyzer::analyze`], which also gives the error where there is one. A
 //! design's results depend on that design only, not on the others in the batch.
@@ -17,9 +21,9 @@ use crate::linalg::balancing::balance_slice;
 use crate::linalg::components::Components;
 use crate::linalg::lanes::LANES;
 use crate::lyapunov::default_iteration_cap;
-use crate::lyapunov::sign::{Outcome, SignBatch};
+use crate::lyapunov::smith::{Outcome, SmithBatch};
 
-/// One subsystem waiting for the sign solver.
+/// One subsystem waiting for the Smith solver.
 #[derive(Debug, Clone, Copy)]
 struct Problem {
     /// The matrix (index into `BatchWorkspace::matrices`) it belongs to.
@@ -57,11 +61,14 @@ pub(crate) struct BatchWorkspace {
     prepared: Vec<bool>,
     /// The split of one matrix.
     components: Components,
-    /// The sign-function solver.
-    sign: SignBatch,
-    /// Matrices of the last batch the Schur path solved (handed back by the sign solver).
+    /// The balancing scale factor of every state of the design's `D_coupled`, which its
+    /// matrices `D_coupled − A_i` reuse.
+    scale: Vec<f64>,
+    /// The Smith solver.
+    smith: SmithBatch,
+    /// Matrices of the last batch the Schur path solved (handed back by the Smith solver).
     handed_back: usize,
-    /// Newton steps of the sign solver summed over the last batch's lane groups, and the
+    /// Smith steps summed over the last batch's lane groups, and the
     /// number of groups.
     steps: (usize, usize),
 }
@@ -73,7 +80,7 @@ impl Analyzer {
     ///
     /// `out` is resized to `asms.len()`; an entry that holds `Ok` coefficients is reused
     /// (its vectors keep their capacity). `γ_i` are the same numbers as
-    /// [`Analyzer::analyze`]'s; `λ_i` come from the sign-function solver where every
+    /// [`Analyzer::analyze`]'s; `λ_i` come from the Smith solver where every
     /// check passes and from
     /// `analyze`'s own Schur path otherwise, so the errors are `analyze`'s. The two paths
     /// agree to well within `κ(H)·ε` relative: within 1e-11 on the truck anywhere in its
@@ -130,18 +137,32 @@ impl Analyzer {
                 });
                 let src = self.matrix(which);
                 ws.components.split(src, ns, &self.idx_all);
+                if which == 0 {
+                    ws.scale.clear();
+                    ws.scale.resize(ns, 1.0);
+                }
                 for c in 0..ws.components.len() {
                     let members = ws.components.members(c);
                     let m = members.len();
                     let offset = ws.data.len();
+                    // entry (i, j) times s_j / s_i, exact (powers of two): D_coupled's
+                    // scale factors for a block of D_coupled − A_i, still 1 for D_coupled
                     for &j in members {
                         for &i in members {
-                            ws.data.push(src[j * ns + i]);
+                            ws.data.push(src[j * ns + i] * ws.scale[j] / ws.scale[i]);
                         }
                     }
-                    ws.data.resize(offset + m * m + m, 0.0);
-                    let (t, s) = ws.data[offset..].split_at_mut(m * m);
-                    balance_slice(t, m, s);
+                    if which == 0 {
+                        // D_coupled's blocks balanced, their scale factors kept per state
+                        ws.data.resize(offset + m * m + m, 0.0);
+                        let (t, s) = ws.data[offset..].split_at_mut(m * m);
+                        balance_slice(t, m, s);
+                        for (&i, &si) in members.iter().zip(s.iter()) {
+                            ws.scale[i] = si;
+                        }
+                    } else {
+                        ws.data.extend(members.iter().map(|&i| ws.scale[i]));
+                    }
                     if ws.by_size.len() <= m {
                         ws.by_size.resize(m + 1, Vec::new());
                     }
@@ -150,7 +171,7 @@ impl Analyzer {
                 }
             }
         }
-        // the sign solver, LANES subsystems of one size at a time
+        // the Smith solver, LANES subsystems of one size at a time
         let mut outcome = [Outcome::Empty; LANES];
         for m in 1..ws.by_size.len() {
             let bucket = std::mem::take(&mut ws.by_size[m]);
@@ -160,8 +181,8 @@ impl Analyzer {
                     let o = ws.problems[p].offset;
                     *slot = (&ws.data[o..o + m * m], &ws.data[o + m * m..o + m * m + m]);
                 }
-                ws.sign.solve(m, &problems[..chunk.len()], &mut outcome);
-                ws.steps.0 += ws.sign.steps;
+                ws.smith.solve(m, &problems[..chunk.len()], &mut outcome);
+                ws.steps.0 += ws.smith.steps;
                 ws.steps.1 += 1;
                 for (&p, result) in chunk.iter().zip(&outcome) {
                     let slot = &mut ws.matrices[ws.problems[p].matrix];
@@ -173,7 +194,7 @@ impl Analyzer {
             }
             ws.by_size[m] = bucket;
         }
-        // the matrices the sign solver handed back, whole, by the Schur path; then λ
+        // the matrices the Smith solver handed back, whole, by the Schur path; then λ
         let mut first = 0;
         while first < ws.matrices.len() {
             let design = ws.matrices[first].design;
@@ -236,7 +257,7 @@ impl Analyzer {
 mod tests {
     use super::*;
 
-    /// How many subsystems of seeded body chains the sign solver hands back, per size
+    /// How many subsystems of seeded body chains the Smith solver hands back, per size
     /// (tuning only: `cargo test -p covib-coupling --release -- --ignored --nocapture
     /// fallback_share`).
     #[test]
@@ -254,7 +275,7 @@ mod tests {
             let ws = &an.batch;
             let back = ws.handed_back;
             println!(
-                "{} states: {} matrices, {} subsystems, {back} handed back, {:.1} Newton steps per lane group",
+                "{} states: {} matrices, {} subsystems, {back} handed back, {:.1} Smith steps per lane group",
                 6 * bodies,
                 ws.matrices.len(),
                 ws.problems.len(),

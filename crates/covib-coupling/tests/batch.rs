@@ -1,7 +1,7 @@
 //! `Analyzer::analyze_batch` against the single-design `Analyzer::analyze` (the Schur
 //! path) and against covib-testkit's Kronecker-form solve of eq 29: the same `γ_i` to the
 //! bit, `λ_i` within 1e-11 relative; a design's results independent of the rest of its
-//! batch and of the order; designs the sign solver hands back (undamped, unstable, damped
+//! batch and of the order; designs the Smith solver hands back (undamped, unstable, damped
 //! near the rule's limit) and designs that cannot be prepared get `analyze`'s verdict.
 
 mod common;
@@ -173,7 +173,7 @@ fn results_do_not_depend_on_the_rest_of_the_batch() {
     }
 }
 
-/// Designs the sign solver must hand back get `analyze`'s verdict: an undamped truck (not
+/// Designs the Smith solver must hand back get `analyze`'s verdict: an undamped truck (not
 /// asymptotically stable: `analyze` errs), a truck damped near the rule's limit, a design
 /// whose mass matrix is singular (it cannot be prepared), among good designs.
 #[test]

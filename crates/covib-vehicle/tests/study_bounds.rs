@@ -4,7 +4,7 @@
 //! analysis solves (`D_coupled` and, for each coupling, the two blocks of
 //! `D_coupled − A_i`) agrees with an independent solve of eq 29 through its Kronecker form
 //! `(I⊗Dᵀ + Dᵀ⊗I) vec(H) = −vec(I)` (dense LU, no Schur form), to 1e-11 relative; and so do
-//! the `λ_i` of the batched path (`Analyzer::analyze_batch`, the sign-function solver)
+//! the `λ_i` of the batched path (`Analyzer::analyze_batch`, the squared Smith solver)
 //! for batches of such configurations.
 
 use covib_coupling::{Analyzer, LyapunovWorkspace};

@@ -9,7 +9,7 @@
 //!   pivoting (Golub & Van Loan, *Matrix Computations*, 4th ed., §3.2 and §3.4), with
 //!   `log₂|det|` from the pivots;
 //! - [`gemm_nt`] ([`gemm`]): `C = A Bᵀ`, register-tiled, optionally the upper triangle only of a
-//!   product known to be symmetric.
+//!   product known to be symmetric; [`gemm_nn`]: `C = A B` by the same tiles.
 
 /// Lanes per batch: four `f64` fill one AVX2 register.
 pub(crate) const LANES: usize = 4;
@@ -27,7 +27,7 @@ mod gauss_jordan;
 mod gemm;
 
 pub(crate) use gauss_jordan::gauss_jordan_inverse;
-pub(crate) use gemm::gemm_nt;
+pub(crate) use gemm::{gemm_nn, gemm_nt};
 
 /// Packs lane `l` of a lane matrix from the column-major `m x m` `src`.
 #[cfg(test)]

@@ -21,7 +21,7 @@
 pub(crate) mod fast;
 pub(crate) mod hurwitz;
 pub(crate) mod reference;
-pub(crate) mod sign;
+pub(crate) mod smith;
 #[cfg(test)]
 mod timing;
 

@@ -102,13 +102,13 @@ fn kernel_timing() {
     }
 }
 
-/// The batched sign-function solver on [`crate::linalg::lanes::LANES`] truck-like
+/// The batched Smith solver on [`crate::linalg::lanes::LANES`] truck-like
 /// matrices of 18, 12 and 6 states (tuning only, as above: `... -- --ignored --nocapture
-/// sign_timing`).
+/// smith_timing`).
 #[test]
 #[ignore]
-fn sign_timing() {
-    use super::sign::{Outcome, SignBatch, balanced};
+fn smith_timing() {
+    use super::smith::{Outcome, SmithBatch, balanced};
     use crate::linalg::lanes::LANES;
     for n in [18usize, 12, 6] {
         let packed: Vec<(Vec<f64>, Vec<f64>)> = (0..LANES)
@@ -120,9 +120,9 @@ fn sign_timing() {
             .collect();
         let problems: Vec<(&[f64], &[f64])> =
             packed.iter().map(|(d, s)| (&d[..], &s[..])).collect();
-        let mut batch = SignBatch::default();
+        let mut batch = SmithBatch::default();
         let mut out = [Outcome::Empty; LANES];
-        time(&format!("{n}: sign batch of {LANES}"), 200, || {
+        time(&format!("{n}: Smith batch of {LANES}"), 200, || {
             batch.solve(n, &problems, &mut out)
         });
         use crate::linalg::lanes::{Lane, gauss_jordan_inverse, gemm_nt};

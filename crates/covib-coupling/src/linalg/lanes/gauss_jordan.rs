@@ -60,7 +60,7 @@ fn swap_rows(a: &mut [Lane], m: usize, k: usize, row: [usize; LANES]) {
 /// `|det|` so far as `2^exp · mant`, times the pivot `p`, on whole lane arrays (lanes with
 /// a zero or non-finite pivot are marked in `ok`). The mantissa is renormalized through
 /// its exponent bits; a subnormal product would be mis-scaled, which only affects the
-/// scale of the sign iteration, never a result.
+/// scale a caller derives from the determinant, never the inverse.
 #[inline(always)]
 fn accumulate_det(exp: &mut [i64; LANES], mant: &mut Lane, ok: &mut [bool; LANES], p: Lane) {
     for l in 0..LANES {

@@ -1,18 +1,25 @@
 //! The batched fast path: `‖H(D)‖₂` of [`LANES`] balanced matrices of one size at once, by
-//! the matrix sign function, every step a dense product or inverse whose control flow does
-//! not depend on the data, so that the matrices run in the lanes of one SIMD register.
+//! the squared Smith iteration after a Cayley transform, every step a dense product whose
+//! control flow does not depend on the data, so that the matrices run in the lanes of one
+//! SIMD register.
 //!
-//! **Sign function** (Roberts 1980; Byers 1987, "Solving the algebraic Riccati equation
-//! with the matrix sign function"). With `D = S D' S⁻¹` balanced and `H' = S H S`,
-//! `A X + X Aᵀ + Q = 0` for `A = D'ᵀ`, `Q = S²` is eq 29 for `X = H'`. Then
-//! `Z = [A, Q; 0, −Aᵀ] = T diag(A, −Aᵀ) T⁻¹` with `T = [I, X; 0, I]`, so for a Hurwitz `A`
-//! `sign(Z) = [−I, 2X; 0, I]`. Newton's iteration `Z ← (c Z + (c Z)⁻¹)/2` keeps the block
-//! form: `A ← (c A + A⁻¹/c)/2` and `Q ← (c Q + A⁻¹ Q A⁻ᵀ/c)/2`, and converges to
-//! `A → −I`, `Q → 2X`. The scale is `c = |det A|^(−1/n)` (determinant scaling) until the
-//! relative change of `A` drops below `1e-2`, then 1; the iteration stops when the change
-//! `δ` satisfies `δ² ≤ 1e-3·ε` (the next one would be below round-off) or `δ ≤ 100ε`. One
-//! step costs an inverse (Gauss-Jordan, `n³` multiply-adds) and two products (`1.5 n³`);
-//! truck matrices take about 11 steps at 18 states.
+//! **Squared Smith iteration** (Smith 1968, "Matrix equation XA + BX = C", SIAM J. Appl.
+//! Math. 16; Penzl 1999, "A cyclic low-rank Smith method for large sparse Lyapunov
+//! equations", SIAM J. Sci. Comput. 21). With `D = S D' S⁻¹` balanced and `H' = S H S`,
+//! `A X + X Aᵀ + Q = 0` for `A = D'ᵀ`, `Q = S²` is eq 29 for `X = H'`. For a shift `p > 0`
+//! the Cayley transform `B = (pI − A)⁻¹ (pI + A) = 2p (pI − A)⁻¹ − I` turns it into the
+//! Stein equation `X = B X Bᵀ + Q_p`, `Q_p = 2p (pI − A)⁻¹ Q (pI − A)⁻ᵀ` (expand
+//! `(pI − A) X (pI − A)ᵀ − (pI + A) X (pI + A)ᵀ = −2p (A X + X Aᵀ) = 2p Q`). For a Hurwitz
+//! `A` every eigenvalue `(p + μ)/(p − μ)` of `B` lies inside the unit circle, so
+//! `X = Σ_k B^k Q_p (Bᵀ)^k`, and the squared iteration `X ← X + B X Bᵀ`, `B ← B²` sums
+//! twice as many terms at every step: the term added at step `k` shrinks like
+//! `ρ(B)^(2^k)`. The shift is `p = ‖D'‖_F/√m`, a typical eigenvalue modulus of the
+//! balanced matrix. The iteration stops when the relative size `δ = ‖B X Bᵀ‖_F/‖X‖_F` of
+//! the term just added satisfies `δ² ≤ 1e-3·ε` (the next term, about `δ²‖X‖`, would be
+//! below round-off) or `δ ≤ 100ε`. One inverse (Gauss-Jordan, `n³` multiply-adds) starts
+//! it; a step costs three products (`B X`, the symmetric `(B X) Bᵀ` and `B²`: `2.5 n³`).
+//! Truck matrices take about 10 steps at 18 states. (The Newton iteration of the matrix
+//! sign function, which this replaces, took 11 steps with an inverse in each.)
 //!
 //! **Checks**, per lane, on the original equation: with `P' = H' D'`, the residual
 //! `R' = P' + P'ᵀ + S²` must meet `‖R'‖_F ≤ 64·n·ε·(‖D'‖_F ‖H'‖_F + ‖S²‖_F)` (the bound of
@@ -26,12 +33,13 @@
 //! `√ε ‖K‖_F/√2 < (1 − ‖R‖_F)/2` (`‖K‖₂ ≤ ‖K‖_F/√2` for a skew `K`; the factor 2 covers
 //! the rounding of `R` and `K`) and for `H ≻ 0` (no eigenvalue of its tridiagonal form
 //! below `16·n·ε·‖H‖₂`). For a normal `D`, `‖K‖₂ ≈ 1/ζ_min`: the check fails only near
-//! the rule's limit. A lane that does not converge within [`MAX_STEPS`] or fails a check
-//! is reported as [`Outcome::Fallback`], and the caller solves it by the Schur path, which
+//! the rule's limit. A lane whose `pI − A` is singular, that does not converge within
+//! [`MAX_STEPS`] (for a `D` that is not Hurwitz the terms do not shrink) or that fails a
+//! check is reported as [`Outcome::Fallback`], and the caller solves it by the Schur path, which
 //! gives the exact verdict of the rule (and the error).
 
 use super::RESIDUAL_FACTOR;
-use crate::linalg::lanes::{LANES, Lane, gauss_jordan_inverse, gemm_nt};
+use crate::linalg::lanes::{LANES, Lane, gauss_jordan_inverse, gemm_nn, gemm_nt};
 use crate::linalg::symmetric;
 
 /// The iteration cap per lane.
@@ -48,22 +56,22 @@ pub(crate) enum Outcome {
     Empty,
 }
 
-/// Reusable buffers of the batched sign-function solver (no allocation once grown).
+/// Reusable buffers of the batched Smith solver (no allocation once grown).
 #[derive(Debug, Clone, Default)]
-pub(crate) struct SignBatch {
-    /// `A_k`, starting from `D'ᵀ`.
+pub(crate) struct SmithBatch {
+    /// `D'ᵀ` at first; then `B_k = B^(2^k)`.
     a: Vec<Lane>,
     /// `D'ᵀ`, for the residual.
     a0: Vec<Lane>,
-    /// `A_k⁻¹`.
+    /// `pI − A`, inverted in place.
     inv: Vec<Lane>,
-    /// `Q_k`, starting from `S²`.
+    /// `X_k`, starting from `Q_p`.
     q: Vec<Lane>,
-    /// `A_k⁻¹ Q_k`; later `H'`.
+    /// `(pI − A)⁻¹ S`, then `B_k X_k` and `B_k²`.
     w: Vec<Lane>,
-    /// `A_k⁻¹ Q_k A_k⁻ᵀ`; later `P' = H' D'`.
+    /// `B_k X_k B_kᵀ`; later `P' = H' D'`.
     qn: Vec<Lane>,
-    /// `Q` of each lane at its convergence.
+    /// `X` of each lane at its convergence: `H'`.
     q_done: Vec<Lane>,
     /// Pivot rows of the Gauss-Jordan inverse.
     piv: Vec<[usize; LANES]>,
@@ -83,11 +91,11 @@ pub(crate) struct SignBatch {
     diag: Vec<f64>,
     /// Subdiagonal of the tridiagonal form of `H`.
     offdiag: Vec<f64>,
-    /// Newton steps of the last [`SignBatch::solve`] (all lanes step together).
+    /// Smith steps of the last [`SmithBatch::solve`] (all lanes step together).
     pub(crate) steps: usize,
 }
 
-impl SignBatch {
+impl SmithBatch {
     fn grow(&mut self, m: usize) {
         let mm = m * m;
         if self.a.len() < mm {
@@ -128,13 +136,15 @@ impl SignBatch {
         assert!(problems.len() <= LANES && m > 0);
         self.grow(m);
         let mm = m * m;
-        // A = D'ᵀ, Q = S²; unused lanes −I and I (they converge at once)
+        // A = D'ᵀ and the scale factors; unused lanes A = −I (p = 1 and B = 0: they converge
+        // at the first step)
         for l in 0..LANES {
             match problems.get(l) {
                 Some((d, s)) => {
-                    for j in 0..m {
-                        for i in 0..m {
-                            self.a[j * m + i][l] = d[i * m + j];
+                    // column j of A = D'ᵀ is row j of D'
+                    for (j, col) in self.a[..mm].chunks_exact_mut(m).enumerate() {
+                        for (x, v) in col.iter_mut().zip(d[j..].iter().step_by(m)) {
+                            x[l] = *v;
                         }
                         self.s[j][l] = s[j];
                     }
@@ -150,57 +160,70 @@ impl SignBatch {
             }
         }
         self.a0[..mm].copy_from_slice(&self.a[..mm]);
-        for j in 0..m {
-            for i in 0..m {
-                self.q[j * m + i] = if i == j {
-                    std::array::from_fn(|l| self.s[i][l] * self.s[i][l])
-                } else {
-                    [0.0; LANES]
-                };
+        // the shift p = ‖D'‖_F/√m per lane, and pI − A into inv
+        let mut p: Lane = [0.0; LANES];
+        for x in &self.a[..mm] {
+            for l in 0..LANES {
+                p[l] = x[l].mul_add(x[l], p[l]);
             }
         }
-        let mut scaled = [true; LANES];
+        let p: Lane = std::array::from_fn(|l| (p[l] / m as f64).sqrt());
+        for j in 0..m {
+            for i in 0..m {
+                let x = self.a[j * m + i];
+                self.inv[j * m + i] =
+                    std::array::from_fn(|l| if i == j { p[l] - x[l] } else { -x[l] });
+            }
+        }
+        // (the determinant is not needed)
+        let (mut log2_det, mut ok) = ([0.0; LANES], [true; LANES]);
+        gauss_jordan_inverse(
+            &mut self.inv,
+            m,
+            &mut self.piv,
+            &mut self.gj_work,
+            &mut log2_det,
+            &mut ok,
+        );
+        // B = (pI − A)⁻¹ (pI + A) = 2p (pI − A)⁻¹ − I into a; G = (pI − A)⁻¹ S into w;
+        // X₀ = 2p G Gᵀ into q
+        let two_p: Lane = std::array::from_fn(|l| 2.0 * p[l]);
+        for j in 0..m {
+            for i in 0..m {
+                let x = self.inv[j * m + i];
+                self.a[j * m + i] = std::array::from_fn(|l| {
+                    let b = two_p[l] * x[l];
+                    if i == j { b - 1.0 } else { b }
+                });
+                self.w[j * m + i] = std::array::from_fn(|l| x[l] * self.s[j][l]);
+            }
+        }
+        gemm_nt(&mut self.q, &self.w, &self.w, m, true);
+        for x in &mut self.q[..mm] {
+            *x = std::array::from_fn(|l| two_p[l] * x[l]);
+        }
         let mut state = [Lane3::Running; LANES];
+        for l in 0..LANES {
+            if !ok[l] {
+                state[l] = Lane3::Failed;
+            }
+        }
         self.steps = 0;
-        self.inv[..mm].copy_from_slice(&self.a[..mm]);
         for _ in 0..MAX_STEPS {
             self.steps += 1;
-            // inv holds A_k here (step_a writes it there), and is inverted in place
-            let (mut log2_det, mut ok) = ([0.0; LANES], [true; LANES]);
-            gauss_jordan_inverse(
-                &mut self.inv,
-                m,
-                &mut self.piv,
-                &mut self.gj_work,
-                &mut log2_det,
-                &mut ok,
-            );
-            let c: Lane = std::array::from_fn(|l| {
-                if scaled[l] && ok[l] {
-                    (-log2_det[l] / m as f64).exp2()
-                } else {
-                    1.0
-                }
-            });
-            let half_c: Lane = std::array::from_fn(|l| 0.5 * c[l]);
-            let half_inv_c: Lane = std::array::from_fn(|l| 0.5 / c[l]);
-            gemm_nt(&mut self.w, &self.inv, &self.q, m, false);
-            gemm_nt(&mut self.qn, &self.w, &self.inv, m, true);
-            step_q(&mut self.q[..mm], &self.qn[..mm], half_c, half_inv_c);
-            // after the products, which need A_k⁻¹: A_{k+1} into a and inv
-            let (diff2, norm2) = step_a(&mut self.a[..mm], &mut self.inv[..mm], half_c, half_inv_c);
+            // Y = B X Bᵀ (X symmetric: B X = B Xᵀ), X ← X + Y
+            gemm_nt(&mut self.w, &self.a, &self.q, m, false);
+            gemm_nt(&mut self.qn, &self.w, &self.a, m, true);
+            let (diff2, norm2) = step_x(&mut self.q[..mm], &self.qn[..mm]);
             let mut running = false;
             for l in 0..LANES {
                 if state[l] != Lane3::Running {
                     continue;
                 }
                 let delta = (diff2[l] / norm2[l]).sqrt();
-                if !ok[l] || !delta.is_finite() {
+                if !delta.is_finite() {
                     state[l] = Lane3::Failed;
                     continue;
-                }
-                if delta < 1e-2 {
-                    scaled[l] = false;
                 }
                 if delta * delta <= 1e-3 * f64::EPSILON || delta <= 100.0 * f64::EPSILON {
                     state[l] = Lane3::Converged;
@@ -214,6 +237,9 @@ impl SignBatch {
             if !running {
                 break;
             }
+            // B ← B²
+            gemm_nn(&mut self.w, &self.a, &self.a, m);
+            std::mem::swap(&mut self.a, &mut self.w);
         }
         self.check(m, problems.len(), &state, out);
     }
@@ -221,18 +247,15 @@ impl SignBatch {
     /// The residual, the stability certificate and `‖H‖₂` of every converged lane.
     fn check(&mut self, m: usize, used: usize, state: &[Lane3; LANES], out: &mut [Outcome; LANES]) {
         let mm = m * m;
-        // H' = Q/2, P' = H' D' (D'ᵀ is a0: gemm_nt gives Σ_k H'[i,k] D'ᵀ[j,k])
-        for (h, q) in self.w[..mm].iter_mut().zip(&self.q_done[..mm]) {
-            *h = std::array::from_fn(|l| 0.5 * q[l]);
-        }
-        gemm_nt(&mut self.qn, &self.w, &self.a0, m, false);
+        // H' = X (q_done), P' = H' D' (D'ᵀ is a0: gemm_nt gives Σ_k H'[i,k] D'ᵀ[j,k])
+        gemm_nt(&mut self.qn, &self.q_done, &self.a0, m, false);
         // 1/s, exact (powers of two)
         for (inv, s) in self.inv_s[..m].iter_mut().zip(&self.s[..m]) {
             *inv = std::array::from_fn(|l| 1.0 / s[l]);
         }
         let [r2_bal, r2, k2, h2, d2, s4] = residual_sums(
             &self.qn[..mm],
-            &self.w[..mm],
+            &self.q_done[..mm],
             &self.a0[..mm],
             &self.s[..m],
             &self.inv_s[..m],
@@ -259,7 +282,7 @@ impl SignBatch {
             for j in 0..m {
                 for i in 0..m {
                     self.h[j * m + i] =
-                        self.w[j * m + i][l] * (self.inv_s[i][l] * self.inv_s[j][l]);
+                        self.q_done[j * m + i][l] * (self.inv_s[i][l] * self.inv_s[j][l]);
                 }
             }
             symmetric::tridiagonalize(
@@ -346,43 +369,26 @@ fn residual_sums_impl(
 }
 
 crate::simd::dispatch! {
-    /// `A ← c/2 · A + 1/(2c) · A⁻¹` in every lane, the new `A` written over `A⁻¹` too (the
-    /// next inverse starts from it, without a copy of its own); returns `‖A_new − A‖_F²`
-    /// and `‖A_new‖_F²` per lane.
-    fn step_a(a: &mut [Lane], inv: &mut [Lane], half_c: Lane, half_inv_c: Lane) -> (Lane, Lane) = step_a_impl;
+    /// `X ← X + Y` in every lane; returns `‖Y‖_F²` and `‖X_new‖_F²` per lane.
+    fn step_x(x: &mut [Lane], y: &[Lane]) -> (Lane, Lane) = step_x_impl;
 }
 
-/// The body of [`step_a`].
+/// The body of [`step_x`].
 #[inline(always)]
-fn step_a_impl(a: &mut [Lane], inv: &mut [Lane], half_c: Lane, half_inv_c: Lane) -> (Lane, Lane) {
+fn step_x_impl(x: &mut [Lane], y: &[Lane]) -> (Lane, Lane) {
     let (mut diff2, mut norm2) = ([0.0; LANES], [0.0; LANES]);
-    for (x, y) in a.iter_mut().zip(inv) {
-        let new: Lane = std::array::from_fn(|l| half_c[l].mul_add(x[l], half_inv_c[l] * y[l]));
+    for (x, y) in x.iter_mut().zip(y) {
+        let new: Lane = std::array::from_fn(|l| x[l] + y[l]);
         for l in 0..LANES {
-            let d = new[l] - x[l];
-            diff2[l] = d.mul_add(d, diff2[l]);
+            diff2[l] = y[l].mul_add(y[l], diff2[l]);
             norm2[l] = new[l].mul_add(new[l], norm2[l]);
         }
         *x = new;
-        *y = new;
     }
     (diff2, norm2)
 }
 
-crate::simd::dispatch! {
-    /// `Q ← c/2 · Q + 1/(2c) · A⁻¹ Q A⁻ᵀ` in every lane.
-    fn step_q(q: &mut [Lane], qn: &[Lane], half_c: Lane, half_inv_c: Lane) = step_q_impl;
-}
-
-/// The body of [`step_q`].
-#[inline(always)]
-fn step_q_impl(q: &mut [Lane], qn: &[Lane], half_c: Lane, half_inv_c: Lane) {
-    for (x, y) in q.iter_mut().zip(qn) {
-        *x = std::array::from_fn(|l| half_c[l].mul_add(x[l], half_inv_c[l] * y[l]));
-    }
-}
-
-/// Packs `D'` and `s` for [`SignBatch::solve`] from an unbalanced matrix (tests only).
+/// Packs `D'` and `s` for [`SmithBatch::solve`] from an unbalanced matrix (tests only).
 #[cfg(test)]
 pub(crate) fn balanced(d: &nalgebra::DMatrix<f64>) -> (Vec<f64>, Vec<f64>) {
     let mut db = d.clone();
@@ -401,7 +407,7 @@ mod tests {
         let packed: Vec<(Vec<f64>, Vec<f64>)> = ds.iter().map(balanced).collect();
         let problems: Vec<(&[f64], &[f64])> =
             packed.iter().map(|(d, s)| (&d[..], &s[..])).collect();
-        let mut batch = SignBatch::default();
+        let mut batch = SmithBatch::default();
         let mut out = [Outcome::Empty; LANES];
         batch.solve(m, &problems, &mut out);
         // the packed D'ᵀ is the transpose of what was handed in
@@ -497,9 +503,9 @@ mod tests {
     }
 
     /// Matrices the rule rejects go to the Schur path: undamped, damped below `√ε`,
-    /// unstable; and so does a stable one whose sign-function residual misses the bound
-    /// (the residual grows with the conditioning, here at a damping ratio of 1e-6). A
-    /// damping ratio of 1e-4 passes every check.
+    /// unstable; and so does a stable one whose residual misses the bound or whose
+    /// stability the certificate cannot prove (both grow with the conditioning, here at a
+    /// damping ratio of 1e-7). Damping ratios of 1e-4 and 1e-6 pass every check.
     #[test]
     fn fallback_near_and_beyond_the_limit() {
         let out = solve_all(&[
@@ -514,7 +520,12 @@ mod tests {
         };
         let want = kronecker_norm(&oscillators(6, 1e-4));
         assert!((h - want).abs() <= 1e-9 * want, "{h} vs {want}");
-        let out = solve_all(&[oscillators(3, 1e-6)]);
-        assert_eq!(out[0], Outcome::Fallback);
+        let out = solve_all(&[oscillators(3, 1e-6), oscillators(3, 1e-7)]);
+        let Outcome::Norm(h) = out[0] else {
+            panic!("{:?}", out[0])
+        };
+        let want = kronecker_norm(&oscillators(3, 1e-6));
+        assert!((h - want).abs() <= 1e-9 * want, "{h} vs {want}");
+        assert_eq!(out[1], Outcome::Fallback);
     }
 }
