@@ -64,6 +64,8 @@ pub(crate) struct BatchWorkspace {
     /// The balancing scale factor of every state of the design's `D_coupled`, which its
     /// matrices `D_coupled − A_i` reuse.
     scale: Vec<f64>,
+    /// Their reciprocals (exact: powers of two).
+    inv_scale: Vec<f64>,
     /// The Smith solver.
     smith: SmithBatch,
     /// Matrices of the last batch the Schur path solved (handed back by the Smith solver).
@@ -140,6 +142,8 @@ impl Analyzer {
                 if which == 0 {
                     ws.scale.clear();
                     ws.scale.resize(ns, 1.0);
+                    ws.inv_scale.clear();
+                    ws.inv_scale.resize(ns, 1.0);
                 }
                 for c in 0..ws.components.len() {
                     let members = ws.components.members(c);
@@ -147,10 +151,12 @@ impl Analyzer {
                     let offset = ws.data.len();
                     // entry (i, j) times s_j / s_i, exact (powers of two): D_coupled's
                     // scale factors for a block of D_coupled − A_i, still 1 for D_coupled
+                    let (scale, inv_scale) = (&ws.scale, &ws.inv_scale);
                     for &j in members {
-                        for &i in members {
-                            ws.data.push(src[j * ns + i] * ws.scale[j] / ws.scale[i]);
-                        }
+                        let col = &src[j * ns..(j + 1) * ns];
+                        let sj = scale[j];
+                        ws.data
+                            .extend(members.iter().map(|&i| col[i] * sj * inv_scale[i]));
                     }
                     if which == 0 {
                         // D_coupled's blocks balanced, their scale factors kept per state
@@ -159,6 +165,7 @@ impl Analyzer {
                         balance_slice(t, m, s);
                         for (&i, &si) in members.iter().zip(s.iter()) {
                             ws.scale[i] = si;
+                            ws.inv_scale[i] = 1.0 / si;
                         }
                     } else {
                         ws.data.extend(members.iter().map(|&i| ws.scale[i]));

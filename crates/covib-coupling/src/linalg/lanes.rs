@@ -6,8 +6,7 @@
 //! lane except where pivoting differs, which is handled lane by lane.
 //!
 //! - [`gauss_jordan_inverse`] ([`gauss_jordan`]): in-place inverse by Gauss-Jordan elimination with partial
-//!   pivoting (Golub & Van Loan, *Matrix Computations*, 4th ed., §3.2 and §3.4), with
-//!   `log₂|det|` from the pivots;
+//!   pivoting (Golub & Van Loan, *Matrix Computations*, 4th ed., §3.2 and §3.4);
 //! - [`gemm_nt`] ([`gemm`]): `C = A Bᵀ`, register-tiled, optionally the upper triangle only of a
 //!   product known to be symmetric; [`gemm_nn`]: `C = A B` by the same tiles.
 

@@ -79,6 +79,10 @@ pub(crate) struct SmithBatch {
     gj_work: Vec<Lane>,
     /// Balancing scale factors `s`.
     s: Vec<Lane>,
+    /// `−I`, the matrix of an unused lane.
+    neg_identity: Vec<f64>,
+    /// Scale factors `1`, of an unused lane.
+    ones: Vec<f64>,
     /// Their reciprocals (exact: powers of two).
     inv_s: Vec<Lane>,
     /// `H` of one lane, for its tridiagonalization.
@@ -136,72 +140,39 @@ impl SmithBatch {
         assert!(problems.len() <= LANES && m > 0);
         self.grow(m);
         let mm = m * m;
-        // A = D'ᵀ and the scale factors; unused lanes A = −I (p = 1 and B = 0: they converge
-        // at the first step)
-        for l in 0..LANES {
-            match problems.get(l) {
-                Some((d, s)) => {
-                    // column j of A = D'ᵀ is row j of D'
-                    for (j, col) in self.a[..mm].chunks_exact_mut(m).enumerate() {
-                        for (x, v) in col.iter_mut().zip(d[j..].iter().step_by(m)) {
-                            x[l] = *v;
-                        }
-                        self.s[j][l] = s[j];
-                    }
-                }
-                None => {
-                    for j in 0..m {
-                        for i in 0..m {
-                            self.a[j * m + i][l] = if i == j { -1.0 } else { 0.0 };
-                        }
-                        self.s[j][l] = 1.0;
-                    }
-                }
-            }
+        // A = D'ᵀ and the scale factors, whole lane arrays; unused lanes A = −I (p = 1 and
+        // B = 0: they converge at the first step)
+        self.neg_identity.clear();
+        self.neg_identity.resize(mm, 0.0);
+        for i in 0..m {
+            self.neg_identity[i * m + i] = -1.0;
         }
+        self.ones.clear();
+        self.ones.resize(m, 1.0);
+        let sources: [(&[f64], &[f64]); LANES] = std::array::from_fn(|l| {
+            problems
+                .get(l)
+                .copied()
+                .unwrap_or((&self.neg_identity[..], &self.ones[..]))
+        });
+        pack_transposed(&mut self.a[..mm], &mut self.s[..m], &sources);
         self.a0[..mm].copy_from_slice(&self.a[..mm]);
         // the shift p = ‖D'‖_F/√m per lane, and pI − A into inv
-        let mut p: Lane = [0.0; LANES];
-        for x in &self.a[..mm] {
-            for l in 0..LANES {
-                p[l] = x[l].mul_add(x[l], p[l]);
-            }
-        }
-        let p: Lane = std::array::from_fn(|l| (p[l] / m as f64).sqrt());
-        for j in 0..m {
-            for i in 0..m {
-                let x = self.a[j * m + i];
-                self.inv[j * m + i] =
-                    std::array::from_fn(|l| if i == j { p[l] - x[l] } else { -x[l] });
-            }
-        }
-        // (the determinant is not needed)
-        let (mut log2_det, mut ok) = ([0.0; LANES], [true; LANES]);
-        gauss_jordan_inverse(
-            &mut self.inv,
-            m,
-            &mut self.piv,
-            &mut self.gj_work,
-            &mut log2_det,
-            &mut ok,
-        );
+        let p = shifted(&self.a[..mm], &mut self.inv[..mm], m);
+        let mut ok = [true; LANES];
+        gauss_jordan_inverse(&mut self.inv, m, &mut self.piv, &mut self.gj_work, &mut ok);
         // B = (pI − A)⁻¹ (pI + A) = 2p (pI − A)⁻¹ − I into a; G = (pI − A)⁻¹ S into w;
         // X₀ = 2p G Gᵀ into q
         let two_p: Lane = std::array::from_fn(|l| 2.0 * p[l]);
-        for j in 0..m {
-            for i in 0..m {
-                let x = self.inv[j * m + i];
-                self.a[j * m + i] = std::array::from_fn(|l| {
-                    let b = two_p[l] * x[l];
-                    if i == j { b - 1.0 } else { b }
-                });
-                self.w[j * m + i] = std::array::from_fn(|l| x[l] * self.s[j][l]);
-            }
-        }
+        cayley(
+            &self.inv[..mm],
+            &self.s[..m],
+            two_p,
+            &mut self.a[..mm],
+            &mut self.w[..mm],
+        );
         gemm_nt(&mut self.q, &self.w, &self.w, m, true);
-        for x in &mut self.q[..mm] {
-            *x = std::array::from_fn(|l| two_p[l] * x[l]);
-        }
+        scale(&mut self.q[..mm], two_p);
         let mut state = [Lane3::Running; LANES];
         for l in 0..LANES {
             if !ok[l] {
@@ -260,6 +231,7 @@ impl SmithBatch {
             &self.s[..m],
             &self.inv_s[..m],
         );
+        let mut unscaled = false;
         for l in 0..LANES {
             if l >= used {
                 out[l] = Outcome::Empty;
@@ -278,12 +250,14 @@ impl SmithBatch {
             if !(residual_ok && certified) {
                 continue;
             }
-            // H = S⁻¹ H' S⁻¹, its largest eigenvalue, and H ≻ 0
-            for j in 0..m {
-                for i in 0..m {
-                    self.h[j * m + i] =
-                        self.q_done[j * m + i][l] * (self.inv_s[i][l] * self.inv_s[j][l]);
-                }
+            // H = S⁻¹ H' S⁻¹ (all lanes at once, the first time), its largest eigenvalue,
+            // and H ≻ 0
+            if !unscaled {
+                unscale(&self.q_done[..mm], &self.inv_s[..m], &mut self.w[..mm]);
+                unscaled = true;
+            }
+            for (h, x) in self.h[..mm].iter_mut().zip(&self.w[..mm]) {
+                *h = x[l];
             }
             symmetric::tridiagonalize(
                 &mut self.h,
@@ -366,6 +340,95 @@ fn residual_sums_impl(
         }
     }
     [r2_bal, r2, k2, h2, d2, s4]
+}
+
+/// `A = D'ᵀ` and the scale factors of every lane from its `(D', s)` (`D'` column-major
+/// `m x m`), each entry written as a whole lane array.
+fn pack_transposed(a: &mut [Lane], s: &mut [Lane], sources: &[(&[f64], &[f64]); LANES]) {
+    let m = s.len();
+    // column j of A = D'ᵀ is row j of D'
+    for (j, (col, sj)) in a.chunks_exact_mut(m).zip(s.iter_mut()).enumerate() {
+        for (i, x) in col.iter_mut().enumerate() {
+            *x = std::array::from_fn(|l| sources[l].0[i * m + j]);
+        }
+        *sj = std::array::from_fn(|l| sources[l].1[j]);
+    }
+}
+
+crate::simd::dispatch! {
+    /// The shift `p = ‖A‖_F/√m` of every lane, and `pI − A` into `inv`.
+    fn shifted(a: &[Lane], inv: &mut [Lane], m: usize) -> Lane = shifted_impl;
+}
+
+/// The body of [`shifted`].
+#[inline(always)]
+fn shifted_impl(a: &[Lane], inv: &mut [Lane], m: usize) -> Lane {
+    let mut p: Lane = [0.0; LANES];
+    for x in a {
+        for l in 0..LANES {
+            p[l] = x[l].mul_add(x[l], p[l]);
+        }
+    }
+    let p: Lane = std::array::from_fn(|l| (p[l] / m as f64).sqrt());
+    for (j, (dst, src)) in inv.chunks_exact_mut(m).zip(a.chunks_exact(m)).enumerate() {
+        for (i, (y, x)) in dst.iter_mut().zip(src).enumerate() {
+            *y = std::array::from_fn(|l| if i == j { p[l] - x[l] } else { -x[l] });
+        }
+    }
+    p
+}
+
+crate::simd::dispatch! {
+    /// From `inv = (pI − A)⁻¹`: `B = 2p·inv − I` into `b` and `G = inv·S` into `g`.
+    fn cayley(inv: &[Lane], s: &[Lane], two_p: Lane, b: &mut [Lane], g: &mut [Lane]) = cayley_impl;
+}
+
+/// The body of [`cayley`].
+#[inline(always)]
+fn cayley_impl(inv: &[Lane], s: &[Lane], two_p: Lane, b: &mut [Lane], g: &mut [Lane]) {
+    let m = s.len();
+    let cols = inv
+        .chunks_exact(m)
+        .zip(b.chunks_exact_mut(m))
+        .zip(g.chunks_exact_mut(m));
+    for (j, ((inv, b), g)) in cols.enumerate() {
+        for (i, ((x, b), g)) in inv.iter().zip(b.iter_mut()).zip(g.iter_mut()).enumerate() {
+            *b = std::array::from_fn(|l| {
+                let v = two_p[l] * x[l];
+                if i == j { v - 1.0 } else { v }
+            });
+            *g = std::array::from_fn(|l| x[l] * s[j][l]);
+        }
+    }
+}
+
+crate::simd::dispatch! {
+    /// `x ← c·x` in every lane.
+    fn scale(x: &mut [Lane], c: Lane) = scale_impl;
+}
+
+/// The body of [`scale`].
+#[inline(always)]
+fn scale_impl(x: &mut [Lane], c: Lane) {
+    for x in x {
+        *x = std::array::from_fn(|l| c[l] * x[l]);
+    }
+}
+
+crate::simd::dispatch! {
+    /// `H = S⁻¹ H' S⁻¹` in every lane: entry `(i, j)` of `h_bal` times `inv_s_i inv_s_j`.
+    fn unscale(h_bal: &[Lane], inv_s: &[Lane], h: &mut [Lane]) = unscale_impl;
+}
+
+/// The body of [`unscale`].
+#[inline(always)]
+fn unscale_impl(h_bal: &[Lane], inv_s: &[Lane], h: &mut [Lane]) {
+    let m = inv_s.len();
+    for (j, (dst, src)) in h.chunks_exact_mut(m).zip(h_bal.chunks_exact(m)).enumerate() {
+        for (i, (y, x)) in dst.iter_mut().zip(src).enumerate() {
+            *y = std::array::from_fn(|l| x[l] * (inv_s[i][l] * inv_s[j][l]));
+        }
+    }
 }
 
 crate::simd::dispatch! {

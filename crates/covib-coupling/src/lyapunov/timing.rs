@@ -135,10 +135,10 @@ fn smith_timing() {
         let (mut inv, mut c) = (a.clone(), a.clone());
         let mut piv = vec![[0usize; LANES]; n];
         let mut work: Vec<Lane> = vec![[0.0; LANES]; 2 * n];
-        let (mut ld, mut ok) = ([0.0; LANES], [true; LANES]);
+        let mut ok = [true; LANES];
         time(&format!("{n}: Gauss-Jordan of {LANES}"), 2000, || {
             inv.copy_from_slice(&a);
-            gauss_jordan_inverse(&mut inv, n, &mut piv, &mut work, &mut ld, &mut ok);
+            gauss_jordan_inverse(&mut inv, n, &mut piv, &mut work, &mut ok);
         });
         time(&format!("{n}: product of {LANES}"), 2000, || {
             gemm_nt(&mut c, &a, &inv, n, false)

@@ -1,15 +1,13 @@
 //! In-place inverses of [`LANES`] matrices at once by Gauss-Jordan elimination with
-//! partial pivoting (Golub & Van Loan, *Matrix Computations*, 4th ed., §3.2 and §3.4), with
-//! `log₂|det|` from the pivots.
+//! partial pivoting (Golub & Van Loan, *Matrix Computations*, 4th ed., §3.2 and §3.4).
 
 use super::{LANES, Lane, fma};
 
 crate::simd::dispatch! {
     /// Inverts the `LANES` matrices of `a` (`m x m`) in place by Gauss-Jordan elimination
-    /// with partial pivoting, lane by lane. On return `log2_det[l] = log₂|det A_l|` and
-    /// `ok[l]` is `false` where lane `l` met a zero or non-finite pivot (its `a` is then
+    /// with partial pivoting, lane by lane. On return `ok[l]` is `false` where lane `l` met a zero or non-finite pivot (its `a` is then
     /// garbage). `piv` is workspace of `m` entries (the pivot rows), `work` of `2m`.
-    pub(crate) fn gauss_jordan_inverse(a: &mut [Lane], m: usize, piv: &mut [[usize; LANES]], work: &mut [Lane], log2_det: &mut Lane, ok: &mut [bool; LANES]) = gauss_jordan_inverse_impl;
+    pub(crate) fn gauss_jordan_inverse(a: &mut [Lane], m: usize, piv: &mut [[usize; LANES]], work: &mut [Lane], ok: &mut [bool; LANES]) = gauss_jordan_inverse_impl;
 }
 
 /// Partial pivoting for column `k`: per lane, the row `p ≥ k` with the largest `|a[p, k]|`
@@ -57,18 +55,11 @@ fn swap_rows(a: &mut [Lane], m: usize, k: usize, row: [usize; LANES]) {
     }
 }
 
-/// `|det|` so far as `2^exp · mant`, times the pivot `p`, on whole lane arrays (lanes with
-/// a zero or non-finite pivot are marked in `ok`). The mantissa is renormalized through
-/// its exponent bits; a subnormal product would be mis-scaled, which only affects the
-/// scale a caller derives from the determinant, never the inverse.
+/// Marks in `ok` the lanes whose pivot `p` is zero or not finite.
 #[inline(always)]
-fn accumulate_det(exp: &mut [i64; LANES], mant: &mut Lane, ok: &mut [bool; LANES], p: Lane) {
+fn check_pivot(ok: &mut [bool; LANES], p: Lane) {
     for l in 0..LANES {
         ok[l] &= p[l] != 0.0 && p[l].is_finite();
-        let x = mant[l] * p[l].abs();
-        let bits = x.to_bits();
-        exp[l] += ((bits >> 52) & 0x7ff) as i64 - 1023;
-        mant[l] = f64::from_bits((bits & ((1 << 52) - 1)) | (1023 << 52));
     }
 }
 
@@ -209,18 +200,15 @@ fn gauss_jordan_inverse_impl(
     m: usize,
     piv: &mut [[usize; LANES]],
     work: &mut [Lane],
-    log2_det: &mut Lane,
     ok: &mut [bool; LANES],
 ) {
     let a = &mut a[..m * m];
-    let mut exp = [0i64; LANES];
-    let mut mant = [1.0f64; LANES];
     *ok = [true; LANES];
     let mut k = 0;
     while k < m {
         piv[k] = pivot_rows(a, m, k);
         let p0 = a[k * m + k];
-        accumulate_det(&mut exp, &mut mant, ok, p0);
+        check_pivot(ok, p0);
         let inv0: Lane = std::array::from_fn(|l| 1.0 / p0[l]);
         if k + 1 == m {
             single_step(a, m, k, inv0);
@@ -242,7 +230,7 @@ fn gauss_jordan_inverse_impl(
         // the pivot of step k + 1, then both steps on every other column
         piv[k1] = pivot_rows(a, m, k1);
         let p1 = a[k1 * m + k1];
-        accumulate_det(&mut exp, &mut mant, ok, p1);
+        check_pivot(ok, p1);
         let inv1: Lane = std::array::from_fn(|l| 1.0 / p1[l]);
         // f = column k, g = column k + 1 (after step k), read in place: the other columns
         // come before and after the pair. r_j, s_j of every other column, rows k and
@@ -304,7 +292,6 @@ fn gauss_jordan_inverse_impl(
             }
         }
     }
-    *log2_det = std::array::from_fn(|l| exp[l] as f64 + mant[l].log2());
 }
 
 #[cfg(test)]
@@ -315,19 +302,19 @@ mod tests {
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
-    /// The kernel on the `LANES` matrices `ms`: the inverses (lane matrix), `log₂|det|`
-    /// and the lanes that met no zero or non-finite pivot.
-    fn invert(ms: &[DMatrix<f64>]) -> (Vec<Lane>, Lane, [bool; LANES]) {
+    /// The kernel on the `LANES` matrices `ms`: the inverses (lane matrix) and the lanes
+    /// that met no zero or non-finite pivot.
+    fn invert(ms: &[DMatrix<f64>]) -> (Vec<Lane>, [bool; LANES]) {
         let m = ms[0].nrows();
         let mut a = lanes_of(ms);
         let mut piv = vec![[0usize; LANES]; m];
         let mut work = vec![[0.0; LANES]; 2 * m];
-        let (mut logdet, mut ok) = ([0.0; LANES], [false; LANES]);
-        gauss_jordan_inverse(&mut a, m, &mut piv, &mut work, &mut logdet, &mut ok);
-        (a, logdet, ok)
+        let mut ok = [false; LANES];
+        gauss_jordan_inverse(&mut a, m, &mut piv, &mut work, &mut ok);
+        (a, ok)
     }
 
-    /// Inverses against nalgebra's LU, `log₂|det|` against its determinant, on seeded
+    /// Inverses against nalgebra's LU, on seeded
     /// random matrices where the lanes pivot alike and where they do not (a permuted copy
     /// in one lane), and a singular lane that does not spoil the others.
     #[test]
@@ -337,20 +324,15 @@ mod tests {
             let mut ms: Vec<DMatrix<f64>> = (0..LANES)
                 .map(|_| DMatrix::from_fn(m, m, |_, _| rng.random_range(-1.0..1.0)))
                 .collect();
-            // lane 1: lane 0 with its rows reversed (different pivots, same |det|)
+            // lane 1: lane 0 with its rows reversed (different pivots)
             ms[1] = DMatrix::from_fn(m, m, |i, j| ms[0][(m - 1 - i, j)]);
-            let (a, logdet, ok) = invert(&ms);
+            let (a, ok) = invert(&ms);
             for (l, ml) in ms.iter().enumerate() {
                 assert!(ok[l]);
                 let want = ml.clone().try_inverse().unwrap();
                 let got = lane(&a, m, l);
                 let err = (&got - &want).norm() / want.norm();
                 assert!(err < 1e-12, "m = {m}, lane {l}: {err:e}");
-                let det = ml.determinant().abs().log2();
-                assert!(
-                    (logdet[l] - det).abs() < 1e-10 * det.abs().max(1.0),
-                    "m = {m}"
-                );
             }
         }
         // a singular lane is flagged and the others are untouched by it
@@ -362,7 +344,7 @@ mod tests {
         );
         let mut ms = vec![good.clone(); LANES];
         ms[2] = DMatrix::zeros(m, m);
-        let (a, _, ok) = invert(&ms);
+        let (a, ok) = invert(&ms);
         assert_eq!(ok, std::array::from_fn(|l| l != 2));
         let alone = lane(&invert(&vec![good.clone(); LANES]).0, m, 0);
         assert_eq!(lane(&a, m, 3), alone);
@@ -419,7 +401,7 @@ mod tests {
                     DMatrix::from_fn(m, m, |i, j| base[((i + 3 * l) % m, j)] + l as f64 * 0.01)
                 })
                 .collect();
-            let (a, _, _) = invert(&ms);
+            let (a, _) = invert(&ms);
             for (l, ml) in ms.iter().enumerate() {
                 let mut want = ml.as_slice().to_vec();
                 one_step_at_a_time(&mut want, m);
