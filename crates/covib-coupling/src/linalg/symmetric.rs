@@ -61,13 +61,7 @@ fn tridiagonalize_impl(
         e[k] = beta;
         // p = tau A22 v
         let p = &mut p[..m];
-        p.fill(0.0);
-        for (jj, vj) in v.iter().enumerate() {
-            let c = &a[(k + 1 + jj) * n + k + 1..(k + 1 + jj) * n + n];
-            for (pi, ci) in p.iter_mut().zip(c) {
-                *pi = ci.mul_add(*vj, *pi);
-            }
-        }
+        a22_times_v(&a[(k + 1) * n + k + 1..], n, v, p);
         for pi in p.iter_mut() {
             *pi *= tau;
         }
@@ -90,6 +84,40 @@ fn tridiagonalize_impl(
         e[n - 2] = a[(n - 2) * n + n - 1];
     }
     d[n - 1] = a[(n - 1) * n + n - 1];
+}
+
+/// `p = A22 v` for the trailing block `A22` that starts at `a[0]` (leading dimension `n`,
+/// `p.len()` rows and columns): each `p_i` summed over the columns in ascending order, one
+/// multiply-add each from zero (so the bits are those of the column-by-column `axpy`
+/// form), with the sums of eight rows, then four, in registers across the columns
+/// instead of stored and reloaded after every column.
+#[inline(always)]
+fn a22_times_v(a: &[f64], n: usize, v: &[f64], p: &mut [f64]) {
+    #[inline(always)]
+    fn rows<const R: usize>(a: &[f64], n: usize, v: &[f64], i0: usize) -> [f64; R] {
+        let mut acc = [0.0f64; R];
+        for (jj, vj) in v.iter().enumerate() {
+            let c: &[f64; R] = a[jj * n + i0..jj * n + i0 + R].try_into().expect("R rows");
+            for (x, cij) in acc.iter_mut().zip(c) {
+                *x = cij.mul_add(*vj, *x);
+            }
+        }
+        acc
+    }
+    let m = p.len();
+    let mut i0 = 0;
+    while i0 + 8 <= m {
+        p[i0..i0 + 8].copy_from_slice(&rows::<8>(a, n, v, i0));
+        i0 += 8;
+    }
+    if i0 + 4 <= m {
+        p[i0..i0 + 4].copy_from_slice(&rows::<4>(a, n, v, i0));
+        i0 += 4;
+    }
+    while i0 < m {
+        p[i0] = rows::<1>(a, n, v, i0)[0];
+        i0 += 1;
+    }
 }
 
 crate::simd::dispatch! {
