@@ -82,7 +82,7 @@
 //! fixed chunks added in a fixed order, so the weights are bit-identical whatever the
 //! number of threads.
 //!
-//! # Sobol indices ([`SaltelliDesign`], [`sobol_indices`])
+//! # Sobol indices ([`SaltelliDesign`], [`sobol_indices()`])
 //!
 //! Saltelli's design (Saltelli et al. 2010, Comput. Phys. Commun. 181, §3): from one
 //! `2d`-dimensional Owen-scrambled Sobol' sequence (seeded), `A` and `B` (`N × d`) and
@@ -99,7 +99,7 @@
 //! `1.96 ×` the standard deviation over `B` (default 1000) bootstrap resamples of the
 //! base points, SALib's convention, each resample on its own seeded stream.
 //!
-//! # NSGA-II ([`nsga2`], [`hypervolume`])
+//! # NSGA-II ([`nsga2()`], [`hypervolume()`])
 //!
 //! Deb, Pratap, Agarwal & Meyarivan 2002 (IEEE Trans. Evol. Comput. 6(2)): fast
 //! non-dominated sort (§III-A), crowding distance (§III-B), binary tournaments by the
@@ -110,7 +110,7 @@
 //! design per call or, through [`nsga2_blocks`], blocks of designs per call;
 //! failures are typed errors naming the design ([`Nsga2Error`]); the result, the
 //! final non-dominated feasible designs ([`ParetoFront`]), is the same for any number of
-//! threads. [`hypervolume`] measures a front against a stated reference point, exactly
+//! threads. [`hypervolume()`] measures a front against a stated reference point, exactly
 //! (a sweep for two objectives, slicing for more).
 //!
 //! # Example

@@ -4,7 +4,7 @@
 //!
 //! - The study space is every parameter with `study = true`, uniform on its `bounds`
 //!   ([`StudySpace`]).
-//! - [`sample`]: a seeded Latin hypercube over the space and, per design, `γ_i` and `λ_i`
+//! - [`sample()`]: a seeded Latin hypercube over the space and, per design, `γ_i` and `λ_i`
 //!   of every subsystem of the `[coupling]` section (the fast path of `covib-coupling`), in
 //!   parallel; the same seed gives the same numbers for any number of threads.
 //! - [`contribution_study`]: a full quadratic surface of each `γ_i` over the scaled
@@ -14,12 +14,12 @@
 //!   from a separate fit on 80 % of them.
 //! - [`attenuation_network`]: the paper's BPNN from all `γ` to all `λ` (2-10-2 for the
 //!   truck), trained by Levenberg-Marquardt as MATLAB's `trainlm`.
-//! - [`sensitivity`]: variance-based (Sobol) indices of every `γ_i` and `λ_i` over the
+//! - [`sensitivity()`]: variance-based (Sobol) indices of every `γ_i` and `λ_i` over the
 //!   space, from covib-doe's Saltelli design: first order
 //!   `S1_i = (1/N) Σ_j f(B)_j (f(A_B^(i))_j − f(A)_j) / V` (Saltelli et al. 2010) and total
 //!   `ST_i = (1/2N) Σ_j (f(A)_j − f(A_B^(i))_j)² / V` (Jansen 1999), with bootstrap
 //!   intervals; `N (d + 2)` coupling analyses for base size `N`.
-//! - [`optimize`]: NSGA-II over the space on any outputs ([`OutputSet`]: every `γ_i`,
+//! - [`optimize()`]: NSGA-II over the space on any outputs ([`OutputSet`]: every `γ_i`,
 //!   `λ_i` and the normal-mode frequencies `f1, f2, …`), minimized or maximized, with
 //!   constraints `OUT <= V` and `OUT >= V` by constrained domination; the Pareto front
 //!   and its hypervolume against a stated reference point.

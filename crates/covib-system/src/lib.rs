@@ -6,7 +6,7 @@
 //! z-x-z Euler angles in degrees, optionally a lever end over several bodies and a road
 //! input), response points and a `[coupling]` set. Every number may be an expression over
 //! the file's `[parameters]`, compiled once ([`Expr`]) so that a study evaluates thousands of
-//! designs without reading text again. [`read`] checks the whole file and reports every
+//! designs without reading text again. [`read()`] checks the whole file and reports every
 //! problem at once, each with its line and column where the format gives them.
 //!
 //! # From the file to the model (paper §2.1, eqs 1-15)

@@ -271,7 +271,7 @@ crate::simd::dispatch! {
 crate::simd::dispatch! {
     /// `‖P + Pᵀ − C‖_F` for `P = Tᵀ X` formed in `p` by the register-tiled product of
     /// [`super::dense`] from `tt = Tᵀ` (as [`solve_with_rhs`] leaves it) and the symmetric
-    /// `x`: the residual `‖Tᵀ X + X T − C‖_F` of [`residual_with_rhs`], computed without
+    /// `x`: the residual `‖Tᵀ X + X T − C‖_F` of `residual_with_rhs` (the tests' reference), computed without
     /// the dot products along the quasi-triangular rows (twice the flops, three times
     /// faster at 18 states).
     pub(crate) fn residual_tiled(tt: &[f64], n: usize, x: &[f64], c: &[f64], p: &mut [f64]) -> f64 = residual_tiled_impl;

@@ -9,7 +9,7 @@
 //! `‖H‖₂` against an independent Kronecker solve reached 8e-8 on truck matrices inside the
 //! study bounds; with it, 1e-13. The two paths share the quasi-triangular back substitution
 //! of [`crate::linalg::bartels_stewart`] and the stability test of [`hurwitz`]:
-//! - the reference path ([`reference`]: [`inspection_matrix`] / [`inspection_norm`]):
+//! - the reference path ([`reference`](mod@reference): [`inspection_matrix`] / [`inspection_norm`]):
 //!   nalgebra's `Schur::try_new` (with an iteration cap), residual checked on `D` itself,
 //!   `‖H‖₂` from nalgebra's capped symmetric eigen solver;
 //! - the fast path ([`fast`]: [`LyapunovWorkspace`]): the matrix split into its exactly
