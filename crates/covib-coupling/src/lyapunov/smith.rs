@@ -79,12 +79,12 @@ pub(crate) struct SmithBatch {
     gj_work: Vec<Lane>,
     /// Balancing scale factors `s`.
     s: Vec<Lane>,
+    /// Their reciprocals (exact: powers of two).
+    inv_s: Vec<Lane>,
     /// `−I`, the matrix of an unused lane.
     neg_identity: Vec<f64>,
     /// Scale factors `1`, of an unused lane.
     ones: Vec<f64>,
-    /// Their reciprocals (exact: powers of two).
-    inv_s: Vec<Lane>,
     /// `H` of one lane, for its tridiagonalization.
     h: Vec<f64>,
     /// Householder vector and product of the tridiagonalization.
