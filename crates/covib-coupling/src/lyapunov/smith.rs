@@ -141,14 +141,16 @@ impl SmithBatch {
         self.grow(m);
         let mm = m * m;
         // A = D'ᵀ and the scale factors, whole lane arrays; unused lanes A = −I (p = 1 and
-        // B = 0: they converge at the first step)
-        self.neg_identity.clear();
-        self.neg_identity.resize(mm, 0.0);
-        for i in 0..m {
-            self.neg_identity[i * m + i] = -1.0;
+        // B = 0: they converge at the first step), built only for a batch that has some
+        if problems.len() < LANES {
+            self.neg_identity.clear();
+            self.neg_identity.resize(mm, 0.0);
+            for i in 0..m {
+                self.neg_identity[i * m + i] = -1.0;
+            }
+            self.ones.clear();
+            self.ones.resize(m, 1.0);
         }
-        self.ones.clear();
-        self.ones.resize(m, 1.0);
         let sources: [(&[f64], &[f64]); LANES] = std::array::from_fn(|l| {
             problems
                 .get(l)
@@ -276,7 +278,7 @@ impl SmithBatch {
         }
     }
 
-    /// Packs problem matrices for the tests: `D'` of lane `l` from column-major `d`.
+    /// Lane `l` of the packed `D'ᵀ`, column-major (tests only).
     #[cfg(test)]
     fn lane_a0(&self, m: usize, l: usize) -> Vec<f64> {
         let mut out = vec![0.0; m * m];
