@@ -1,13 +1,30 @@
 //! Modes of the coupled system: eigenvalues of `D_coupled` with natural frequencies, damping
 //! ratios and mode shapes (docs/MODEL.md §2).
+//!
+//! The eigenvalues come from the crate's own kernels: `D_coupled` is balanced
+//! ([`crate::linalg::balancing`]), reduced to Hessenberg form and to real Schur form by the
+//! Francis double-shift iteration (no Schur vectors are accumulated). The shape of the mode
+//! with eigenvalue `s` is the displacement part `φ` of its eigenvector `x = (sφ, φ)`, the null
+//! vector of the second-order matrix
+//!
+//! ```text
+//! Q(s) = s² I − s D_vv − D_vq,      Q(s) φ = 0   ⇔   (s² M + s C + K) φ = 0
+//! ```
+//!
+//! where `D_vv = −M⁻¹C` and `D_vq = −M⁻¹K` are the velocity rows of `D_coupled` (eqs 18-21),
+//! gathered over the listed bodies. `φ` is found by inverse iteration on `Q(s)` (a complex
+//! LU of the `n_dof x n_dof` matrix, a quarter of the state count squared: an eighth of the
+//! work of an LU of `D − sI`), which refines against the matrix itself, so the residual
+//! `‖(s²M + sC + K)φ‖` stays at rounding.
 
-use nalgebra::{DMatrix, DVector, Schur};
+use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 
 use crate::complex_lu::ComplexLu;
 use crate::error::{CouplingError, Result};
-use crate::linalg::schur;
-use crate::lyapunov::reference_iteration_cap;
+use crate::linalg::balancing::balance_slice;
+use crate::linalg::{hessenberg, schur};
+use crate::lyapunov::default_iteration_cap;
 use crate::state_space::StateSpace;
 
 /// One mode of the coupled system.
@@ -30,31 +47,41 @@ pub struct Mode {
     pub shape: DVector<Complex64>,
 }
 
+/// The eigenvalues of the square `d`: balanced, Hessenberg form, Francis double-shift QR
+/// with LAPACK's cap per deflation.
+///
+/// # Errors
+/// [`CouplingError::NoConvergence`] if the iteration hits its cap.
+fn eigenvalues(d: &DMatrix<f64>) -> Result<Vec<Complex64>> {
+    let n = d.nrows();
+    let mut t = d.as_slice().to_vec();
+    let (mut s, mut v, mut w) = (vec![1.0; n], vec![0.0; n], vec![0.0; n]);
+    balance_slice(&mut t, n, &mut s);
+    hessenberg::hessenberg(&mut t, n, &mut v, &mut w, None);
+    let cap = default_iteration_cap(n);
+    if !schur::hqr(&mut t, n, cap, None) {
+        return Err(CouplingError::NoConvergence {
+            what: "real Schur form",
+            n,
+            max_iterations: cap,
+        });
+    }
+    let mut eigs = Vec::with_capacity(n);
+    schur::for_each_eigenvalue(&t, n, |s| eigs.push(s));
+    Ok(eigs)
+}
+
 impl StateSpace {
     /// The modes of `D_coupled`: one entry per conjugate pair and one per real eigenvalue,
-    /// sorted by frequency. Eigenvalues from nalgebra's real Schur form (capped iteration),
-    /// eigenvectors by inverse iteration.
+    /// sorted by frequency. Eigenvalues from the own real Schur kernel (balanced, capped
+    /// iteration), shapes by inverse iteration on `s²I − s D_vv − D_vq` (see the module
+    /// docs).
     ///
     /// # Errors
     /// [`CouplingError::NoConvergence`] if the Schur iteration hits its cap.
     pub fn modes(&self) -> Result<Vec<Mode>> {
-        let d = self.d_coupled();
-        let n = d.nrows();
-        let cap = reference_iteration_cap(n);
-        let schur =
-            Schur::try_new(d.clone(), f64::EPSILON, cap).ok_or(CouplingError::NoConvergence {
-                what: "real Schur form",
-                n,
-                max_iterations: cap,
-            })?;
-        let (_, mut t) = schur.unpack();
-        for j in 0..n {
-            for i in j + 2..n {
-                t[(i, j)] = 0.0;
-            }
-        }
-        let mut eigs = Vec::with_capacity(n);
-        schur::for_each_eigenvalue(t.as_slice(), n, |s| eigs.push(s));
+        let eigs = eigenvalues(self.d_coupled())?;
+        let (dvv, dvq) = self.velocity_rows();
         let tol = f64::EPSILON.sqrt();
         let mut modes = Vec::new();
         for s in eigs {
@@ -63,7 +90,7 @@ impl StateSpace {
             if oscillatory && s.im < 0.0 {
                 continue;
             }
-            let shape = self.mode_shape(d, s);
+            let shape = mode_shape(&dvv, &dvq, s);
             let (damping_ratio, time_constant) = if oscillatory {
                 (-s.re / r, None)
             } else {
@@ -82,43 +109,62 @@ impl StateSpace {
         Ok(modes)
     }
 
-    /// Eigenvector of `d` for the eigenvalue `s` by inverse iteration, restricted to the
-    /// displacement states and normalized.
-    fn mode_shape(&self, d: &DMatrix<f64>, s: Complex64) -> DVector<Complex64> {
-        let n = d.nrows();
-        let a = DMatrix::from_fn(n, n, |i, j| {
-            let v = Complex64::new(d[(i, j)], 0.0);
-            if i == j { v - s } else { v }
-        });
-        let lu = ComplexLu::new(a, Some(f64::EPSILON));
-        // a fixed, generic start vector
-        let mut x = DMatrix::from_fn(n, 1, |i, _| {
-            Complex64::new(1.0 + 0.1 * i as f64, 0.05 * i as f64)
-        });
-        for _ in 0..3 {
-            lu.solve_in_place(&mut x);
-            let norm = x.norm();
-            if norm.is_finite() && norm > 0.0 {
-                x /= Complex64::new(norm, 0.0);
-            }
-        }
+    /// `D_vv = −M⁻¹C` and `D_vq = −M⁻¹K` of the listed bodies: the velocity rows of
+    /// `D_coupled` against its velocity and displacement states, in listed-body
+    /// (input) order.
+    fn velocity_rows(&self) -> (DMatrix<f64>, DMatrix<f64>) {
+        let d = self.d_coupled();
         let ndof: usize = self.bodies().iter().map(|b| b.ndof).sum();
-        let mut shape = DVector::zeros(ndof);
-        for b in self.bodies() {
-            for (k, i) in b.displacement_states().enumerate() {
-                shape[b.input_offset + k] = x[(i, 0)];
+        let mut dvv = DMatrix::zeros(ndof, ndof);
+        let mut dvq = DMatrix::zeros(ndof, ndof);
+        for bs in self.bodies() {
+            let (v0, q0) = (bs.velocity_states().start, bs.displacement_states().start);
+            for j in 0..bs.ndof {
+                let col = bs.input_offset + j;
+                for br in self.bodies() {
+                    for (i, row) in br.velocity_states().enumerate() {
+                        dvv[(br.input_offset + i, col)] = d[(row, v0 + j)];
+                        dvq[(br.input_offset + i, col)] = d[(row, q0 + j)];
+                    }
+                }
             }
         }
-        let norm = shape.norm();
-        if norm > 0.0 {
-            let big = shape
-                .iter()
-                .copied()
-                .max_by(|a, b| a.norm().total_cmp(&b.norm()))
-                .unwrap_or(Complex64::new(1.0, 0.0));
-            let phase = big.conj() / big.norm();
-            shape *= phase / norm;
-        }
-        shape
+        (dvv, dvq)
     }
+}
+
+/// The null vector of `Q(s) = s²I − s D_vv − D_vq` by inverse iteration (three steps from a
+/// fixed generic start, the LU's pivots floored at `ε·max|Q|`), scaled to unit norm with its
+/// largest entry real and positive.
+fn mode_shape(dvv: &DMatrix<f64>, dvq: &DMatrix<f64>, s: Complex64) -> DVector<Complex64> {
+    let n = dvv.nrows();
+    let s2 = s * s;
+    let q = DMatrix::from_fn(n, n, |i, j| {
+        let v = -s * dvv[(i, j)] - dvq[(i, j)];
+        if i == j { v + s2 } else { v }
+    });
+    let lu = ComplexLu::new(q, Some(f64::EPSILON));
+    // a fixed, generic start vector
+    let mut x = DMatrix::from_fn(n, 1, |i, _| {
+        Complex64::new(1.0 + 0.1 * i as f64, 0.05 * i as f64)
+    });
+    for _ in 0..3 {
+        lu.solve_in_place(&mut x);
+        let norm = x.norm();
+        if norm.is_finite() && norm > 0.0 {
+            x /= Complex64::new(norm, 0.0);
+        }
+    }
+    let mut shape = DVector::from_column_slice(x.as_slice());
+    let norm = shape.norm();
+    if norm > 0.0 {
+        let big = shape
+            .iter()
+            .copied()
+            .max_by(|a, b| a.norm().total_cmp(&b.norm()))
+            .unwrap_or(Complex64::new(1.0, 0.0));
+        let phase = big.conj() / big.norm();
+        shape *= phase / norm;
+    }
+    shape
 }

@@ -1,6 +1,6 @@
 //! Invariants (docs/MODEL.md §2 testing note): γ and λ do not change when a body's coordinates
 //! flip sign or the sprung bodies are listed in another order; H is symmetric positive
-//! definite.
+//! definite; every mode is an eigenpair of the second-order system.
 
 mod common;
 
@@ -8,6 +8,7 @@ use common::{KroneckerNorms, random_hurwitz, random_layout};
 use covib_coupling::{Analyzer, LyapunovWorkspace, StateSpace, inspection_matrix, inspection_norm};
 use covib_mount::Assembly;
 use nalgebra::{DMatrix, DVector};
+use num_complex::Complex64;
 use proptest::prelude::*;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -97,5 +98,48 @@ proptest! {
         let reference = inspection_norm(&d).unwrap();
         let fast = LyapunovWorkspace::new().inspection_norm(&d).unwrap();
         prop_assert!((fast - reference).abs() <= 1e-10 * reference, "{fast} vs {reference}");
+    }
+
+    #[test]
+    fn modes_are_eigenpairs_of_the_second_order_system(seed in any::<u64>(), nb in 1usize..5, n1 in 1usize..5, n2 in 1usize..5) {
+        // every mode: (s²M + sC + K) φ = 0 to rounding (φ mapped from listed order back to
+        // the assembly's coordinates), and the eigenvalues are nalgebra's (an independent
+        // solver: unbalanced Schur form) of D_coupled, one per pair
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let asm = random_layout(&mut rng, nb, &[n1, n2]);
+        let ss = StateSpace::new(&asm, "s1", &["basis", "s0"]).unwrap();
+        let modes = ss.modes().unwrap();
+        let n = asm.m.nrows();
+        let mut reference: Vec<Complex64> = ss
+            .d_coupled()
+            .complex_eigenvalues()
+            .iter()
+            .copied()
+            .filter(|s| s.im >= -(f64::EPSILON.sqrt()) * s.norm())
+            .collect();
+        prop_assert_eq!(modes.len(), reference.len());
+        let dn = ss.d_coupled().norm();
+        for mode in &modes {
+            let s = mode.eigenvalue;
+            let (k, closest) = reference
+                .iter()
+                .enumerate()
+                .map(|(k, r)| (k, (r - s).norm()))
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .unwrap();
+            prop_assert!(closest <= 1e-9 * dn, "{s} is no eigenvalue of D ({closest:e})");
+            reference.swap_remove(k);
+            let mut phi = DVector::from_element(n, Complex64::new(0.0, 0.0));
+            for b in ss.bodies() {
+                for k in 0..b.ndof {
+                    phi[b.dof_offset + k] = mode.shape[b.input_offset + k];
+                }
+            }
+            let cx = |x: &DMatrix<f64>| x.map(|v| Complex64::new(v, 0.0));
+            let r = (cx(&asm.m) * &phi * (s * s) + cx(&asm.c) * &phi * s + cx(&asm.k) * &phi).norm();
+            let scale = s.norm_sqr() * asm.m.norm() + s.norm() * asm.c.norm() + asm.k.norm();
+            prop_assert!(r <= 1e-13 * scale, "s = {s}: residual {:e}", r / scale);
+            prop_assert!((mode.shape.norm() - 1.0).abs() < 1e-12);
+        }
     }
 }

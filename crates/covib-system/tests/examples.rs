@@ -177,9 +177,10 @@ fn batched_coefficients_agree_with_one_design_at_a_time() {
 
 /// Every damped mode of every example (the truck's 15 DOFs with its stiff tyres and soft
 /// cab mounts included) satisfies the second-order eigen equation
-/// `(s²M + sC + K) φ = 0` to rounding, relative to `|s|²‖M‖ + |s|‖C‖ + ‖K‖` (measured:
-/// at most 2e-13 with the shapes from inverse iteration; shapes from the Schur vectors by
-/// back substitution, tried as a faster path, gave up to 7e-12 and were not taken).
+/// `(s²M + sC + K) φ = 0` to rounding, relative to `|s|²‖M‖ + |s|‖C‖ + ‖K‖` (measured: at
+/// most 1.2e-15 with inverse iteration on the second-order `s²I − s D_vv − D_vq`; 1.6e-13
+/// with the earlier inverse iteration on the first-order `D − sI`; shapes from the Schur
+/// vectors by back substitution, once tried, gave up to 7e-12).
 #[test]
 fn damped_modes_satisfy_the_second_order_eigen_equation() {
     use nalgebra::DMatrix;
@@ -197,7 +198,7 @@ fn damped_modes_satisfy_the_second_order_eigen_equation() {
                 (&mm * &mode.shape * (s * s) + &cc * &mode.shape * s + &kk * &mode.shape).norm();
             let scale = s.norm_sqr() * asm.m.norm() + s.norm() * asm.c.norm() + asm.k.norm();
             assert!(
-                r <= 1e-12 * scale * mode.shape.norm(),
+                r <= 2e-14 * scale * mode.shape.norm(),
                 "{name}: s = {s}, residual {:e}",
                 r / scale
             );
