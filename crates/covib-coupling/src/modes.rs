@@ -3,7 +3,8 @@
 //!
 //! The eigenvalues come from the crate's own kernels: `D_coupled` is balanced
 //! ([`crate::linalg::balancing`]), reduced to Hessenberg form and to real Schur form by the
-//! Francis double-shift iteration (no Schur vectors are accumulated). The shape of the mode
+//! Francis double-shift iteration on the active block (neither the rest of the Schur form
+//! nor its vectors are formed). The shape of the mode
 //! with eigenvalue `s` is the displacement part `φ` of its eigenvector `x = (sφ, φ)`, the null
 //! vector of the second-order matrix
 //!
@@ -47,8 +48,8 @@ pub struct Mode {
     pub shape: DVector<Complex64>,
 }
 
-/// The eigenvalues of the square `d`: balanced, Hessenberg form, Francis double-shift QR
-/// with LAPACK's cap per deflation.
+/// The eigenvalues of the square `d`: balanced, Hessenberg form, Francis double-shift QR on
+/// the active block only ([`schur::hqr_eigenvalues`]) with LAPACK's cap per deflation.
 ///
 /// # Errors
 /// [`CouplingError::NoConvergence`] if the iteration hits its cap.
@@ -59,7 +60,7 @@ fn eigenvalues(d: &DMatrix<f64>) -> Result<Vec<Complex64>> {
     balance_slice(&mut t, n, &mut s);
     hessenberg::hessenberg(&mut t, n, &mut v, &mut w, None);
     let cap = default_iteration_cap(n);
-    if !schur::hqr(&mut t, n, cap, None) {
+    if !schur::hqr_eigenvalues(&mut t, n, cap) {
         return Err(CouplingError::NoConvergence {
             what: "real Schur form",
             n,

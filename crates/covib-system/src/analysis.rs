@@ -103,9 +103,35 @@ impl SystemModel {
             .assemble()
             .map_err(|e| AnalysisError::Assembly(e.to_string()))?;
         let normal_modes = normal_modes(&asm.m, &asm.k, &coordinates)?;
-        let damped_modes = damped_modes(&asm.m, &asm.c, &asm.k)?;
+        // when the coupling set is every body, D_coupled is the whole system's first-order
+        // form with its states in another order: its modes are the damped modes
+        let whole = self.coupling_coordinates_in_file_order();
+        let damped = match whole {
+            None => Some(damped_modes(&asm.m, &asm.c, &asm.k)?),
+            Some(_) => None,
+        };
         let statics = static_deflection(self, ev, &asm.k)?;
         let coupling = self.coupling_analysis(ev)?;
+        let damped_modes = match (damped, whole, &coupling) {
+            (Some(d), _, _) => d,
+            (None, Some(map), Some(c)) => c
+                .modes
+                .iter()
+                .map(|mode| {
+                    let mut shape = mode.shape.clone();
+                    for (k, &i) in map.iter().enumerate() {
+                        shape[i] = mode.shape[k];
+                    }
+                    Mode {
+                        shape,
+                        ..mode.clone()
+                    }
+                })
+                .collect(),
+            // a coupling set without a coupling analysis (not reached: every body is held
+            // by the ground, so the set assembles); the damped modes as for any system
+            (None, _, _) => damped_modes(&asm.m, &asm.c, &asm.k)?,
+        };
         Ok(Analysis {
             coordinates,
             normal_modes,
@@ -115,7 +141,9 @@ impl SystemModel {
         })
     }
 
-    /// The coupling analysis by the reference path (`covib-coupling`'s [`StateSpace`]).
+    /// The coupling analysis: γ and the modes of `D_coupled` from `covib-coupling`'s
+    /// [`StateSpace`], λ by the fast path ([`Analyzer`], the numbers
+    /// [`CouplingRunner::coefficients`] gives, bit for bit).
     ///
     /// # Errors
     /// As [`SystemModel::analyze`].
@@ -132,7 +160,9 @@ impl SystemModel {
         let names: Vec<&str> = c.subsystems.iter().map(|s| s.name.as_str()).collect();
         let ss = StateSpace::new(&asm, &c.base_name, &names)?;
         let gamma = ss.coupling_coefficients();
-        let lambda = ss.attenuation_coefficients();
+        let lambda = Analyzer::new()
+            .analyze(&asm, &c.base_name, &names)
+            .map(|k| k.lambda);
         if let Err(e) = &lambda
             && !matches!(e, CouplingError::NotHurwitz { .. })
         {
@@ -148,6 +178,30 @@ impl SystemModel {
             coordinates: self.coordinate_labels(&c.bodies()),
             mass: asm.m,
         }))
+    }
+}
+
+impl SystemModel {
+    /// For a `[coupling]` section that holds every body: where each coordinate of the
+    /// coupling set (base first, then the subsystems) sits among the whole system's
+    /// coordinates (file order). `None` otherwise.
+    fn coupling_coordinates_in_file_order(&self) -> Option<Vec<usize>> {
+        let c = self.coupling.as_ref()?;
+        let set = c.bodies();
+        if set.len() != self.bodies.len() {
+            return None;
+        }
+        let mut offset = Vec::with_capacity(self.bodies.len());
+        let mut next = 0;
+        for b in &self.bodies {
+            offset.push(next);
+            next += b.dofs.len();
+        }
+        let mut map = Vec::with_capacity(next);
+        for &b in &set {
+            map.extend(offset[b]..offset[b] + self.bodies[b].dofs.len());
+        }
+        Some(map)
     }
 }
 

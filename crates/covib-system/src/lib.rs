@@ -32,13 +32,16 @@
 //! - Undamped normal modes of the whole system, `K φ = ω² M φ`, ascending, with the
 //!   kinetic-energy distribution `E_kj = 100 φ_kj (M φ_j)_k / (φ_jᵀ M φ_j)` % ([`normal_modes`]);
 //!   a zero-frequency mode is an error naming the coordinates nothing holds.
-//! - Damped modes: the eigenvalues of `[−M⁻¹C, −M⁻¹K; I, 0]` ([`damped_modes`]).
+//! - Damped modes: the eigenvalues of `[−M⁻¹C, −M⁻¹K; I, 0]` ([`damped_modes`]); when the
+//!   coupling set holds every body, these are the modes of `D_coupled` (the same matrix with
+//!   its states in another order), which are then computed once.
 //! - The static deflection under gravity `g = 9.80665 m/s²` along `−z`, and every mount's
 //!   deformation `Δ` in its own axes and force `K_M Δ` ([`static_deflection`]).
 //! - With `[coupling]`: `γ_i = ‖A_i‖_F / ‖D_coupled‖_F` (eq 26) and
 //!   `λ_i = ‖H(D_coupled)‖₂ / ‖H(D_coupled − A_i)‖₂` (eqs 27-30) for every subsystem, and the
-//!   modes of `D_coupled` (the reference path of `covib-coupling`); a coupling set that is not
-//!   stable keeps γ and its modes, with λ's reason instead of λ. [`CouplingRunner`] is the
+//!   modes of `D_coupled` (γ and the modes from `covib-coupling`'s `StateSpace`, λ by its
+//!   fast path, the numbers [`CouplingRunner::coefficients`] gives); a coupling set that is
+//!   not stable keeps γ and its modes, with λ's reason instead of λ. [`CouplingRunner`] is the
 //!   fast path for studies, [`SystemModel::sweep`] the paper's one-at-a-time sweeps.
 //!
 //! # Choices

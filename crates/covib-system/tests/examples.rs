@@ -205,3 +205,81 @@ fn damped_modes_satisfy_the_second_order_eigen_equation() {
         }
     }
 }
+
+/// Where the coupling set holds every body (the powertrain on its subframe, the two-stage
+/// isolator, the bus's body on its two axles), the damped modes are the modes of `D_coupled`, computed once and put in file
+/// order: they agree with [`covib_system::damped_modes`] of the whole system's `M, C, K`
+/// (another state order, so another rounding) to 1e-12 in frequency and damping, and their
+/// shapes are the same vectors (`|φ₁ᴴφ₂| = 1` for unit shapes). Where it does not (the truck:
+/// its axles are held), the damped modes are the whole system's.
+#[test]
+fn damped_modes_are_the_coupling_modes_when_the_set_is_the_whole_system() {
+    let mut shared = 0;
+    for name in EXAMPLES {
+        let m = example(name);
+        let ev = m.evaluate(&m.parameters.baseline()).unwrap();
+        let asm = m.mount_system(&ev).unwrap().assemble().unwrap();
+        let a = m.analyze_evaluated(&ev).unwrap();
+        let direct = covib_system::damped_modes(&asm.m, &asm.c, &asm.k).unwrap();
+        let c = a.coupling.as_ref().unwrap();
+        let whole = c.coordinates.len() == a.coordinates.len();
+        shared += usize::from(whole);
+        assert_eq!(a.damped_modes.len(), direct.len(), "{name}");
+        for (got, want) in a.damped_modes.iter().zip(&direct) {
+            let f = want.frequency_hz;
+            assert!((got.frequency_hz - f).abs() <= 1e-12 * f, "{name}: {f} Hz");
+            assert!(
+                (got.damping_ratio - want.damping_ratio).abs() <= 1e-12,
+                "{name}"
+            );
+            assert_eq!(got.oscillatory, want.oscillatory, "{name}");
+            let overlap = got.shape.dotc(&want.shape).norm();
+            assert!(
+                (overlap - 1.0).abs() <= 1e-10,
+                "{name}: {f} Hz, |φᴴφ| = {overlap}"
+            );
+        }
+        if whole {
+            // the shapes in file order: coupling coordinate k is a.coordinates[map[k]]
+            for (mode, cm) in a.damped_modes.iter().zip(&c.modes) {
+                for (k, label) in c.coordinates.iter().enumerate() {
+                    let i = a.coordinates.iter().position(|l| l == label).unwrap();
+                    assert_eq!(mode.shape[i], cm.shape[k], "{name}: {label}");
+                }
+            }
+        }
+    }
+    assert_eq!(
+        shared, 3,
+        "the powertrain, the two-stage isolator and the bus"
+    );
+}
+
+/// `covib analyze`'s λ is the fast path's (the number a study's per-design path gives, bit
+/// for bit) and agrees with the reference path (nalgebra's Schur form) to 1e-10 relative.
+#[test]
+fn analyze_lambda_is_the_fast_paths_and_agrees_with_the_reference() {
+    use covib_coupling::StateSpace;
+    for name in EXAMPLES {
+        let m = example(name);
+        let values = m.parameters.baseline();
+        let ev = m.evaluate(&values).unwrap();
+        let a = m.analyze_evaluated(&ev).unwrap();
+        let lambda = a.coupling.as_ref().unwrap().lambda.clone().unwrap();
+        let fast = covib_system::CouplingRunner::new()
+            .coefficients(&m, &values)
+            .unwrap()
+            .clone();
+        assert_eq!(lambda, fast.lambda, "{name}");
+        let c = m.coupling.as_ref().unwrap();
+        let asm = m.coupling_assembly(&ev).unwrap().unwrap();
+        let names: Vec<&str> = c.subsystems.iter().map(|s| s.name.as_str()).collect();
+        let reference = StateSpace::new(&asm, &c.base_name, &names)
+            .unwrap()
+            .attenuation_coefficients()
+            .unwrap();
+        for (l, r) in lambda.iter().zip(&reference) {
+            assert!((l - r).abs() <= 1e-10 * r, "{name}: {l} vs {r}");
+        }
+    }
+}

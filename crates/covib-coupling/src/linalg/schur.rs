@@ -84,12 +84,39 @@ crate::simd::dispatch! {
     /// to real Schur form (quasi-upper-triangular, exact zeros below; 2x2 blocks not standardized).
     /// `max_iter` caps the iterations spent on each deflation (LAPACK uses `30·max(10, n)`).
     /// Returns `false` if the cap is reached.
-    pub(crate) fn hqr(h: &mut [f64], n: usize, max_iter: usize, z: Option<&mut [f64]>) -> bool = hqr_impl;
+    pub(crate) fn hqr(h: &mut [f64], n: usize, max_iter: usize, z: Option<&mut [f64]>) -> bool = hqr_full;
+}
+
+crate::simd::dispatch! {
+    /// The eigenvalues only: [`hqr`] with every transform restricted to the active block
+    /// (LAPACK's `dlahqr` with `wantt = false`), about half the work. Afterwards only the
+    /// diagonal blocks of `h` (and its zero subdiagonal entries between them) are the Schur
+    /// form's: read them with [`for_each_eigenvalue`]. The same cap and result as [`hqr`].
+    pub(crate) fn hqr_eigenvalues(h: &mut [f64], n: usize, max_iter: usize) -> bool = hqr_active;
 }
 
 /// The body of [`hqr`].
 #[inline(always)]
-fn hqr_impl(h: &mut [f64], n: usize, max_iter: usize, mut z: Option<&mut [f64]>) -> bool {
+fn hqr_full(h: &mut [f64], n: usize, max_iter: usize, z: Option<&mut [f64]>) -> bool {
+    hqr_impl(h, n, max_iter, z, true)
+}
+
+/// The body of [`hqr_eigenvalues`].
+#[inline(always)]
+fn hqr_active(h: &mut [f64], n: usize, max_iter: usize) -> bool {
+    hqr_impl(h, n, max_iter, None, false)
+}
+
+/// Francis double-shift QR: with `full`, the transforms reach the whole of `h` (the Schur
+/// form `T`) and `z`; without, the active block only (the eigenvalues).
+#[inline(always)]
+fn hqr_impl(
+    h: &mut [f64],
+    n: usize,
+    max_iter: usize,
+    mut z: Option<&mut [f64]>,
+    full: bool,
+) -> bool {
     if n == 0 {
         return true;
     }
@@ -108,7 +135,6 @@ fn hqr_impl(h: &mut [f64], n: usize, max_iter: usize, mut z: Option<&mut [f64]>)
     let safmin = f64::MIN_POSITIVE;
     let ulp = f64::EPSILON;
     let smlnum = safmin * (n as f64 / ulp);
-    let (i1, i2) = (0usize, n - 1);
     let mut kdefl = 0usize;
     // i: last row of the active block (inclusive), 0-based; loop until i < 0.
     let mut i_opt: Option<usize> = Some(n - 1);
@@ -156,6 +182,8 @@ fn hqr_impl(h: &mut [f64], n: usize, max_iter: usize, mut z: Option<&mut [f64]>)
                 break;
             }
             kdefl += 1;
+            // the rows and columns the transforms reach
+            let (i1, i2) = if full { (0usize, n - 1) } else { (l, i) };
             let (mut h11, mut h12, mut h21, mut h22);
             if kdefl.is_multiple_of(2 * KEXSH) {
                 let s = h[idx(i, i - 1)].abs() + h[idx(i - 1, i - 2)].abs();
@@ -373,7 +401,7 @@ mod tests {
 
     /// On seeded random matrices of several sizes and scales: `T` quasi-triangular, `U`
     /// orthogonal, `U T Uᵀ = A` to a small multiple of `n ε ‖A‖`, the same `T` with and
-    /// without `U`, and the eigenvalues those of nalgebra's Schur form (an independent
+    /// without `U`, the same eigenvalues from [`hqr_eigenvalues`], and the eigenvalues those of nalgebra's Schur form (an independent
     /// implementation) to `1e-10 ‖A‖`.
     #[test]
     fn schur_form_is_an_orthogonal_similarity_with_nalgebras_eigenvalues() {
@@ -393,6 +421,14 @@ mod tests {
                 hessenberg(&mut t_only, n, &mut v, &mut w, None);
                 assert!(hqr(&mut t_only, n, 30 * n.max(10), None));
                 assert_eq!(&t_only[..], t.as_slice(), "n = {n}");
+                // the eigenvalues-only iteration: the active blocks evolve as in the full
+                // one, so the eigenvalues are the same bits
+                let mut active = a.as_slice().to_vec();
+                hessenberg(&mut active, n, &mut v, &mut w, None);
+                assert!(hqr_eigenvalues(&mut active, n, 30 * n.max(10)));
+                let mut from_active = Vec::new();
+                for_each_eigenvalue(&active, n, |s| from_active.push(s));
+                assert_eq!(from_active, eigenvalues(&t), "n = {n}");
                 let theirs = nalgebra::Schur::new(a.clone()).complex_eigenvalues();
                 let theirs: Vec<Complex64> = theirs.iter().copied().collect();
                 let ours = eigenvalues(&t);
