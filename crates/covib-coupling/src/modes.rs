@@ -134,9 +134,11 @@ impl StateSpace {
     }
 }
 
-/// The null vector of `Q(s) = s²I − s D_vv − D_vq` by inverse iteration (three steps from a
+/// The null vector of `Q(s) = s²I − s D_vv − D_vq` by inverse iteration (two steps from a
 /// fixed generic start, the LU's pivots floored at `ε·max|Q|`), scaled to unit norm with its
-/// largest entry real and positive.
+/// largest entry real and positive. On the shipped examples the largest residual
+/// `‖(s²M + sC + K)φ‖` (relative, as in the examples' test) is 9e-15 after one step and
+/// 2.2e-15 after two, as after three.
 fn mode_shape(dvv: &DMatrix<f64>, dvq: &DMatrix<f64>, s: Complex64) -> DVector<Complex64> {
     let n = dvv.nrows();
     let s2 = s * s;
@@ -149,7 +151,7 @@ fn mode_shape(dvv: &DMatrix<f64>, dvq: &DMatrix<f64>, s: Complex64) -> DVector<C
     let mut x = DMatrix::from_fn(n, 1, |i, _| {
         Complex64::new(1.0 + 0.1 * i as f64, 0.05 * i as f64)
     });
-    for _ in 0..3 {
+    for _ in 0..2 {
         lu.solve_in_place(&mut x);
         let norm = x.norm();
         if norm.is_finite() && norm > 0.0 {

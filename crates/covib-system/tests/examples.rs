@@ -178,7 +178,7 @@ fn batched_coefficients_agree_with_one_design_at_a_time() {
 /// Every damped mode of every example (the truck's 15 DOFs with its stiff tyres and soft
 /// cab mounts included) satisfies the second-order eigen equation
 /// `(s²M + sC + K) φ = 0` to rounding, relative to `|s|²‖M‖ + |s|‖C‖ + ‖K‖` (measured: at
-/// most 1.2e-15 with inverse iteration on the second-order `s²I − s D_vv − D_vq`; 1.6e-13
+/// most 2.2e-15 with inverse iteration on the second-order `s²I − s D_vv − D_vq`; 1.6e-13
 /// with the earlier inverse iteration on the first-order `D − sI`; shapes from the Schur
 /// vectors by back substitution, once tried, gave up to 7e-12).
 #[test]
