@@ -15,6 +15,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use covib_mount::Assembly;
+use num_complex::Complex64;
 
 use crate::error::{CouplingError, Result};
 use crate::layout::{Slot, resolve, spd_inverse};
@@ -49,6 +50,11 @@ pub struct Analyzer {
     pub(crate) lyap: LyapunovWorkspace,
     /// The buffers of [`Analyzer::analyze_batch`].
     pub(crate) batch: crate::batch::BatchWorkspace,
+    /// The eigenvalues of `D_coupled` from the Schur forms of the last
+    /// [`Analyzer::analyze_into`] ...
+    d_eigenvalues: Vec<Complex64>,
+    /// ... when they were all computed (see [`Analyzer::eigenvalues`]).
+    pub(crate) d_eigenvalues_valid: bool,
 }
 
 impl Analyzer {
@@ -67,6 +73,18 @@ impl Analyzer {
     /// Number of states of the last analysed system.
     pub fn n_states(&self) -> usize {
         self.idx_all.len()
+    }
+
+    /// The eigenvalues of `D_coupled` (in no particular order, a pair as both members), as
+    /// the last [`Analyzer::analyze_into`] found them on its way to `‖H(D_coupled)‖₂`: from
+    /// the real Schur forms of `D_coupled`'s decoupled subsystems, each balanced. Also after
+    /// that call failed because `D_coupled` is not asymptotically stable (or a residual
+    /// check failed); `None` if no call got as far as the Schur forms, or an iteration hit
+    /// its cap. Hand them to [`crate::StateSpace::modes_from_eigenvalues`] of the same
+    /// assembly to skip a second eigen-analysis.
+    pub fn eigenvalues(&self) -> Option<&[Complex64]> {
+        self.d_eigenvalues_valid
+            .then_some(self.d_eigenvalues.as_slice())
     }
 
     /// `γ_i` and `λ_i` of `asm` with basis `basis` and sprung bodies `sprung`.
@@ -95,14 +113,26 @@ impl Analyzer {
         sprung: &[&str],
         out: &mut Coefficients,
     ) -> Result<()> {
+        self.d_eigenvalues_valid = false;
         self.prepare(asm, basis, sprung)?;
         self.gamma_into(&mut out.gamma);
         out.lambda.clear();
         let ns = self.n_states();
         let cap = default_iteration_cap(ns);
-        let h_full = self
+        let full = self
             .lyap
-            .norm_of_submatrix(&self.d[..ns * ns], ns, &self.idx_all, cap)?;
+            .norm_of_submatrix(&self.d[..ns * ns], ns, &self.idx_all, cap);
+        // every Schur form is complete once the solve got past them
+        if matches!(
+            full,
+            Ok(_) | Err(CouplingError::NotHurwitz { .. } | CouplingError::LyapunovResidual { .. })
+        ) {
+            self.d_eigenvalues.clear();
+            self.d_eigenvalues
+                .extend_from_slice(self.lyap.eigenvalues());
+            self.d_eigenvalues_valid = true;
+        }
+        let h_full = full?;
         for i in 0..self.n_couplings() {
             self.build_removed(i);
             let h =

@@ -81,11 +81,18 @@ impl StateSpace {
     /// # Errors
     /// [`CouplingError::NoConvergence`] if the Schur iteration hits its cap.
     pub fn modes(&self) -> Result<Vec<Mode>> {
-        let eigs = eigenvalues(self.d_coupled())?;
+        Ok(self.modes_from_eigenvalues(&eigenvalues(self.d_coupled())?))
+    }
+
+    /// As [`StateSpace::modes`], from eigenvalues of `D_coupled` computed elsewhere (every
+    /// eigenvalue, a pair as both members, in any order), such as
+    /// [`crate::Analyzer::eigenvalues`] after it analysed the same assembly: the shapes are
+    /// found for these eigenvalues, whatever matrix they came from.
+    pub fn modes_from_eigenvalues(&self, eigs: &[Complex64]) -> Vec<Mode> {
         let (dvv, dvq) = self.velocity_rows();
         let tol = f64::EPSILON.sqrt();
         let mut modes = Vec::new();
-        for s in eigs {
+        for &s in eigs {
             let r = s.norm();
             let oscillatory = s.im.abs() > tol * r;
             if oscillatory && s.im < 0.0 {
@@ -107,7 +114,7 @@ impl StateSpace {
             });
         }
         modes.sort_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz));
-        Ok(modes)
+        modes
     }
 
     /// `D_vv = −M⁻¹C` and `D_vq = −M⁻¹K` of the listed bodies: the velocity rows of

@@ -141,5 +141,19 @@ proptest! {
             prop_assert!(r <= 1e-13 * scale, "s = {s}: residual {:e}", r / scale);
             prop_assert!((mode.shape.norm() - 1.0).abs() < 1e-12);
         }
+        // the fast path's eigenvalues (its balanced Schur forms of the decoupled
+        // subsystems) give the same modes; none are claimed after a batch
+        let mut analyzer = Analyzer::new();
+        prop_assert!(analyzer.eigenvalues().is_none());
+        let _ = analyzer.analyze(&asm, "s1", &["basis", "s0"]);
+        let shared = ss.modes_from_eigenvalues(analyzer.eigenvalues().unwrap());
+        prop_assert_eq!(shared.len(), modes.len());
+        for (a, b) in shared.iter().zip(&modes) {
+            prop_assert!((a.eigenvalue - b.eigenvalue).norm() <= 1e-9 * dn);
+            prop_assert!((a.shape.dotc(&b.shape).norm() - 1.0).abs() <= 1e-8);
+        }
+        let mut out = Vec::new();
+        analyzer.analyze_batch(std::slice::from_ref(&asm), "s1", &["basis", "s0"], &mut out);
+        prop_assert!(analyzer.eigenvalues().is_none());
     }
 }

@@ -143,7 +143,8 @@ impl SystemModel {
 
     /// The coupling analysis: γ and the modes of `D_coupled` from `covib-coupling`'s
     /// [`StateSpace`], λ by the fast path ([`Analyzer`], the numbers
-    /// [`CouplingRunner::coefficients`] gives, bit for bit).
+    /// [`CouplingRunner::coefficients`] gives, bit for bit); the modes' eigenvalues are those
+    /// the fast path's Schur forms of `D_coupled` found.
     ///
     /// # Errors
     /// As [`SystemModel::analyze`].
@@ -160,7 +161,8 @@ impl SystemModel {
         let names: Vec<&str> = c.subsystems.iter().map(|s| s.name.as_str()).collect();
         let ss = StateSpace::new(&asm, &c.base_name, &names)?;
         let gamma = ss.coupling_coefficients();
-        let lambda = Analyzer::new()
+        let mut analyzer = Analyzer::new();
+        let lambda = analyzer
             .analyze(&asm, &c.base_name, &names)
             .map(|k| k.lambda);
         if let Err(e) = &lambda
@@ -168,7 +170,11 @@ impl SystemModel {
         {
             return Err(e.clone().into());
         }
-        let modes = ss.modes()?;
+        // the eigenvalues the λ solve found on its way (one eigen-analysis, not two)
+        let modes = match analyzer.eigenvalues() {
+            Some(eigs) => ss.modes_from_eigenvalues(eigs),
+            None => ss.modes()?,
+        };
         Ok(Some(CouplingAnalysis {
             names: names.iter().map(|s| s.to_string()).collect(),
             labels: c.subsystems.iter().map(|s| s.label.clone()).collect(),

@@ -4,6 +4,7 @@
 //! largest eigenvalue of `H` (see [`LyapunovWorkspace::norm_of_submatrix`]).
 
 use nalgebra::DMatrix;
+use num_complex::Complex64;
 
 use super::hurwitz::HurwitzTracker;
 use super::{RESIDUAL_FACTOR, check_residual, check_square, default_iteration_cap};
@@ -47,6 +48,9 @@ pub struct LyapunovWorkspace {
     components: Components,
     /// `0..n`, the index set of a whole matrix.
     idx: Vec<usize>,
+    /// The eigenvalues of the last matrix (every component's Schur form, in component
+    /// order), complete when every Schur iteration converged.
+    eigenvalues: Vec<Complex64>,
 }
 
 impl LyapunovWorkspace {
@@ -114,6 +118,7 @@ impl LyapunovWorkspace {
         let ncomp = self.components.len();
         // Schur forms of all components, and the Hurwitz test over all eigenvalues
         let mut tracker = HurwitzTracker::new();
+        self.eigenvalues.clear();
         let mut off = 0;
         for c in 0..ncomp {
             let b0 = self.components.start(c);
@@ -140,7 +145,11 @@ impl LyapunovWorkspace {
                     max_iterations: max_iter_per_deflation,
                 });
             }
-            schur::for_each_eigenvalue(t, m, |s| tracker.push(s));
+            let eigenvalues = &mut self.eigenvalues;
+            schur::for_each_eigenvalue(t, m, |s| {
+                tracker.push(s);
+                eigenvalues.push(s);
+            });
             off += m * m;
         }
         tracker.check()?;
@@ -153,6 +162,14 @@ impl LyapunovWorkspace {
             off += m * m;
         }
         Ok(h_norm)
+    }
+
+    /// The eigenvalues of the matrix of the last [`LyapunovWorkspace::norm_of_submatrix`]
+    /// call, from its Schur forms: all of them when that call returned `‖H‖₂` or
+    /// [`CouplingError::NotHurwitz`] or [`CouplingError::LyapunovResidual`] (the Schur forms
+    /// were complete), some when a Schur iteration hit its cap.
+    pub(crate) fn eigenvalues(&self) -> &[Complex64] {
+        &self.eigenvalues
     }
 
     /// Bartels-Stewart and `‖H‖₂` for the component `c` of size `m`, whose Schur form starts
