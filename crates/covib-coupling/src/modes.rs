@@ -25,7 +25,7 @@ use crate::complex_lu::ComplexLu;
 use crate::error::{CouplingError, Result};
 use crate::linalg::balancing::balance_slice;
 use crate::linalg::{hessenberg, schur};
-use crate::lyapunov::default_iteration_cap;
+use crate::lyapunov::{RESIDUAL_FACTOR, default_iteration_cap};
 use crate::state_space::StateSpace;
 
 /// One mode of the coupled system.
@@ -38,7 +38,10 @@ pub struct Mode {
     /// `|s|/2π` in Hz: the undamped natural frequency of a pair, the corner frequency of a
     /// real eigenvalue.
     pub frequency_hz: f64,
-    /// `-Re(s)/|s|` for a pair; 1 for a real eigenvalue.
+    /// `-Re(s)/|s|` for a pair; 1 for a real eigenvalue. A pair whose `|Re s|` is within
+    /// the eigenvalues' rounding error, `64·n·ε·‖D_coupled‖_F` (`n` states), is undamped to
+    /// the precision of the computation, and its damping ratio is 0 (not a round-off of
+    /// either sign).
     pub damping_ratio: f64,
     /// `1/|s|` in seconds for a real eigenvalue (infinite for `s = 0`); `None` for a pair.
     pub time_constant: Option<f64>,
@@ -91,6 +94,9 @@ impl StateSpace {
     pub fn modes_from_eigenvalues(&self, eigs: &[Complex64]) -> Vec<Mode> {
         let (dvv, dvq) = self.velocity_rows();
         let tol = f64::EPSILON.sqrt();
+        // |Re s| below this is round-off: the eigenvalues of D + E with ‖E‖ ≈ nε‖D‖
+        let d = self.d_coupled();
+        let undamped = RESIDUAL_FACTOR * d.nrows() as f64 * f64::EPSILON * d.norm();
         let mut modes = Vec::new();
         for &s in eigs {
             let r = s.norm();
@@ -100,7 +106,14 @@ impl StateSpace {
             }
             let shape = mode_shape(&dvv, &dvq, s);
             let (damping_ratio, time_constant) = if oscillatory {
-                (-s.re / r, None)
+                (
+                    if s.re.abs() <= undamped {
+                        0.0
+                    } else {
+                        -s.re / r
+                    },
+                    None,
+                )
             } else {
                 (1.0, Some(if r > 0.0 { 1.0 / r } else { f64::INFINITY }))
             };

@@ -274,6 +274,44 @@ fn modes_of_a_single_oscillator() {
     }
 }
 
+/// An undamped two-mass system (`C = 0`): every eigenvalue is `±iω` exactly, so the
+/// computed `Re s` is round-off and each damping ratio is reported as 0 (never a round-off of
+/// either sign); the frequencies are the closed form's. A lightly but really damped one
+/// (`C = βK`, `ζ_j = βω_j/2` about 1e-7) keeps its damping ratios.
+#[test]
+fn undamped_modes_have_zero_damping_and_light_damping_is_kept() {
+    let (m1, m2, k1, k2): (f64, f64, f64, f64) = (300.0, 50.0, 2.0e4, 8.0e3);
+    let (qa, qb, qc) = (m1 * m2, -(m1 * k2 + m2 * (k1 + k2)), k1 * k2);
+    let disc = (qb * qb - 4.0 * qa * qc).sqrt();
+    let w2 = [(-qb - disc) / (2.0 * qa), (-qb + disc) / (2.0 * qa)];
+    let asm = two_mass(m1, m2, k1, 0.0, k2, 0.0);
+    let modes = StateSpace::new(&asm, "chassis", &["sprung"])
+        .unwrap()
+        .modes()
+        .unwrap();
+    assert_eq!(modes.len(), 2);
+    for (mode, w2) in modes.iter().zip(w2) {
+        assert!(mode.oscillatory);
+        assert_eq!(mode.damping_ratio, 0.0);
+        let w = w2.sqrt();
+        assert!((mode.frequency_hz * 2.0 * std::f64::consts::PI - w).abs() < 1e-12 * w);
+    }
+    let beta = 2e-9;
+    let asm = two_mass(m1, m2, k1, beta * k1, k2, beta * k2);
+    let modes = StateSpace::new(&asm, "chassis", &["sprung"])
+        .unwrap()
+        .modes()
+        .unwrap();
+    for (mode, w2) in modes.iter().zip(w2) {
+        let zeta = beta * w2.sqrt() / 2.0;
+        assert!(
+            (mode.damping_ratio - zeta).abs() < 1e-6 * zeta,
+            "{} vs {zeta}",
+            mode.damping_ratio
+        );
+    }
+}
+
 #[test]
 fn modes_of_the_proportionally_damped_two_mass_system() {
     // C = βK: undamped modes from det(K - ω²M) = 0, i.e. for the two-mass system

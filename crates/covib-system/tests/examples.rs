@@ -193,6 +193,9 @@ fn damped_modes_satisfy_the_second_order_eigen_equation() {
         let cx = |x: &DMatrix<f64>| x.map(|v| Complex64::new(v, 0.0));
         let (mm, cc, kk) = (cx(&asm.m), cx(&asm.c), cx(&asm.k));
         for mode in &a.damped_modes {
+            // no example is unstable: a damping ratio is never negative (an undamped mode's
+            // is 0, not a round-off of either sign)
+            assert!(mode.damping_ratio >= 0.0, "{name}: {mode:?}");
             let s = mode.eigenvalue;
             let r =
                 (&mm * &mode.shape * (s * s) + &cc * &mode.shape * s + &kk * &mode.shape).norm();
