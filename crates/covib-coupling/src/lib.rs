@@ -45,6 +45,9 @@
 //!   entry, natural frequency `|s|/2π` Hz, damping ratio `−Re s/|s|`, mode shape); any
 //!   other eigenvalue is real (one entry each, corner frequency `|s|/2π`, damping ratio 1,
 //!   time constant `1/|s|`, not oscillatory). Sorted by frequency ([`StateSpace::modes`]).
+//!   **Choice:** a pair with `|Re s| ≤ 64·n·ε·‖D_coupled‖_F` (round-off) has damping ratio 0.
+//!   The shape is the null vector of `s²M + sC + K`, by inverse iteration on
+//!   `s²I − s D_vv − D_vq` (the velocity rows of eqs 18-21).
 //!
 //! Every body of the assembly must be listed (basis or sprung).
 //!
