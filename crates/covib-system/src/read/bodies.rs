@@ -1,6 +1,7 @@
 //! `[[body]]` entries: mass, centre of gravity, inertia (principal moments or the full
 //! tensor), DOF subsets.
 
+use super::values::indexed;
 use super::*;
 
 impl Reader<'_> {
@@ -83,7 +84,7 @@ impl Reader<'_> {
         let r: Vec<Option<[Field; 3]>> = rows
             .iter()
             .enumerate()
-            .map(|(i, row)| self.vec3(row, entry, &format!("inertia_tensor[{i}]")))
+            .map(|(i, row)| self.vec3(row, entry, &indexed("inertia_tensor", i)))
             .collect();
         let [a, b, c]: [Option<[Field; 3]>; 3] = r.try_into().ok()?;
         Some([a?, b?, c?])

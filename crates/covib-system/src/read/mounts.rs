@@ -2,6 +2,7 @@
 //! road input, or a lever over several bodies), position, stiffness, damping, Euler angles;
 //! response points on a body.
 
+use super::values::indexed;
 use super::*;
 
 impl Reader<'_> {
@@ -73,7 +74,7 @@ impl Reader<'_> {
                     .enumerate()
                     .map(|(i, (bn, wn))| {
                         let body = self.body_ref(bn, &lever_entry, "bodies", names);
-                        let weight = self.field(wn, &lever_entry, &format!("weights[{i}]"));
+                        let weight = self.field(wn, &lever_entry, &indexed("weights", i));
                         Some((body?, weight?))
                     })
                     .collect();

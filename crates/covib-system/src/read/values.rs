@@ -144,6 +144,11 @@ impl Reader<'_> {
 
     /// A numeric field: a number, or a string expression over the parameters.
     pub(super) fn field(&mut self, node: &Node, entry: &str, key: &str) -> Option<Field> {
+        self.field_keyed(node, entry, key.to_string())
+    }
+
+    /// As [`Reader::field`], with the key already built (no second copy of it).
+    fn field_keyed(&mut self, node: &Node, entry: &str, key: String) -> Option<Field> {
         let at = self.pos(&node.span);
         let expr = match &node.value {
             Value::Number(v) => Expr::constant(*v),
@@ -171,11 +176,7 @@ impl Reader<'_> {
                 return None;
             }
         };
-        Some(Field {
-            expr,
-            key: key.to_string(),
-            at,
-        })
+        Some(Field { expr, key, at })
     }
 
     /// An array of exactly three numeric fields.
@@ -204,7 +205,7 @@ impl Reader<'_> {
         let f: Vec<Option<Field>> = items
             .iter()
             .enumerate()
-            .map(|(i, n)| self.field(n, entry, &format!("{key}[{i}]")))
+            .map(|(i, n)| self.field_keyed(n, entry, indexed(key, i)))
             .collect();
         let [a, b, c]: [Option<Field>; 3] = f.try_into().ok()?;
         Some([a?, b?, c?])
@@ -213,8 +214,37 @@ impl Reader<'_> {
     pub(super) fn zeros(key: &str) -> [Field; 3] {
         std::array::from_fn(|i| Field {
             expr: Expr::constant(0.0),
-            key: format!("{key}[{i}]"),
+            key: indexed(key, i),
             at: None,
         })
+    }
+}
+
+/// `key[i]`, built without the formatting machinery: a read builds hundreds of these keys
+/// (three per vector of every body and mount), and `format!` took 7 % of reading the
+/// truck's file.
+pub(super) fn indexed(key: &str, i: usize) -> String {
+    let mut s = String::with_capacity(key.len() + 4);
+    s.push_str(key);
+    s.push('[');
+    match u8::try_from(i) {
+        Ok(d) if d < 10 => s.push(char::from(b'0' + d)),
+        _ => s.push_str(&i.to_string()),
+    }
+    s.push(']');
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::indexed;
+
+    /// The keys are those `format!("{key}[{i}]")` writes, for one digit and for more.
+    #[test]
+    fn indexed_keys_are_the_formatted_ones() {
+        for i in [0usize, 1, 2, 9, 10, 255, 256, 12345] {
+            assert_eq!(indexed("at", i), format!("at[{i}]"));
+        }
+        assert_eq!(indexed("", 3), "[3]");
     }
 }
