@@ -105,6 +105,15 @@ fn table_rows_are_the_json_steps_rounded() {
             ),
         "{t}"
     );
+    // one parameter is swept alone, not "together"
+    let one = stdout(&run(&["sweep", "--param", "k_cab1", "--steps", "3"]));
+    assert!(
+        one.lines()
+            .next()
+            .unwrap()
+            .ends_with(": k_cab1, factor 0.9 to 1.1 in 3 steps; Δ = change from the unswept value"),
+        "{one}"
+    );
     let header = t
         .lines()
         .find(|l| l.contains("factor") && l.contains("γ_cab"))

@@ -128,10 +128,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 t.row(row);
             }
             format!(
-                "covib sweep of {}: {} together, factor {} to {} in {} steps; Δ = change from the \
+                "covib sweep of {}: {}{}, factor {} to {} in {} steps; Δ = change from the \
                  unswept value\n\n{}",
                 loaded.source(),
                 s.names.join(", "),
+                if s.names.len() > 1 { " together" } else { "" },
                 1.0 - args.span,
                 1.0 + args.span,
                 args.steps,
