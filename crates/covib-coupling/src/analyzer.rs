@@ -51,10 +51,9 @@ pub struct Analyzer {
     /// The buffers of [`Analyzer::analyze_batch`].
     pub(crate) batch: crate::batch::BatchWorkspace,
     /// The eigenvalues of `D_coupled` from the Schur forms of the last
-    /// [`Analyzer::analyze_into`] ...
-    d_eigenvalues: Vec<Complex64>,
-    /// ... when they were all computed (see [`Analyzer::eigenvalues`]).
-    pub(crate) d_eigenvalues_valid: bool,
+    /// [`Analyzer::analyze_into`] when they were all computed, else empty (a state matrix
+    /// has at least one state; see [`Analyzer::eigenvalues`]).
+    pub(crate) d_eigenvalues: Vec<Complex64>,
 }
 
 impl Analyzer {
@@ -83,8 +82,7 @@ impl Analyzer {
     /// its cap. Hand them to [`crate::StateSpace::modes_from_eigenvalues`] of the same
     /// assembly to skip a second eigen-analysis.
     pub fn eigenvalues(&self) -> Option<&[Complex64]> {
-        self.d_eigenvalues_valid
-            .then_some(self.d_eigenvalues.as_slice())
+        (!self.d_eigenvalues.is_empty()).then_some(self.d_eigenvalues.as_slice())
     }
 
     /// `γ_i` and `λ_i` of `asm` with basis `basis` and sprung bodies `sprung`.
@@ -113,7 +111,7 @@ impl Analyzer {
         sprung: &[&str],
         out: &mut Coefficients,
     ) -> Result<()> {
-        self.d_eigenvalues_valid = false;
+        self.d_eigenvalues.clear();
         self.prepare(asm, basis, sprung)?;
         self.gamma_into(&mut out.gamma);
         out.lambda.clear();
@@ -127,10 +125,8 @@ impl Analyzer {
             full,
             Ok(_) | Err(CouplingError::NotHurwitz { .. } | CouplingError::LyapunovResidual { .. })
         ) {
-            self.d_eigenvalues.clear();
             self.d_eigenvalues
                 .extend_from_slice(self.lyap.eigenvalues());
-            self.d_eigenvalues_valid = true;
         }
         let h_full = full?;
         for i in 0..self.n_couplings() {

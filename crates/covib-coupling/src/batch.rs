@@ -258,7 +258,7 @@ impl Analyzer {
         }
         self.batch = ws;
         // the eigenvalues of an earlier `analyze_into` belong to no design of this batch
-        self.d_eigenvalues_valid = false;
+        self.d_eigenvalues.clear();
     }
 }
 
