@@ -12,7 +12,7 @@ use crate::model::SystemModel;
 use crate::modes::{NormalMode, damped_modes, normal_modes};
 use crate::problem::Problems;
 use crate::read::dof_name;
-use crate::statics::{Static, static_deflection};
+use crate::statics::{Static, offsets, static_deflection};
 
 /// A system could not be built or analysed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -197,17 +197,12 @@ impl SystemModel {
         if set.len() != self.bodies.len() {
             return None;
         }
-        let mut offset = Vec::with_capacity(self.bodies.len());
-        let mut next = 0;
-        for b in &self.bodies {
-            offset.push(next);
-            next += b.dofs.len();
-        }
-        let mut map = Vec::with_capacity(next);
-        for &b in &set {
-            map.extend(offset[b]..offset[b] + self.bodies[b].dofs.len());
-        }
-        Some(map)
+        let offset = offsets(self);
+        Some(
+            set.iter()
+                .flat_map(|&b| offset[b]..offset[b] + self.bodies[b].dofs.len())
+                .collect(),
+        )
     }
 }
 
