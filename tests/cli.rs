@@ -195,6 +195,23 @@ fn other_bad_inputs_are_errors() {
     }
     let err = assert_error(&run(&["sweep", "--param", "l111"]));
     assert!(err.contains("did you mean `l11`"), "{err}");
+    // A name close to none: no far-fetched guess, but how many names there are (the truck
+    // has too many to list) or, for a small system, the names themselves.
+    let err = assert_error(&run(&["sweep", "--param", "nosuch"]));
+    let n = covib_vehicle::registry::all().len();
+    assert!(
+        err.contains(&format!(
+            "unknown parameter `nosuch`; none of the system's {n} parameters has a similar name"
+        )) && !err.contains("did you mean"),
+        "{err}"
+    );
+    let powertrain = covib_tests::example_system("powertrain.toml");
+    let err = assert_error(&run(&["sweep", "--system", &powertrain, "--param", "zzz"]));
+    assert!(
+        err.contains("unknown parameter `zzz`; the parameters are `m_pt`, `x_pt`,")
+            && err.contains("`k_comp`"),
+        "{err}"
+    );
 }
 
 #[test]

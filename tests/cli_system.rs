@@ -246,10 +246,14 @@ fn errors_name_the_file_line_and_entry() {
     let line = TWO_BODIES.lines().position(|l| l == "mass = 5").unwrap() + 1;
     assert!(
         err.contains(&format!(
-            "sys.toml:{line}:8: body `b`: `mass` = \"m5\": unknown parameter `m5`"
+            "sys.toml:{line}:8: body `b`: `mass` = \"m5\": unknown parameter `m5`; the system \
+             has no parameters"
         )),
         "{err}"
     );
+    // ... and only that problem: the mount and the coupling set that name body `b` are not
+    // told that `b` is not defined because one of its fields is wrong.
+    assert_eq!(err.lines().count(), 1, "{err}");
 }
 
 #[test]

@@ -107,7 +107,8 @@ impl Expr {
     }
 
     /// Compiles `text`, resolving names with `lookup` (name → parameter index). `suggest`
-    /// gives the closest valid name for an unknown one.
+    /// gives what the error says after an unknown name (such as ``"; did you mean `x`?"``,
+    /// or the valid names; empty for nothing).
     ///
     /// # Errors
     /// An [`ExprError`] naming the offending character: a syntax error, an unknown name
@@ -115,7 +116,7 @@ impl Expr {
     pub fn compile(
         text: &str,
         lookup: &dyn Fn(&str) -> Option<usize>,
-        suggest: &dyn Fn(&str) -> Option<String>,
+        suggest: &dyn Fn(&str) -> String,
     ) -> Result<Expr, ExprError> {
         let chars: Vec<char> = text.chars().collect();
         let mut p = Parser {
@@ -294,7 +295,7 @@ struct Parser<'a> {
     pos: usize,
     ops: Vec<Op>,
     lookup: &'a dyn Fn(&str) -> Option<usize>,
-    suggest: &'a dyn Fn(&str) -> Option<String>,
+    suggest: &'a dyn Fn(&str) -> String,
     depth: usize,
 }
 
@@ -449,10 +450,7 @@ impl Parser<'_> {
             }
             None => {
                 self.pos = start;
-                let hint = match (self.suggest)(&name) {
-                    Some(s) => format!("; did you mean `{s}`?"),
-                    None => String::new(),
-                };
+                let hint = (self.suggest)(&name);
                 Err(self.error(format!("unknown parameter `{name}`{hint}")))
             }
         }
@@ -469,7 +467,7 @@ mod tests {
             names
                 .iter()
                 .find(|x| strsim::levenshtein(x, n) <= 2)
-                .map(|s| s.to_string())
+                .map_or(String::new(), |s| format!("; did you mean `{s}`?"))
         })
     }
 

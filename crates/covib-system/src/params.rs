@@ -6,7 +6,7 @@ use std::collections::HashMap;
 use covib_format::{sig, typed};
 use serde::Serialize;
 
-use crate::problem::{Problem, Problems, closest, hint};
+use crate::problem::{Problem, Problems, closest, hint_or_names};
 use crate::tree::{self, Format, LineIndex, Value};
 
 /// What a parameter stands for physically; it fixes the values a `--config` may give it.
@@ -233,6 +233,12 @@ impl Parameters {
         closest(name, self.list.iter().map(|p| p.name.as_str()))
     }
 
+    /// What an error says after the unknown parameter `name`: `"; did you mean `x`?"`
+    /// for a close valid name, else the valid names (or, for a long list, their number).
+    pub fn unknown_hint(&self, name: &str) -> String {
+        hint_or_names(name, "parameter", self.list.iter().map(|p| p.name.as_str()))
+    }
+
     /// Every parameter's value in the file (the baseline).
     pub fn baseline(&self) -> Vec<f64> {
         self.list.iter().map(|p| p.value).collect()
@@ -298,10 +304,7 @@ impl Parameters {
             }
             seen.push(&key.name);
             let Some(i) = self.index(&key.name) else {
-                push(format!(
-                    "unknown parameter{}",
-                    hint(self.closest(&key.name))
-                ));
+                push(format!("unknown parameter{}", self.unknown_hint(&key.name)));
                 continue;
             };
             let Value::Number(x) = node.value else {

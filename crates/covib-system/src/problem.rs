@@ -65,8 +65,8 @@ impl fmt::Display for Problems {
     }
 }
 
-/// The closest of `candidates` to `name` (normalized Levenshtein similarity above 0.3, on
-/// lower case), for "did you mean" hints.
+/// The closest of `candidates` to `name` (normalized Levenshtein similarity at least
+/// [`SIMILAR`], on lower case), for "did you mean" hints.
 pub fn closest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
     let lower = name.to_ascii_lowercase();
     candidates
@@ -77,9 +77,39 @@ pub fn closest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) ->
                 strsim::normalized_levenshtein(&lower, &c.to_ascii_lowercase()),
             )
         })
-        .filter(|&(_, score)| score > 0.3)
+        .filter(|&(_, score)| score >= SIMILAR)
         .max_by(|a, b| a.1.total_cmp(&b.1))
         .map(|(c, _)| c)
+}
+
+/// The normalized Levenshtein similarity from which a name counts as close: at most one
+/// edit in two characters (`kk` for `k`). Below, a guess misleads more than it helps: at
+/// 0.3, `nosuch` was offered `c_sus4`, four edits in six.
+pub const SIMILAR: f64 = 0.5;
+
+/// How many valid names [`hint_or_names`] lists in full; beyond, it gives their number.
+pub(crate) const LISTED: usize = 30;
+
+/// What to say after an unknown `name` of a `what` (say "parameter"): `"; did you mean
+/// `x`?"` for a close one, else the valid names when there are at most [`LISTED`], else how
+/// many there are and that none is close.
+pub(crate) fn hint_or_names<'a>(
+    name: &str,
+    what: &str,
+    candidates: impl IntoIterator<Item = &'a str> + Clone,
+) -> String {
+    if let Some(s) = closest(name, candidates.clone()) {
+        return format!("; did you mean `{s}`?");
+    }
+    let all: Vec<&str> = candidates.into_iter().collect();
+    match all.len() {
+        0 => format!("; the system has no {what}s"),
+        n if n <= LISTED => {
+            let quoted: Vec<String> = all.iter().map(|c| format!("`{c}`")).collect();
+            format!("; the {what}s are {}", quoted.join(", "))
+        }
+        n => format!("; none of the system's {n} {what}s has a similar name"),
+    }
 }
 
 /// `"; did you mean `x`?"` or nothing.
@@ -128,5 +158,33 @@ mod tests {
         );
         assert_eq!(closest("K_CAB1", ["k_cab1", "k_cab2x"]), Some("k_cab1"));
         assert_eq!(closest("zzzzzz", ["stiffness", "at"]), None);
+        // four edits in six characters is not close
+        assert_eq!(closest("nosuch", ["c_sus4", "k_cab1"]), None);
+        assert_eq!(closest("m_bdy", ["m_body"]), Some("m_body"));
+        assert_eq!(closest("kk", ["k", "c"]), Some("k"));
+    }
+
+    #[test]
+    fn an_unknown_name_without_a_close_one_gets_the_valid_names_or_their_number() {
+        assert_eq!(
+            hint_or_names("m_bdy", "parameter", ["m_body", "k"]),
+            "; did you mean `m_body`?"
+        );
+        assert_eq!(
+            hint_or_names("nosuch", "parameter", ["m_body", "k"]),
+            "; the parameters are `m_body`, `k`"
+        );
+        let many: Vec<String> = (0..=LISTED).map(|i| format!("k_{i}")).collect();
+        assert_eq!(
+            hint_or_names("nosuch", "parameter", many.iter().map(String::as_str)),
+            format!(
+                "; none of the system's {} parameters has a similar name",
+                LISTED + 1
+            )
+        );
+        assert_eq!(
+            hint_or_names("nosuch", "parameter", []),
+            "; the system has no parameters"
+        );
     }
 }

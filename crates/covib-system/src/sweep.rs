@@ -5,7 +5,7 @@ use covib_coupling::Coefficients;
 
 use crate::analysis::{CouplingRunner, SystemError};
 use crate::model::SystemModel;
-use crate::problem::{Problem, Problems, hint};
+use crate::problem::{Problem, Problems};
 
 /// One step of a sweep.
 #[derive(Debug, Clone, PartialEq)]
@@ -67,7 +67,7 @@ impl SystemModel {
                 Some(i) => idx.push(i),
                 None => problem(format!(
                     "unknown parameter `{n}`{}",
-                    hint(self.parameters.closest(n))
+                    self.parameters.unknown_hint(n)
                 )),
             }
         }

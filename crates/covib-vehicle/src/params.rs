@@ -27,13 +27,7 @@ fn unknown(name: &str) -> Problems {
         list: vec![Problem {
             at: None,
             entry: format!("parameter `{name}`"),
-            message: format!(
-                "unknown parameter{}",
-                model()
-                    .parameters
-                    .closest(name)
-                    .map_or(String::new(), |s| format!("; did you mean `{s}`?"))
-            ),
+            message: format!("unknown parameter{}", model().parameters.unknown_hint(name)),
         }],
     }
 }

@@ -121,13 +121,21 @@ impl<'n> Table<'n> {
 
 /// `kind `name`` if the table has a string `name`, else `kind[i]`.
 fn label(node: &Node, kind: &str, i: usize) -> String {
+    match given_name(node) {
+        Some(s) => format!("{kind} `{s}`"),
+        None => format!("{kind}[{i}]"),
+    }
+}
+
+/// The `name` string of an entry, whatever else is wrong with it.
+fn given_name<'t>(node: &'t Node) -> Option<&'t str> {
     if let Value::Table(entries) = &node.value
         && let Some((_, n)) = entries.iter().find(|(k, _)| k.name == "name")
         && let Value::Str(s) = &n.value
     {
-        return format!("{kind} `{s}`");
+        return Some(s);
     }
-    format!("{kind}[{i}]")
+    None
 }
 
 fn valid_name(s: &str) -> bool {
@@ -158,7 +166,17 @@ impl Reader<'_> {
                 Vec::new()
             }
         };
-        let names: Vec<String> = bodies.iter().map(|b| b.name.clone()).collect();
+        // The names of every body entry, also of one with a problem of its own, so that a
+        // mount or point naming it gets no second, misleading "not defined". (A file with any
+        // problem is refused, so these line up with `bodies` whenever they are used.)
+        let names: Vec<String> = match top.get("body").map(|n| &n.value) {
+            Some(Value::Array(items)) => items
+                .iter()
+                .filter_map(given_name)
+                .map(str::to_string)
+                .collect(),
+            _ => Vec::new(),
+        };
         self.unique("body", bodies.iter().map(|b| (&b.name, b.at)));
         let mounts = match top.get("mount") {
             Some(n) => self.array_of(n, "mount", |r, n, i| r.mount(n, i, &names)),

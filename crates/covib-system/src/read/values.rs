@@ -154,9 +154,7 @@ impl Reader<'_> {
             Value::Number(v) => Expr::constant(*v),
             Value::Str(text) => {
                 let params = &self.params;
-                match Expr::compile(text, &|n| params.index(n), &|n| {
-                    params.closest(n).map(str::to_string)
-                }) {
+                match Expr::compile(text, &|n| params.index(n), &|n| params.unknown_hint(n)) {
                     Ok(e) => e,
                     Err(e) => {
                         self.problem(at, entry, format!("`{key}` = \"{text}\": {e}"));
