@@ -65,10 +65,17 @@ struct Eval<'a> {
 }
 
 impl Eval<'_> {
-    /// The field's value; a problem if it breaks `rule` (`None`: finite only).
+    /// The field's value; a problem if it breaks `rule` (`None`: finite only), unless the
+    /// field reads a parameter whose value is NaN: one declared with a problem of its own
+    /// ([`crate::Parameter::declared`], while a file with problems is read), already
+    /// reported.
     fn get(&mut self, entry: Entry<'_>, f: &Field, rule: Option<Rule>) -> f64 {
         let v = f.expr.eval(self.values);
-        let broken = if !v.is_finite() {
+        let reads_a_broken_parameter =
+            || f.expr.parameters().iter().any(|&i| self.values[i].is_nan());
+        let broken = if v.is_nan() && reads_a_broken_parameter() {
+            None
+        } else if !v.is_finite() {
             Some("must be finite")
         } else {
             rule.and_then(|(words, ok)| (!ok(v)).then_some(words))

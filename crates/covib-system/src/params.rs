@@ -129,6 +129,21 @@ pub struct Parameter {
 }
 
 impl Parameter {
+    /// A parameter of this name and nothing else known: value NaN, no bounds, unit,
+    /// meaning, role or quantity, not studied.
+    pub fn declared(name: &str) -> Self {
+        Parameter {
+            name: name.to_string(),
+            value: f64::NAN,
+            bounds: None,
+            unit: String::new(),
+            meaning: String::new(),
+            study: false,
+            role: None,
+            quantity: None,
+        }
+    }
+
     /// Checks `value` against the parameter's quantity (finite if none).
     pub fn check(&self, value: f64) -> Result<(), String> {
         match self.quantity {

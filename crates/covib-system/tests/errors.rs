@@ -219,6 +219,55 @@ fn every_problem_at_once() {
 }
 
 #[test]
+fn the_value_rules_come_with_the_other_problems() {
+    // an unknown name in one body and a negative constant damping in a mount: both at once,
+    // not the second only after the first is fixed
+    let t = BASE.replace("mass = 5", "mass = \"m_b\"").replace(
+        "stiffness = [0, 0, \"2 * k\"]",
+        "stiffness = [0, 0, \"2 * k\"]\ndamping = [0, -3, 0]",
+    );
+    let p = problems(&t);
+    let s = p.to_string();
+    assert_eq!(p.list.len(), 2, "{s}");
+    assert!(
+        s.contains("unknown parameter `m_b`") && s.contains("`damping[1]` must be >= 0, got -3"),
+        "{s}"
+    );
+}
+
+#[test]
+fn an_entry_with_a_problem_brings_no_second_one_from_those_that_name_it() {
+    // a parameter whose value is wrong is still declared: the stiffness that reads it is
+    // neither an unknown name nor a non-finite value
+    let t = BASE.replace("value = 1000.0", "value = \"heavy\"");
+    let p = problems(&t);
+    assert_eq!(p.list.len(), 1, "{p}");
+    assert!(
+        p.to_string()
+            .contains("parameter `k`: `value` must be a number"),
+        "{p}"
+    );
+    // a body with a wrong field is still defined for the mounts that name it
+    let t = BASE.replace("cg = [0, 0, 2]", "cg = [0, 2]");
+    let p = problems(&t);
+    assert!(
+        p.list.len() == 1 && p.to_string().contains("body `b`"),
+        "{p}"
+    );
+    // bounds given but wrong are one problem, not also "study needs bounds"
+    let t = BASE.replace(
+        "value = 1000.0",
+        "value = 1000.0\nbounds = [2000, 500]\nstudy = true",
+    );
+    let p = problems(&t);
+    assert_eq!(p.list.len(), 1, "{p}");
+    assert!(
+        p.to_string().contains("must be finite with lower < upper"),
+        "{p}"
+    );
+}
+
+#[test]
 fn reserved_and_bad_names() {
     let t = BASE.replace("name = \"b\"", "name = \"ground\"");
     let p = problems(&t).to_string();

@@ -93,6 +93,14 @@ pub fn read(source: &str, format: Format, origin: &str) -> Result<SystemModel, P
             Err(p) => Err(p),
         }
     } else {
+        // The value rules of the entries that did read, so that a file's broken rules come
+        // with its other problems instead of after they are fixed. (A field that reads a
+        // parameter with a problem of its own is not checked: see `build::Eval::get`.)
+        if let Some(model) = model
+            && let Err(p) = model.evaluate(&model.parameters.baseline())
+        {
+            r.problems.extend(p.list);
+        }
         Err(Problems::new(origin, r.problems))
     }
 }

@@ -23,9 +23,13 @@ impl Reader<'_> {
             if key.name == "ground" {
                 self.problem(at, &entry, "`ground` is reserved".into());
             }
-            if let Some(p) = self.parameter(&key.name, value, &entry, at) {
-                list.push(p);
-            }
+            // A parameter with a problem of its own still counts as declared (its value NaN,
+            // never used: a file with a problem is refused), so an expression naming it gets
+            // no second, misleading "unknown parameter".
+            list.push(
+                self.parameter(&key.name, value, &entry, at)
+                    .unwrap_or_else(|| Parameter::declared(&key.name)),
+            );
         }
         self.params = Parameters::new(list);
     }
@@ -37,16 +41,8 @@ impl Reader<'_> {
         entry: &str,
         at: Option<Position>,
     ) -> Option<Parameter> {
-        let mut p = Parameter {
-            name: name.to_string(),
-            value: 0.0,
-            bounds: None,
-            unit: String::new(),
-            meaning: String::new(),
-            study: false,
-            role: None,
-            quantity: None,
-        };
+        let mut p = Parameter::declared(name);
+        p.value = 0.0;
         if let Value::Number(v) = node.value {
             p.value = v;
         } else {
@@ -85,7 +81,8 @@ impl Reader<'_> {
             {
                 p.unit = q.default_unit().to_string();
             }
-            if p.study && p.bounds.is_none() {
+            // (bounds given but wrong have their own problem)
+            if p.study && t.get("bounds").is_none() {
                 self.problem(
                     t.at,
                     entry,
