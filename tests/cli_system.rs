@@ -115,6 +115,48 @@ fn every_example_checks_and_analyzes() {
 }
 
 #[test]
+fn check_lists_each_mounts_axes_and_rates() {
+    // the powertrain's front-left mount: inclined 40° (θ about the local x after ψ = 0),
+    // shear 1e5 and compression 3e5 N/m, damping 110 and 320 N s/m (the file's parameters)
+    let o = run(&["check", &example("powertrain.toml")]);
+    assert!(o.status.success());
+    let t = stdout(&o);
+    let row = |table_header: &str, name: &str| -> Vec<String> {
+        t.split("\n\n")
+            .find(|block| block.starts_with(table_header))
+            .and_then(|block| block.lines().find(|l| l.starts_with(name)))
+            .unwrap_or_else(|| panic!("no {name} under {table_header}:\n{t}"))
+            .split("  ")
+            .map(str::trim)
+            .filter(|c| !c.is_empty())
+            .map(str::to_string)
+            .collect()
+    };
+    assert_eq!(
+        row("mount                from", "mount_front_left"),
+        [
+            "mount_front_left",
+            "powertrain",
+            "subframe",
+            "0.3200, 0.2800, 0.1200",
+            "0, -40.00, 0"
+        ]
+    );
+    assert_eq!(
+        row("mount                from", "bushing_rear_right")[4],
+        "global"
+    );
+    assert_eq!(
+        row("mount                k u", "mount_front_left"),
+        [
+            "mount_front_left",
+            "100000, 100000, 300000",
+            "110.0, 110.0, 320.0"
+        ]
+    );
+}
+
+#[test]
 fn powertrain_table_has_the_energy_grid_statics_and_forces() {
     let o = run(&["analyze", "--system", &example("powertrain.toml")]);
     assert!(o.status.success());

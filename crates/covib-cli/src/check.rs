@@ -74,45 +74,59 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         ]);
     }
     out.push_str(&format!("\n{}", b.render()));
+    let three = |x: &nalgebra::Vector3<f64>| {
+        x.iter()
+            .map(|x| covib_format::sig(*x, 4))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    // where each mount is and how its axes turn, then its rates along those axes
     let mut t = Table::new(
         &[
             "mount",
             "from",
             "to",
             "at x, y, z (m)",
-            "k u, v, w (N/m)",
+            "axes ψ, θ, φ (deg, z-x-z)",
             "input",
         ],
-        &[false, false, false, false, false, false],
+        &[false; 6],
+    );
+    let mut r = Table::new(
+        &["mount", "k u, v, w (N/m)", "c u, v, w (N s/m)"],
+        &[false; 3],
     );
     for (def, v) in m.mounts.iter().zip(&ev.mounts) {
-        let three = |x: &nalgebra::Vector3<f64>| {
-            x.iter()
-                .map(|x| covib_format::sig(*x, 4))
-                .collect::<Vec<_>>()
-                .join(", ")
-        };
+        let euler =
+            nalgebra::Vector3::from_iterator(def.euler_deg.iter().map(|f| f.expr.eval(&values)));
         t.row(vec![
             def.name.clone(),
             end(&m, &def.from),
             end(&m, &def.to),
             three(&v.at),
-            three(&v.stiffness),
+            if euler == nalgebra::Vector3::zeros() {
+                "global".into()
+            } else {
+                three(&euler)
+            },
             def.input
                 .map_or(String::new(), |i| format!("{i:?}").to_lowercase()),
         ]);
+        r.row(vec![
+            def.name.clone(),
+            three(&v.stiffness),
+            three(&v.damping),
+        ]);
     }
     out.push_str(&format!("\n{}", t.render()));
+    out.push_str(&format!("\n{}", r.render()));
     if !m.points.is_empty() {
         let mut p = Table::new(&["point", "body", "at x, y, z (m)"], &[false, false, false]);
         for (def, at) in m.points.iter().zip(&ev.points) {
             p.row(vec![
                 def.name.clone(),
                 m.bodies[def.body].name.clone(),
-                at.iter()
-                    .map(|x| covib_format::sig(*x, 4))
-                    .collect::<Vec<_>>()
-                    .join(", "),
+                three(at),
             ]);
         }
         out.push_str(&format!("\n{}", p.render()));
