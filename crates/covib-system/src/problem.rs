@@ -65,8 +65,8 @@ impl fmt::Display for Problems {
     }
 }
 
-/// The closest of `candidates` to `name` (normalized Levenshtein similarity at least
-/// [`SIMILAR`], on lower case), for "did you mean" hints.
+/// The closest of `candidates` to `name` (normalized Levenshtein similarity at least 0.5,
+/// on lower case: at most one edit in two characters), for "did you mean" hints.
 pub fn closest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
     let lower = name.to_ascii_lowercase();
     candidates
@@ -85,7 +85,7 @@ pub fn closest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) ->
 /// The normalized Levenshtein similarity from which a name counts as close: at most one
 /// edit in two characters (`kk` for `k`). Below, a guess misleads more than it helps: at
 /// 0.3, `nosuch` was offered `c_sus4`, four edits in six.
-pub const SIMILAR: f64 = 0.5;
+pub(crate) const SIMILAR: f64 = 0.5;
 
 /// How many valid names [`hint_or_names`] lists in full; beyond, it gives their number.
 pub(crate) const LISTED: usize = 30;
