@@ -143,3 +143,86 @@ fn factor_kernel(a: &mut [Complex64], n: usize, perm: &mut [usize], floor: f64) 
     }
     min_rel_pivot
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    fn random(n: usize, seed: u64) -> DMatrix<Complex64> {
+        random_rect(n, n, seed)
+    }
+
+    fn random_rect(n: usize, m: usize, seed: u64) -> DMatrix<Complex64> {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        DMatrix::from_fn(n, m, |_, _| {
+            Complex64::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0))
+        })
+    }
+
+    fn solved(a: &DMatrix<Complex64>, b: &DMatrix<Complex64>) -> DMatrix<Complex64> {
+        let lu = ComplexLu::new(a.clone(), None);
+        let mut x = b.clone();
+        lu.solve_in_place(&mut x);
+        x
+    }
+
+    /// The AVX2/FMA build and the baseline build of the factorization and the solves give
+    /// the same bits (the same operations in the same order); on a CPU without AVX2 and FMA
+    /// both take the baseline path.
+    #[test]
+    fn instruction_sets_agree_to_the_bit() {
+        for n in [1usize, 2, 3, 12, 25] {
+            let a = random(n, 7 + n as u64);
+            let b = random_rect(n, 3, 99);
+            let dispatched = solved(&a, &b);
+            crate::simd::FORCE_BASELINE.with(|f| f.set(true));
+            let baseline = solved(&a, &b);
+            crate::simd::FORCE_BASELINE.with(|f| f.set(false));
+            for (x, y) in dispatched.iter().zip(baseline.iter()) {
+                assert_eq!(
+                    (x.re.to_bits(), x.im.to_bits()),
+                    (y.re.to_bits(), y.im.to_bits()),
+                    "n = {n}"
+                );
+            }
+        }
+    }
+
+    /// Against nalgebra's own LU (an independent implementation), and the residual.
+    #[test]
+    fn solves_agree_with_nalgebra_and_leave_a_small_residual() {
+        for n in [1usize, 4, 12, 30] {
+            let a = random(n, 3 * n as u64);
+            let b = random_rect(n, 2, 5);
+            let x = solved(&a, &b);
+            let reference = a
+                .clone()
+                .lu()
+                .solve(&b)
+                .expect("a random matrix is regular");
+            let scale = reference.norm();
+            assert!((&x - &reference).norm() <= 1e-12 * scale, "n = {n}");
+            assert!(
+                (&a * &x - &b).norm() <= 1e-12 * a.norm() * x.norm(),
+                "n = {n}"
+            );
+        }
+    }
+
+    /// A singular matrix: without a floor the smallest pivot is reported as (near) zero;
+    /// with one, the solve stays finite (what inverse iteration needs).
+    #[test]
+    fn a_floor_keeps_a_singular_solve_finite() {
+        let mut a = random(6, 11);
+        let row = a.row(0).into_owned();
+        a.set_row(5, &row);
+        assert!(ComplexLu::new(a.clone(), None).min_rel_pivot <= 1e-14);
+        let lu = ComplexLu::new(a, Some(f64::EPSILON));
+        assert!(lu.min_rel_pivot >= f64::EPSILON * (1.0 - 1e-12));
+        let mut x = random_rect(6, 1, 12);
+        lu.solve_in_place(&mut x);
+        assert!(x.iter().all(|v| v.re.is_finite() && v.im.is_finite()));
+    }
+}
