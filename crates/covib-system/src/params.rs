@@ -251,7 +251,11 @@ impl Parameters {
     /// What an error says after the unknown parameter `name`: `"; did you mean `x`?"`
     /// for a close valid name, else the valid names (or, for a long list, their number).
     pub fn unknown_hint(&self, name: &str) -> String {
-        hint_or_names(name, "parameter", self.list.iter().map(|p| p.name.as_str()))
+        hint_or_names(
+            name,
+            "parameters",
+            self.list.iter().map(|p| p.name.as_str()),
+        )
     }
 
     /// Every parameter's value in the file (the baseline).

@@ -90,12 +90,12 @@ pub(crate) const SIMILAR: f64 = 0.5;
 /// How many valid names [`hint_or_names`] lists in full; beyond, it gives their number.
 pub(crate) const LISTED: usize = 30;
 
-/// What to say after an unknown `name` of a `what` (say "parameter"): `"; did you mean
-/// `x`?"` for a close one, else the valid names when there are at most [`LISTED`], else how
-/// many there are and that none is close.
+/// What to say after an unknown `name` among the system's `kinds` (a plural, say
+/// "parameters"): `"; did you mean `x`?"` for a close one, else the valid names when there
+/// are at most [`LISTED`], else how many there are and that none is close.
 pub(crate) fn hint_or_names<'a>(
     name: &str,
-    what: &str,
+    kinds: &str,
     candidates: impl IntoIterator<Item = &'a str> + Clone,
 ) -> String {
     if let Some(s) = closest(name, candidates.clone()) {
@@ -103,12 +103,12 @@ pub(crate) fn hint_or_names<'a>(
     }
     let all: Vec<&str> = candidates.into_iter().collect();
     match all.len() {
-        0 => format!("; the system has no {what}s"),
+        0 => format!("; the system has no {kinds}"),
         n if n <= LISTED => {
             let quoted: Vec<String> = all.iter().map(|c| format!("`{c}`")).collect();
-            format!("; the {what}s are {}", quoted.join(", "))
+            format!("; the {kinds} are {}", quoted.join(", "))
         }
-        n => format!("; none of the system's {n} {what}s has a similar name"),
+        n => format!("; none of the system's {n} {kinds} has a similar name"),
     }
 }
 
@@ -167,23 +167,23 @@ mod tests {
     #[test]
     fn an_unknown_name_without_a_close_one_gets_the_valid_names_or_their_number() {
         assert_eq!(
-            hint_or_names("m_bdy", "parameter", ["m_body", "k"]),
+            hint_or_names("m_bdy", "parameters", ["m_body", "k"]),
             "; did you mean `m_body`?"
         );
         assert_eq!(
-            hint_or_names("nosuch", "parameter", ["m_body", "k"]),
+            hint_or_names("nosuch", "parameters", ["m_body", "k"]),
             "; the parameters are `m_body`, `k`"
         );
         let many: Vec<String> = (0..=LISTED).map(|i| format!("k_{i}")).collect();
         assert_eq!(
-            hint_or_names("nosuch", "parameter", many.iter().map(String::as_str)),
+            hint_or_names("nosuch", "parameters", many.iter().map(String::as_str)),
             format!(
                 "; none of the system's {} parameters has a similar name",
                 LISTED + 1
             )
         );
         assert_eq!(
-            hint_or_names("nosuch", "parameter", []),
+            hint_or_names("nosuch", "parameters", []),
             "; the system has no parameters"
         );
     }

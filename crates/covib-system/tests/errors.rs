@@ -76,6 +76,13 @@ fn unknown_body_suggests_the_closest() {
         line_of(&t, "to = \"aa\""),
         &["mount `m2`", "body `aa`", "did you mean `a`?"],
     );
+    // no close name: the bodies there are
+    let t = BASE.replace("to = \"a\"", "to = \"engine\"");
+    expect(
+        &t,
+        line_of(&t, "to = \"engine\""),
+        &["body `engine`, which is not defined; the bodies are `a`, `b`"],
+    );
 }
 
 #[test]

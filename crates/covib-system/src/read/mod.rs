@@ -9,7 +9,7 @@ use crate::model::{
     WheelTrack,
 };
 use crate::params::{Parameter, Parameters, Quantity, Role};
-use crate::problem::{Problem, Problems, closest, hint};
+use crate::problem::{Problem, Problems, closest, hint, hint_or_names};
 use crate::tree::{self, Format, Key, LineIndex, Node, Position, Value};
 
 const TOP_KEYS: [&str; 6] = ["name", "parameters", "body", "mount", "point", "coupling"];

@@ -23,7 +23,7 @@ impl Reader<'_> {
                     entry,
                     format!(
                         "`{key}` names body `{s}`, which is not defined{}",
-                        hint(closest(&s, names.iter().map(String::as_str)))
+                        hint_or_names(&s, "bodies", names.iter().map(String::as_str))
                     ),
                 );
                 None
