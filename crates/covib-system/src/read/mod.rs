@@ -95,7 +95,9 @@ pub fn read(source: &str, format: Format, origin: &str) -> Result<SystemModel, P
     } else {
         // The value rules of the entries that did read, so that a file's broken rules come
         // with its other problems instead of after they are fixed. (A field that reads a
-        // parameter with a problem of its own is not checked: see `build::Eval::get`.)
+        // parameter with a problem of its own is not checked: see `build::Eval::get`. The
+        // evaluation reads each entry's own fields only, never a body index, which may not
+        // line up with `bodies` in a file with problems.)
         if let Some(model) = model
             && let Err(p) = model.evaluate(&model.parameters.baseline())
         {
