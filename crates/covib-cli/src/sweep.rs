@@ -124,7 +124,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                         .iter()
                         .map(|g| covib_format::sig(*g, 6)),
                 );
-                row.extend(p.gamma_change_pct.iter().map(|d| format!("{d:+.3}")));
+                row.extend(p.gamma_change_pct.iter().map(|&d| change_pct(d)));
                 t.row(row);
             }
             format!(
@@ -141,4 +141,31 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         }
     };
     output::emit(&text)
+}
+
+/// A change in percent for the table: three decimals, or, for a change too small for
+/// them to show (below 0.0005 %, not zero), three significant digits, so that a tiny
+/// change does not print as `+0.000` or `-0.000`.
+fn change_pct(d: f64) -> String {
+    if d == 0.0 || d.abs() >= 5e-4 || !d.is_finite() {
+        format!("{d:+.3}")
+    } else {
+        let s = covib_format::sig(d, 3);
+        if d > 0.0 { format!("+{s}") } else { s }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::change_pct;
+
+    #[test]
+    fn small_changes_keep_their_size_and_sign() {
+        assert_eq!(change_pct(0.0), "+0.000");
+        assert_eq!(change_pct(1.23456), "+1.235");
+        assert_eq!(change_pct(-0.0123), "-0.012");
+        assert_eq!(change_pct(2.98099e-4), "+0.000298");
+        assert_eq!(change_pct(-2.2058e-4), "-0.000221");
+        assert_eq!(change_pct(-3.1e-6), "-3.10e-6");
+    }
 }
