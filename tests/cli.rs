@@ -262,7 +262,8 @@ fn sweep_formats_agree() {
     let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(
         lines[0],
-        "factor,gamma_cab,gamma_car,lambda_cab,lambda_car,gamma_cab_change_pct,gamma_car_change_pct"
+        "factor,gamma_cab,gamma_car,lambda_cab,lambda_car,gamma_cab_change_pct,\
+         gamma_car_change_pct,lambda_cab_change_pct,lambda_car_change_pct"
     );
     assert_eq!(lines.len(), 4);
     let first: f64 = lines[1].split(',').nth(1).unwrap().parse().unwrap();

@@ -54,6 +54,7 @@ fn json_keys_reference_and_end_points_agree_with_analyze_exactly() {
     assert!((factor(0) - 0.8).abs() < 1e-15 && (factor(4) - 1.2).abs() < 1e-15);
     assert_eq!(factor(2), 1.0);
     assert_eq!(steps[2]["gamma_cab_change_pct"].as_f64(), Some(0.0));
+    assert_eq!(steps[2]["lambda_car_change_pct"].as_f64(), Some(0.0));
     for i in [0, 4] {
         // The same parameters written as a config file: both swept values times the factor.
         let f = factor(i);
@@ -73,16 +74,16 @@ fn json_keys_reference_and_end_points_agree_with_analyze_exactly() {
             let d = rel(&steps[i][k], &a[group][sub]);
             assert!(d < 1e-13, "step {i} {k}: {d:e} relative");
         }
-        for (k, sub) in [("gamma_cab", "cab"), ("gamma_car", "carriage")] {
+        for (k, group, sub) in pairs {
             let shown = steps[i][format!("{k}_change_pct")].as_f64().unwrap();
             // Exactly the change of the sweep's own numbers ...
             let own =
                 100.0 * (steps[i][k].as_f64().unwrap() / v["reference"][k].as_f64().unwrap() - 1.0);
             assert_eq!(shown, own, "step {i} {k} change");
             // ... and, from the two analyze runs, the same change to the 1e-13 above:
-            // 100·(γ/γ0 − 1) moves by at most 100 × 2e-13 = 2e-11.
-            let g = a["coupling"][sub].as_f64().unwrap();
-            let g0 = base["coupling"][sub].as_f64().unwrap();
+            // 100·(γ/γ0 − 1) (and the same of λ) moves by at most 100 × 2e-13 = 2e-11.
+            let g = a[group][sub].as_f64().unwrap();
+            let g0 = base[group][sub].as_f64().unwrap();
             let pct = 100.0 * (g / g0 - 1.0);
             assert!(
                 (shown - pct).abs() < 2e-11,
@@ -122,7 +123,8 @@ fn table_rows_are_the_json_steps_rounded() {
     assert_eq!(
         cols,
         [
-            "factor", "γ_cab", "γ_car", "λ_cab", "λ_car", "Δγ_cab", "%", "Δγ_car", "%"
+            "factor", "γ_cab", "γ_car", "λ_cab", "λ_car", "Δγ_cab", "%", "Δγ_car", "%", "Δλ_cab",
+            "%", "Δλ_car", "%"
         ]
     );
     let rows: Vec<Vec<f64>> = t
@@ -149,7 +151,18 @@ fn table_rows_are_the_json_steps_rounded() {
                 x(k)
             );
         }
-        assert!((r[5] - x("gamma_cab_change_pct")).abs() <= 5e-4 + 1e-12);
-        assert!((r[6] - x("gamma_car_change_pct")).abs() <= 5e-4 + 1e-12);
+        for (c, k) in [
+            (5, "gamma_cab_change_pct"),
+            (6, "gamma_car_change_pct"),
+            (7, "lambda_cab_change_pct"),
+            (8, "lambda_car_change_pct"),
+        ] {
+            assert!(
+                (r[c] - x(k)).abs() <= 5e-4 + 1e-12,
+                "{k}: {} vs {}",
+                r[c],
+                x(k)
+            );
+        }
     }
 }

@@ -76,6 +76,12 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                             serde_json::json!(p.gamma_change_pct[i]),
                         );
                     }
+                    for (i, l) in labels.iter().enumerate() {
+                        m.insert(
+                            format!("lambda_{l}_change_pct"),
+                            serde_json::json!(p.lambda_change_pct[i]),
+                        );
+                    }
                     serde_json::Value::Object(m)
                 })
                 .collect();
@@ -91,6 +97,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             cols.extend(labels.iter().map(|l| format!("gamma_{l}")));
             cols.extend(labels.iter().map(|l| format!("lambda_{l}")));
             cols.extend(labels.iter().map(|l| format!("gamma_{l}_change_pct")));
+            cols.extend(labels.iter().map(|l| format!("lambda_{l}_change_pct")));
             let mut t = cols.join(",");
             t.push('\n');
             for p in &s.points {
@@ -98,6 +105,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 row.extend(p.coefficients.gamma.iter().map(f64::to_string));
                 row.extend(p.coefficients.lambda.iter().map(f64::to_string));
                 row.extend(p.gamma_change_pct.iter().map(f64::to_string));
+                row.extend(p.lambda_change_pct.iter().map(f64::to_string));
                 t.push_str(&row.join(","));
                 t.push('\n');
             }
@@ -108,6 +116,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             head.extend(labels.iter().map(|l| format!("γ_{l}")));
             head.extend(labels.iter().map(|l| format!("λ_{l}")));
             head.extend(labels.iter().map(|l| format!("Δγ_{l} %")));
+            head.extend(labels.iter().map(|l| format!("Δλ_{l} %")));
             let head_ref: Vec<&str> = head.iter().map(String::as_str).collect();
             let mut t = Table::new(&head_ref, &vec![true; head.len()]);
             for p in &s.points {
@@ -125,6 +134,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                         .map(|g| covib_format::sig(*g, 6)),
                 );
                 row.extend(p.gamma_change_pct.iter().map(|&d| change_pct(d)));
+                row.extend(p.lambda_change_pct.iter().map(|&d| change_pct(d)));
                 t.row(row);
             }
             format!(

@@ -16,6 +16,8 @@ pub struct SweepPoint {
     pub coefficients: Coefficients,
     /// `100 (γ_i / γ_i,0 − 1)` per subsystem: the change from the unswept value, %.
     pub gamma_change_pct: Vec<f64>,
+    /// `100 (λ_i / λ_i,0 − 1)` per subsystem, %.
+    pub lambda_change_pct: Vec<f64>,
 }
 
 /// A sweep's result.
@@ -98,16 +100,17 @@ impl SystemModel {
                 values[i] = base[i] * factor;
             }
             let c = runner.coefficients(self, &values)?.clone();
-            let gamma_change_pct = c
-                .gamma
-                .iter()
-                .zip(&reference.gamma)
-                .map(|(g, g0)| 100.0 * (g / g0 - 1.0))
-                .collect();
+            let change = |now: &[f64], unswept: &[f64]| -> Vec<f64> {
+                now.iter()
+                    .zip(unswept)
+                    .map(|(x, x0)| 100.0 * (x / x0 - 1.0))
+                    .collect()
+            };
             points.push(SweepPoint {
                 factor,
+                gamma_change_pct: change(&c.gamma, &reference.gamma),
+                lambda_change_pct: change(&c.lambda, &reference.lambda),
                 coefficients: c,
-                gamma_change_pct,
             });
         }
         Ok(Sweep {
