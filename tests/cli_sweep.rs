@@ -137,32 +137,27 @@ fn table_rows_are_the_json_steps_rounded() {
     for (r, s) in rows.iter().zip(v["steps"].as_array().unwrap()) {
         let x = |k: &str| s[k].as_f64().unwrap();
         assert!((r[0] - x("factor")).abs() < 5e-5);
-        // Coefficients to 6 significant digits; changes to 3 decimals.
+        // Coefficients to 6 significant digits (relative 1e-5); changes to 3 decimals.
         for (c, k) in [
-            (1, "gamma_cab"),
-            (2, "gamma_car"),
-            (3, "lambda_cab"),
-            (4, "lambda_car"),
-        ] {
-            assert!(
-                (r[c] / x(k) - 1.0).abs() < 1e-5,
-                "{k}: {} vs {}",
-                r[c],
-                x(k)
-            );
-        }
-        for (c, k) in [
-            (5, "gamma_cab_change_pct"),
-            (6, "gamma_car_change_pct"),
-            (7, "lambda_cab_change_pct"),
-            (8, "lambda_car_change_pct"),
-        ] {
-            assert!(
-                (r[c] - x(k)).abs() <= 5e-4 + 1e-12,
-                "{k}: {} vs {}",
-                r[c],
-                x(k)
-            );
+            "gamma_cab",
+            "gamma_car",
+            "lambda_cab",
+            "lambda_car",
+            "gamma_cab_change_pct",
+            "gamma_car_change_pct",
+            "lambda_cab_change_pct",
+            "lambda_car_change_pct",
+        ]
+        .into_iter()
+        .enumerate()
+        .map(|(i, k)| (i + 1, k))
+        {
+            let off = if k.ends_with("_pct") {
+                (r[c] - x(k)).abs() - (5e-4 + 1e-12)
+            } else {
+                (r[c] / x(k) - 1.0).abs() - 1e-5
+            };
+            assert!(off <= 0.0, "{k}: {} vs {}", r[c], x(k));
         }
     }
 }
