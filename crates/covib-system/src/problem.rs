@@ -98,8 +98,8 @@ pub(crate) fn hint_or_names<'a>(
     kinds: &str,
     candidates: impl IntoIterator<Item = &'a str> + Clone,
 ) -> String {
-    if let Some(s) = closest(name, candidates.clone()) {
-        return format!("; did you mean `{s}`?");
+    if let close @ Some(_) = closest(name, candidates.clone()) {
+        return hint(close);
     }
     let all: Vec<&str> = candidates.into_iter().collect();
     match all.len() {

@@ -41,8 +41,8 @@ impl Reader<'_> {
         entry: &str,
         at: Option<Position>,
     ) -> Option<Parameter> {
+        // every path that returns the parameter sets its value
         let mut p = Parameter::declared(name);
-        p.value = 0.0;
         if let Value::Number(v) = node.value {
             p.value = v;
         } else {
