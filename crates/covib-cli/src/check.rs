@@ -97,17 +97,15 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         &[false; 3],
     );
     for (def, v) in m.mounts.iter().zip(&ev.mounts) {
-        let euler =
-            nalgebra::Vector3::from_iterator(def.euler_deg.iter().map(|f| f.expr.eval(&values)));
         t.row(vec![
             def.name.clone(),
             end(&m, &def.from),
             end(&m, &def.to),
             three(&v.at),
-            if euler == nalgebra::Vector3::zeros() {
+            if v.euler_deg == nalgebra::Vector3::zeros() {
                 "global".into()
             } else {
-                three(&euler)
+                three(&v.euler_deg)
             },
             def.input
                 .map_or(String::new(), |i| format!("{i:?}").to_lowercase()),

@@ -27,6 +27,8 @@ pub struct MountValues {
     pub stiffness: Vector3<f64>,
     /// Principal damping, N s/m.
     pub damping: Vector3<f64>,
+    /// The z-x-z Euler angles ψ, θ, φ of the local axes as the file gives them, degrees.
+    pub euler_deg: Vector3<f64>,
     /// The local axes.
     pub orientation: Orientation,
     /// Lever weights of the first and second end (empty for a plain end).
@@ -173,6 +175,7 @@ impl SystemModel {
                     at,
                     stiffness,
                     damping,
+                    euler_deg: deg,
                     orientation,
                     weights,
                 }
