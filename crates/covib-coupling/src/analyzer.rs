@@ -19,6 +19,7 @@ use num_complex::Complex64;
 
 use crate::error::{CouplingError, Result};
 use crate::layout::{Slot, resolve, spd_inverse};
+use crate::lyapunov::modal::SecondOrder;
 use crate::lyapunov::{LyapunovWorkspace, default_iteration_cap};
 
 /// Coupling and attenuation coefficients, one entry per sprung body in the order given.
@@ -54,6 +55,14 @@ pub struct Analyzer {
     /// [`Analyzer::analyze_into`] when they were all computed, else empty (a state matrix
     /// has at least one state; see [`Analyzer::eigenvalues`]).
     pub(crate) d_eigenvalues: Vec<Complex64>,
+    /// The displacement part of the eigenvector of each of `d_eigenvalues` (the modal
+    /// path's), when every block of `D_coupled` gave them; empty otherwise.
+    pub(crate) d_shapes: Vec<Complex64>,
+    /// The states' second-order layout and the mass matrix, for the modal solve.
+    second_order: SecondOrder,
+    /// Whether the current call solves `D_coupled` by the modal solve and keeps its
+    /// eigenvectors ([`Analyzer::analyze_with_shapes_into`]).
+    with_shapes: bool,
 }
 
 impl Analyzer {
@@ -85,6 +94,22 @@ impl Analyzer {
         (!self.d_eigenvalues.is_empty()).then_some(self.d_eigenvalues.as_slice())
     }
 
+    /// With [`Analyzer::eigenvalues`], the eigenvectors the last
+    /// [`Analyzer::analyze_with_shapes_into`] found for them on its way to
+    /// `‖H(D_coupled)‖₂`: for each eigenvalue in that order, the coordinates' part `φ` of its
+    /// eigenvector, unit norm, `n_states / 2` entries in input order (the basis, then the
+    /// sprung bodies). `None` after any other call, or when a block of `D_coupled` did not
+    /// give them (it was not stable, or an inverse iteration broke down). Hand both to
+    /// [`crate::StateSpace::modes_from_shapes`] of the same assembly to skip the mode
+    /// shapes' second inverse iteration.
+    pub fn eigenvector_shapes(&self) -> Option<&[Complex64]> {
+        let nd = self.n_states() / 2;
+        (nd > 0
+            && !self.d_eigenvalues.is_empty()
+            && self.d_shapes.len() == self.d_eigenvalues.len() * nd)
+            .then_some(self.d_shapes.as_slice())
+    }
+
     /// `γ_i` and `λ_i` of `asm` with basis `basis` and sprung bodies `sprung`.
     ///
     /// # Errors
@@ -112,14 +137,24 @@ impl Analyzer {
         out: &mut Coefficients,
     ) -> Result<()> {
         self.d_eigenvalues.clear();
+        self.d_shapes.clear();
         self.prepare(asm, basis, sprung)?;
         self.gamma_into(&mut out.gamma);
         out.lambda.clear();
         let ns = self.n_states();
         let cap = default_iteration_cap(ns);
-        let full = self
-            .lyap
-            .norm_of_submatrix(&self.d[..ns * ns], ns, &self.idx_all, cap);
+        let full = if self.with_shapes {
+            self.lyap.norm_of_second_order(
+                &self.d[..ns * ns],
+                ns,
+                &self.idx_all,
+                &self.second_order,
+                cap,
+            )
+        } else {
+            self.lyap
+                .norm_of_submatrix(&self.d[..ns * ns], ns, &self.idx_all, cap)
+        };
         // every Schur form is complete once the solve got past them
         if matches!(
             full,
@@ -127,6 +162,9 @@ impl Analyzer {
         ) {
             self.d_eigenvalues
                 .extend_from_slice(self.lyap.eigenvalues());
+            if let Some(shapes) = self.lyap.shapes() {
+                self.d_shapes.extend_from_slice(shapes);
+            }
         }
         let h_full = full?;
         for i in 0..self.n_couplings() {
@@ -137,6 +175,29 @@ impl Analyzer {
             out.lambda.push(h_full / h);
         }
         Ok(())
+    }
+
+    /// As [`Analyzer::analyze_into`], and the mode shapes of `D_coupled` too
+    /// ([`Analyzer::eigenvector_shapes`]): `‖H(D_coupled)‖₂` comes from the modal solve
+    /// (the crate docs, "The modal solve"), which finds the eigenvectors on its way, in
+    /// place of the Schur form with its vectors (whose cost it about equals); a block it
+    /// does not accept is solved on its Schur form as there. `λ` agrees with
+    /// [`Analyzer::analyze_into`]'s to rounding (about `1e-13` relative on the examples),
+    /// not to the bit. For one analysis that reports its modes, as `covib analyze` does.
+    ///
+    /// # Errors
+    /// As [`Analyzer::analyze_into`].
+    pub fn analyze_with_shapes_into(
+        &mut self,
+        asm: &Assembly,
+        basis: &str,
+        sprung: &[&str],
+        out: &mut Coefficients,
+    ) -> Result<()> {
+        self.with_shapes = true;
+        let result = self.analyze_into(asm, basis, sprung, out);
+        self.with_shapes = false;
+        result
     }
 
     /// Checks the assembly, resolves the bodies and builds `D_coupled`.
@@ -263,6 +324,29 @@ impl Analyzer {
             for ii in 0..nr {
                 d[(r.state_offset + ii) * ns + r.state_offset + nr + ii] = 1.0;
             }
+        }
+        // the layout of the modal solve: coordinates in slot order, the slots' masses
+        let so = &mut self.second_order;
+        so.vel.clear();
+        so.disp.clear();
+        so.coord.clear();
+        so.coord.resize(ns, 0);
+        so.mass.clear();
+        so.mass.resize(ndof * ndof, 0.0);
+        let mut a0 = 0;
+        for r in &self.slots {
+            for ii in 0..r.ndof {
+                let (v, q) = (r.state_offset + ii, r.state_offset + r.ndof + ii);
+                so.coord[v] = a0 + ii;
+                so.coord[q] = a0 + ii;
+                so.vel.push(v);
+                so.disp.push(q);
+                for jj in 0..r.ndof {
+                    so.mass[(a0 + jj) * ndof + a0 + ii] =
+                        asm.m[(r.dof_offset + ii, r.dof_offset + jj)];
+                }
+            }
+            a0 += r.ndof;
         }
         Ok(())
     }

@@ -259,6 +259,7 @@ impl Analyzer {
         self.batch = ws;
         // the eigenvalues of an earlier `analyze_into` belong to no design of this batch
         self.d_eigenvalues.clear();
+        self.d_shapes.clear();
     }
 }
 

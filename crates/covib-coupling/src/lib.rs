@@ -92,6 +92,25 @@
 //! matrices. Tests hold the two paths to `1e-10` relative and to an independent Kronecker
 //! solve.
 //!
+//! # The modal solve
+//!
+//! [`Analyzer::analyze_with_shapes_into`] (what `covib analyze` runs: one analysis that
+//! reports its modes) solves each block of `D_coupled` from its modes instead of its Schur
+//! vectors, and keeps the eigenvectors for the mode shapes, so that the modes cost no second
+//! inverse iteration. With `D = V Λ V⁻¹`, `G = Vᵀ H V` turns eq 29 into
+//! `Λ G + G Λ = −Vᵀ V`, so `G_ij = −z_iᵀ z_j / (s_i + s_j)` and
+//! `H = Σ_ij G_ij y_i y_jᵀ / (c_i c_j)` over the right eigenvectors `z_k = (s_k φ_k, φ_k)`,
+//! with `(s_k² M + s_k C + K) φ_k = 0` (inverse iteration, as the mode shapes), and the
+//! left ones `y_k = (M φ_k, M (s_k φ_k − D_vv φ_k))`, which the symmetric `M`, `C`, `K` give
+//! without a second solve (`c_k = y_kᵀ z_k`). The eigenvalues come from the Schur iteration
+//! without vectors (about 40 % cheaper than with them). **Choice** (this crate): a block's
+//! modal `H` is accepted only if it passes the Schur path's own residual test on the
+//! balanced equation; otherwise (nearly repeated eigenvalues, whose eigenvectors are no
+//! basis; a block not of the second-order form) the block is solved on its Schur form.
+//! λ from the modal solve agrees with the Schur path's to rounding (about `1e-13` relative
+//! on the examples), not to the bit; a study's per-design path, `covib sweep` and the batch
+//! path's fallback keep the Schur form.
+//!
 //! Units are whatever the assembly uses (SI in this project); γ and λ depend on them.
 //!
 //! # Example

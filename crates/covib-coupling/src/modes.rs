@@ -93,18 +93,44 @@ impl StateSpace {
     /// found for these eigenvalues, whatever matrix they came from.
     pub fn modes_from_eigenvalues(&self, eigs: &[Complex64]) -> Vec<Mode> {
         let (dvv, dvq) = self.velocity_rows();
+        self.modes_with(eigs, |_, s| mode_shape(&dvv, &dvq, s))
+    }
+
+    /// As [`StateSpace::modes_from_eigenvalues`], with the eigenvectors too:
+    /// `shapes` holds, for each of `eigs` in order, the coordinates' part `φ` of its
+    /// eigenvector (`n_states / 2` entries in input order, any nonzero scale), such as
+    /// [`crate::Analyzer::eigenvector_shapes`] after it analysed the same assembly. Each is
+    /// normalized as [`StateSpace::modes`] normalizes its own.
+    ///
+    /// # Panics
+    /// If `shapes` does not hold `n_states / 2` entries per eigenvalue.
+    pub fn modes_from_shapes(&self, eigs: &[Complex64], shapes: &[Complex64]) -> Vec<Mode> {
+        let nd = self.n_states() / 2;
+        assert_eq!(shapes.len(), eigs.len() * nd, "one shape per eigenvalue");
+        self.modes_with(eigs, |k, _| {
+            normalized(DVector::from_column_slice(&shapes[k * nd..(k + 1) * nd]))
+        })
+    }
+
+    /// The modes of `eigs` (one per pair, by frequency), the shape of eigenvalue `k`, `s`
+    /// from `shape(k, s)`.
+    fn modes_with(
+        &self,
+        eigs: &[Complex64],
+        mut shape_of: impl FnMut(usize, Complex64) -> DVector<Complex64>,
+    ) -> Vec<Mode> {
         let tol = f64::EPSILON.sqrt();
         // |Re s| below this is round-off: the eigenvalues of D + E with ‖E‖ ≈ nε‖D‖
         let d = self.d_coupled();
         let undamped = RESIDUAL_FACTOR * d.nrows() as f64 * f64::EPSILON * d.norm();
         let mut modes = Vec::new();
-        for &s in eigs {
+        for (k, &s) in eigs.iter().enumerate() {
             let r = s.norm();
             let oscillatory = s.im.abs() > tol * r;
             if oscillatory && s.im < 0.0 {
                 continue;
             }
-            let shape = mode_shape(&dvv, &dvq, s);
+            let shape = shape_of(k, s);
             let (damping_ratio, time_constant) = if oscillatory {
                 (
                     if s.re.abs() <= undamped {
@@ -178,7 +204,11 @@ fn mode_shape(dvv: &DMatrix<f64>, dvq: &DMatrix<f64>, s: Complex64) -> DVector<C
             x /= Complex64::new(norm, 0.0);
         }
     }
-    let mut shape = DVector::from_column_slice(x.as_slice());
+    normalized(DVector::from_column_slice(x.as_slice()))
+}
+
+/// `shape` scaled to unit norm with its largest entry real and positive (unchanged if zero).
+fn normalized(mut shape: DVector<Complex64>) -> DVector<Complex64> {
     let norm = shape.norm();
     if norm > 0.0 {
         let big = shape

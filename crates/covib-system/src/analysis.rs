@@ -142,9 +142,10 @@ impl SystemModel {
     }
 
     /// The coupling analysis: γ and the modes of `D_coupled` from `covib-coupling`'s
-    /// [`StateSpace`], λ by the fast path ([`Analyzer`], the numbers
-    /// [`CouplingRunner::coefficients`] gives, bit for bit); the modes' eigenvalues are those
-    /// the fast path's Schur forms of `D_coupled` found.
+    /// [`StateSpace`], λ by the fast path with the modes
+    /// ([`Analyzer::analyze_with_shapes_into`]: the numbers [`CouplingRunner::coefficients`]
+    /// gives to rounding, about 1e-13); the modes' eigenvalues and shapes are those it found
+    /// for `D_coupled` on its way (one eigen-analysis, not two).
     ///
     /// # Errors
     /// As [`SystemModel::analyze`].
@@ -162,18 +163,21 @@ impl SystemModel {
         let ss = StateSpace::new(&asm, &c.base_name, &names)?;
         let gamma = ss.coupling_coefficients();
         let mut analyzer = Analyzer::new();
+        let mut coefficients = Coefficients::default();
         let lambda = analyzer
-            .analyze(&asm, &c.base_name, &names)
-            .map(|k| k.lambda);
+            .analyze_with_shapes_into(&asm, &c.base_name, &names, &mut coefficients)
+            .map(|()| coefficients.lambda);
         if let Err(e) = &lambda
             && !matches!(e, CouplingError::NotHurwitz { .. })
         {
             return Err(e.clone().into());
         }
-        // the eigenvalues the λ solve found on its way (one eigen-analysis, not two)
-        let modes = match analyzer.eigenvalues() {
-            Some(eigs) => ss.modes_from_eigenvalues(eigs),
-            None => ss.modes()?,
+        // the eigenvalues (and mostly the eigenvectors) the λ solve found on its way: one
+        // eigen-analysis, not two
+        let modes = match (analyzer.eigenvalues(), analyzer.eigenvector_shapes()) {
+            (Some(eigs), Some(shapes)) => ss.modes_from_shapes(eigs, shapes),
+            (Some(eigs), None) => ss.modes_from_eigenvalues(eigs),
+            (None, _) => ss.modes()?,
         };
         Ok(Some(CouplingAnalysis {
             names: names.iter().map(|s| s.to_string()).collect(),

@@ -258,10 +258,11 @@ fn damped_modes_are_the_coupling_modes_when_the_set_is_the_whole_system() {
     );
 }
 
-/// `covib analyze`'s λ is the fast path's (the number a study's per-design path gives, bit
-/// for bit) and agrees with the reference path (nalgebra's Schur form) to 1e-10 relative.
+/// `covib analyze`'s λ (`‖H(D_coupled)‖₂` by the modal solve, which also gives the mode
+/// shapes) agrees with a study's per-design path (the Schur form with its vectors) to 1e-12
+/// relative, and with the reference path (nalgebra's Schur form) to 1e-10.
 #[test]
-fn analyze_lambda_is_the_fast_paths_and_agrees_with_the_reference() {
+fn analyze_lambda_agrees_with_the_per_design_and_reference_paths() {
     use covib_coupling::StateSpace;
     for name in EXAMPLES {
         let m = example(name);
@@ -273,7 +274,10 @@ fn analyze_lambda_is_the_fast_paths_and_agrees_with_the_reference() {
             .coefficients(&m, &values)
             .unwrap()
             .clone();
-        assert_eq!(lambda, fast.lambda, "{name}");
+        assert_eq!(lambda.len(), fast.lambda.len(), "{name}");
+        for (l, f) in lambda.iter().zip(&fast.lambda) {
+            assert!((l - f).abs() <= 1e-12 * f, "{name}: {l} vs {f}");
+        }
         let c = m.coupling.as_ref().unwrap();
         let asm = m.coupling_assembly(&ev).unwrap().unwrap();
         let names: Vec<&str> = c.subsystems.iter().map(|s| s.name.as_str()).collect();

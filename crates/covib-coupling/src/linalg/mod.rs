@@ -9,6 +9,8 @@
 //! - [`schur`]: Francis double-shift QR to the real Schur form, and reading its eigenvalues;
 //! - [`bartels_stewart`]: the back substitution for `Tᵀ X + X T = C` with `T` quasi-triangular;
 //! - [`symmetric`]: the largest eigenvalue of a symmetric matrix;
+//! - [`split_lu`]: complex LU on split real and imaginary parts (the modal solve's inverse
+//!   iteration);
 //! - [`lanes`]: kernels on several matrices of one size at once, one per SIMD lane.
 //!
 //! [`crate::lyapunov`] puts them together. Each kernel that matters for speed is compiled
@@ -22,4 +24,5 @@ pub(crate) mod hessenberg;
 pub(crate) mod householder;
 pub(crate) mod lanes;
 pub(crate) mod schur;
+pub(crate) mod split_lu;
 pub(crate) mod symmetric;

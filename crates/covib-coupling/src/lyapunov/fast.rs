@@ -7,6 +7,7 @@ use nalgebra::DMatrix;
 use num_complex::Complex64;
 
 use super::hurwitz::HurwitzTracker;
+use super::modal::{ModalWorkspace, SecondOrder};
 use super::{RESIDUAL_FACTOR, check_residual, check_square, default_iteration_cap};
 use crate::error::{CouplingError, Result};
 use crate::linalg::balancing::balance_slice;
@@ -51,6 +52,20 @@ pub struct LyapunovWorkspace {
     /// The eigenvalues of the last matrix (every component's Schur form, in component
     /// order), complete when every Schur iteration converged.
     eigenvalues: Vec<Complex64>,
+    /// Where each component's eigenvalues start in `eigenvalues` (the modal path).
+    eig_bounds: Vec<usize>,
+    /// Each balanced component, packed as `t` (the modal path's residual test, and the
+    /// start of its Schur form when the modal solve is not accepted).
+    balanced: Vec<f64>,
+    /// The modal solve ([`super::modal`]).
+    modal: ModalWorkspace,
+    /// The eigenvector `φ` of each of `eigenvalues` in coordinate order (the modal path),
+    /// and whether every block gave them.
+    shapes: Vec<Complex64>,
+    shapes_complete: bool,
+    /// How many blocks the last [`Self::norm_of_second_order`] solved on the Schur form
+    /// because the modal solve did not accept them.
+    pub(crate) fallbacks: usize,
 }
 
 impl LyapunovWorkspace {
@@ -68,6 +83,7 @@ impl LyapunovWorkspace {
                 &mut self.factor,
                 &mut self.rhs,
                 &mut self.t_x,
+                &mut self.balanced,
             ] {
                 b.resize(n * n, 0.0);
             }
@@ -164,10 +180,143 @@ impl LyapunovWorkspace {
         Ok(h_norm)
     }
 
+    /// As [`Self::norm_of_submatrix`], for the state matrix of a second-order system laid
+    /// out as `so` says: each decoupled block is solved from its modes
+    /// ([`super::modal`]), its eigenvalues by the Schur iteration without vectors; a block
+    /// the modal solve does not accept is solved on its Schur form as there. The same
+    /// errors (the Hurwitz test over every block first). The eigenvectors found on the way
+    /// are kept for [`Self::shapes`].
+    pub(crate) fn norm_of_second_order(
+        &mut self,
+        src: &[f64],
+        ld: usize,
+        idx: &[usize],
+        so: &SecondOrder,
+        max_iter_per_deflation: usize,
+    ) -> Result<f64> {
+        self.shapes.clear();
+        self.shapes_complete = false;
+        self.fallbacks = 0;
+        let n = idx.len();
+        if n == 0 {
+            return Err(CouplingError::NotSquare { rows: 0, cols: 0 });
+        }
+        self.grow(n);
+        self.components.split(src, ld, idx);
+        let ncomp = self.components.len();
+        let mut tracker = HurwitzTracker::new();
+        self.eigenvalues.clear();
+        self.eig_bounds.clear();
+        let mut off = 0;
+        for c in 0..ncomp {
+            let b0 = self.components.start(c);
+            let members = self.components.members(c);
+            let m = members.len();
+            let t = &mut self.t[off..off + m * m];
+            for (jj, &j) in members.iter().enumerate() {
+                for (ii, &i) in members.iter().enumerate() {
+                    t[jj * m + ii] = src[j * ld + i];
+                }
+            }
+            balance_slice(t, m, &mut self.s[b0..b0 + m]);
+            self.t_norm[c] = dense::frobenius(t);
+            self.balanced[off..off + m * m].copy_from_slice(t);
+            hessenberg::hessenberg(t, m, &mut self.reflector, &mut self.product, None);
+            if !schur::hqr_eigenvalues(t, m, max_iter_per_deflation) {
+                return Err(CouplingError::NoConvergence {
+                    what: "real Schur form",
+                    n: m,
+                    max_iterations: max_iter_per_deflation,
+                });
+            }
+            self.eig_bounds.push(self.eigenvalues.len());
+            let eigenvalues = &mut self.eigenvalues;
+            schur::for_each_eigenvalue(t, m, |s| {
+                tracker.push(s);
+                eigenvalues.push(s);
+            });
+            off += m * m;
+        }
+        self.eig_bounds.push(self.eigenvalues.len());
+        tracker.check()?;
+        let nd = so.vel.len();
+        self.shapes
+            .resize(self.eigenvalues.len() * nd, Complex64::new(0.0, 0.0));
+        self.shapes_complete = true;
+        let mut h_norm = 0.0_f64;
+        let mut off = 0;
+        for c in 0..ncomp {
+            let members = self.components.members(c);
+            let m = members.len();
+            let b0 = self.components.start(c);
+            let (e0, e1) = (self.eig_bounds[c], self.eig_bounds[c + 1]);
+            let eigs = &self.eigenvalues[e0..e1];
+            let shapes = &mut self.shapes[e0 * nd..e1 * nd];
+            let modal = self.modal.norm(
+                src,
+                ld,
+                members,
+                so,
+                eigs,
+                &self.balanced[off..off + m * m],
+                &self.s[b0..b0 + m],
+                self.t_norm[c],
+                [
+                    &mut self.reflector[..m],
+                    &mut self.product[..m],
+                    &mut self.diag[..m],
+                    &mut self.offdiag[..m],
+                ],
+                shapes,
+            );
+            self.shapes_complete &= self.modal.shapes_found();
+            let h = match modal {
+                Some(h) => h,
+                None => {
+                    self.fallbacks += 1;
+                    self.schur_block(c, off, max_iter_per_deflation)?;
+                    self.solve_component(off, m, b0, c)?
+                }
+            };
+            h_norm = h_norm.max(h);
+            off += m * m;
+        }
+        Ok(h_norm)
+    }
+
+    /// The real Schur form of block `c` of the last split with its vectors, into `t` and
+    /// `u` at `off` (from its balanced form, kept).
+    fn schur_block(&mut self, c: usize, off: usize, max_iter_per_deflation: usize) -> Result<()> {
+        let m = self.components.members(c).len();
+        let t = &mut self.t[off..off + m * m];
+        t.copy_from_slice(&self.balanced[off..off + m * m]);
+        let u = &mut self.u[off..off + m * m];
+        u.fill(0.0);
+        for i in 0..m {
+            u[i * m + i] = 1.0;
+        }
+        hessenberg::hessenberg(t, m, &mut self.reflector, &mut self.product, Some(&mut *u));
+        if !schur::hqr(t, m, max_iter_per_deflation, Some(&mut *u)) {
+            return Err(CouplingError::NoConvergence {
+                what: "real Schur form",
+                n: m,
+                max_iterations: max_iter_per_deflation,
+            });
+        }
+        Ok(())
+    }
+
     /// The eigenvalues of the matrix of the last [`LyapunovWorkspace::norm_of_submatrix`]
     /// call, from its Schur forms: all of them when that call returned `‖H‖₂` or
     /// [`CouplingError::NotHurwitz`] or [`CouplingError::LyapunovResidual`] (the Schur forms
     /// were complete), some when a Schur iteration hit its cap.
+    /// The eigenvector `φ` (coordinates only, unit norm) of each eigenvalue of the last
+    /// [`Self::norm_of_second_order`], `so.vel.len()` entries each in
+    /// the order of [`Self::eigenvalues`]; `None` unless every block gave them.
+    pub(crate) fn shapes(&self) -> Option<&[Complex64]> {
+        self.shapes_complete.then_some(self.shapes.as_slice())
+    }
+
     pub(crate) fn eigenvalues(&self) -> &[Complex64] {
         &self.eigenvalues
     }
@@ -259,6 +408,156 @@ mod tests {
             let baseline = baseline.unwrap();
             assert_eq!(dispatched.to_bits(), baseline.to_bits(), "n = {n}");
         }
+    }
+
+    /// The first-order form of `M q̈ + C q̇ + K q = 0` in the analyzer's layout (each
+    /// coordinate's velocity, then its displacement), and that layout; `m` is the mass
+    /// matrix (one body: any symmetric positive definite matrix).
+    fn second_order_form(
+        m: &DMatrix<f64>,
+        c: &DMatrix<f64>,
+        k: &DMatrix<f64>,
+    ) -> (DMatrix<f64>, SecondOrder) {
+        let n = m.nrows();
+        let minv = m.clone().try_inverse().unwrap();
+        let (mc, mk) = (&minv * c, &minv * k);
+        let mut d = DMatrix::zeros(2 * n, 2 * n);
+        let mut so = SecondOrder {
+            coord: vec![0; 2 * n],
+            mass: m.as_slice().to_vec(),
+            ..SecondOrder::default()
+        };
+        for i in 0..n {
+            for j in 0..n {
+                d[(2 * i, 2 * j)] = -mc[(i, j)];
+                d[(2 * i, 2 * j + 1)] = -mk[(i, j)];
+            }
+            d[(2 * i + 1, 2 * i)] = 1.0;
+            so.vel.push(2 * i);
+            so.disp.push(2 * i + 1);
+            so.coord[2 * i] = i;
+            so.coord[2 * i + 1] = i;
+        }
+        (d, so)
+    }
+
+    fn diag(v: &[f64]) -> DMatrix<f64> {
+        DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(v))
+    }
+
+    /// `K` (or `C`) of a base on one mount of rate `base` and oscillators on mounts of rate
+    /// `rates[i]` to it.
+    fn star(base: f64, rates: &[f64]) -> DMatrix<f64> {
+        let n = rates.len() + 1;
+        let mut k = DMatrix::zeros(n, n);
+        k[(0, 0)] = base;
+        for (i, &r) in rates.iter().enumerate() {
+            k[(0, 0)] += r;
+            k[(i + 1, i + 1)] += r;
+            k[(0, i + 1)] -= r;
+            k[(i + 1, 0)] -= r;
+        }
+        k
+    }
+
+    #[test]
+    fn the_modal_solve_is_taken_or_falls_back_and_agrees_with_kronecker() {
+        let mut ws = LyapunovWorkspace::new();
+        // distinct oscillators: the modal solve is accepted
+        let (d, so) = second_order_form(
+            &diag(&[10.0, 1.0, 2.0, 0.5]),
+            &star(2.0, &[0.4, 0.3, 0.2]),
+            &star(50.0, &[20.0, 35.0, 12.0]),
+        );
+        let idx: Vec<usize> = (0..8).collect();
+        let h = ws
+            .norm_of_second_order(d.as_slice(), 8, &idx, &so, 300)
+            .unwrap();
+        assert_eq!(ws.fallbacks, 0);
+        assert!(ws.shapes().is_some());
+        let k = kronecker_norm(&d);
+        assert!((h - k).abs() <= 1e-11 * k, "{h} vs {k}");
+        // three identical oscillators: a double eigenvalue, no basis of eigenvectors; the
+        // block goes to the Schur form
+        let (d, so) = second_order_form(
+            &diag(&[10.0, 1.0, 1.0, 1.0]),
+            &star(2.0, &[0.4, 0.4, 0.4]),
+            &star(50.0, &[20.0, 20.0, 20.0]),
+        );
+        let h = ws
+            .norm_of_second_order(d.as_slice(), 8, &idx, &so, 300)
+            .unwrap();
+        assert_eq!(ws.fallbacks, 1);
+        let k = kronecker_norm(&d);
+        assert!((h - k).abs() <= 1e-11 * k, "{h} vs {k}");
+        // not of the second-order form at all (a dense Hurwitz matrix): the Schur form
+        let d = dense_hurwitz(8, 7);
+        let h = ws
+            .norm_of_second_order(d.as_slice(), 8, &idx, &so, 300)
+            .unwrap();
+        assert_eq!(ws.fallbacks, 1);
+        let k = kronecker_norm(&d);
+        assert!((h - k).abs() <= 1e-11 * k, "{h} vs {k}");
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(48))]
+
+        /// Random chains of masses on mounts (rates over three decades, damping ratios of
+        /// a few per cent, a full mass matrix with off-diagonal terms): the modal solve is
+        /// taken (no fallback) and agrees with the Kronecker solve.
+        #[test]
+        fn random_second_order_systems_take_the_modal_solve(seed in proptest::prelude::any::<u64>(), n in 1usize..8) {
+            use rand::{Rng, SeedableRng};
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+            let a = DMatrix::from_fn(n, n, |_, _| rng.random_range(-0.3..0.3));
+            let masses = DMatrix::from_fn(n, 1, |_, _| 10f64.powf(rng.random_range(-0.5..1.5)));
+            let m = diag(masses.as_slice()) + &a * a.transpose();
+            let (mut k, mut c) = (DMatrix::zeros(n, n), DMatrix::zeros(n, n));
+            for i in 0..n {
+                // a mount to the ground and one to the next mass
+                for j in [None, (i + 1 < n).then_some(i + 1)] {
+                    let rate = 10f64.powf(rng.random_range(1.0..4.0));
+                    let damping = rate * rng.random_range(0.005..0.05);
+                    let mut e = nalgebra::DVector::zeros(n);
+                    e[i] = 1.0;
+                    if let Some(j) = j {
+                        e[j] = -rng.random_range(0.5..1.5);
+                    }
+                    k += &e * e.transpose() * rate;
+                    c += &e * e.transpose() * damping;
+                }
+            }
+            let (d, so) = second_order_form(&m, &c, &k);
+            let idx: Vec<usize> = (0..2 * n).collect();
+            let mut ws = LyapunovWorkspace::new();
+            let h = ws.norm_of_second_order(d.as_slice(), 2 * n, &idx, &so, 300).unwrap();
+            proptest::prop_assert_eq!(ws.fallbacks, 0);
+            let kron = kronecker_norm(&d);
+            // the first-order bound εκ of the Kronecker solve itself, or 1e-10
+            let tol = (2.0 * f64::EPSILON * d.norm() * kron).max(1e-10);
+            proptest::prop_assert!((h - kron).abs() <= tol * kron, "{} vs {}", h, kron);
+        }
+    }
+
+    #[test]
+    fn modal_instruction_sets_agree_to_the_bit() {
+        let (d, so) = second_order_form(
+            &diag(&[10.0, 1.0, 2.0, 0.5]),
+            &star(2.0, &[0.4, 0.3, 0.2]),
+            &star(50.0, &[20.0, 35.0, 12.0]),
+        );
+        let idx: Vec<usize> = (0..8).collect();
+        let mut ws = LyapunovWorkspace::new();
+        let dispatched = ws
+            .norm_of_second_order(d.as_slice(), 8, &idx, &so, 300)
+            .unwrap();
+        let shapes = ws.shapes().unwrap().to_vec();
+        crate::simd::FORCE_BASELINE.with(|f| f.set(true));
+        let baseline = ws.norm_of_second_order(d.as_slice(), 8, &idx, &so, 300);
+        crate::simd::FORCE_BASELINE.with(|f| f.set(false));
+        assert_eq!(dispatched.to_bits(), baseline.unwrap().to_bits());
+        assert_eq!(shapes, ws.shapes().unwrap());
     }
 
     #[test]

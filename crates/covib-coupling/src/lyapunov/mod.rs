@@ -17,9 +17,13 @@
 //!   own Hessenberg and Schur kernels (`U` accumulated), residual checked on the
 //!   quasi-triangular equation, `‖H‖₂` by tridiagonalization and Laguerre's method; no
 //!   allocation once the workspace has grown.
+//! - the modal path ([`modal`], for `D_coupled` in one analysis that also reports the
+//!   modes): each block's `H` from its eigenvalues and eigenvectors, checked on the
+//!   balanced equation by the same bound, the Schur path of the fast path where it fails.
 
 pub(crate) mod fast;
 pub(crate) mod hurwitz;
+pub(crate) mod modal;
 pub(crate) mod reference;
 pub(crate) mod smith;
 #[cfg(test)]
