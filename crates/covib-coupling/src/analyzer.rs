@@ -139,6 +139,9 @@ impl Analyzer {
         self.d_eigenvalues.clear();
         self.d_shapes.clear();
         self.prepare(asm, basis, sprung)?;
+        if self.with_shapes {
+            self.fill_second_order(asm);
+        }
         self.gamma_into(&mut out.gamma);
         out.lambda.clear();
         let ns = self.n_states();
@@ -204,6 +207,35 @@ impl Analyzer {
     pub(crate) fn prepare(&mut self, asm: &Assembly, basis: &str, sprung: &[&str]) -> Result<()> {
         resolve(asm, basis, sprung, &mut self.slots)?;
         self.build_d(asm)
+    }
+
+    /// The layout of the modal solve: the coordinates in slot order (each slot's
+    /// velocities, then its displacements), the slots' masses.
+    fn fill_second_order(&mut self, asm: &Assembly) {
+        let ns = self.n_states();
+        let ndof = ns / 2;
+        let so = &mut self.second_order;
+        so.vel.clear();
+        so.disp.clear();
+        so.coord.clear();
+        so.coord.resize(ns, 0);
+        so.mass.clear();
+        so.mass.resize(ndof * ndof, 0.0);
+        let mut a0 = 0;
+        for r in &self.slots {
+            for ii in 0..r.ndof {
+                let (v, q) = (r.state_offset + ii, r.state_offset + r.ndof + ii);
+                so.coord[v] = a0 + ii;
+                so.coord[q] = a0 + ii;
+                so.vel.push(v);
+                so.disp.push(q);
+                for jj in 0..r.ndof {
+                    so.mass[(a0 + jj) * ndof + a0 + ii] =
+                        asm.m[(r.dof_offset + ii, r.dof_offset + jj)];
+                }
+            }
+            a0 += r.ndof;
+        }
     }
 
     /// Number of couplings of the prepared system.
@@ -324,29 +356,6 @@ impl Analyzer {
             for ii in 0..nr {
                 d[(r.state_offset + ii) * ns + r.state_offset + nr + ii] = 1.0;
             }
-        }
-        // the layout of the modal solve: coordinates in slot order, the slots' masses
-        let so = &mut self.second_order;
-        so.vel.clear();
-        so.disp.clear();
-        so.coord.clear();
-        so.coord.resize(ns, 0);
-        so.mass.clear();
-        so.mass.resize(ndof * ndof, 0.0);
-        let mut a0 = 0;
-        for r in &self.slots {
-            for ii in 0..r.ndof {
-                let (v, q) = (r.state_offset + ii, r.state_offset + r.ndof + ii);
-                so.coord[v] = a0 + ii;
-                so.coord[q] = a0 + ii;
-                so.vel.push(v);
-                so.disp.push(q);
-                for jj in 0..r.ndof {
-                    so.mass[(a0 + jj) * ndof + a0 + ii] =
-                        asm.m[(r.dof_offset + ii, r.dof_offset + jj)];
-                }
-            }
-            a0 += r.ndof;
         }
         Ok(())
     }
