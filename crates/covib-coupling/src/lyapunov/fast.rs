@@ -125,42 +125,14 @@ impl LyapunovWorkspace {
         idx: &[usize],
         max_iter_per_deflation: usize,
     ) -> Result<f64> {
-        let n = idx.len();
-        if n == 0 {
-            return Err(CouplingError::NotSquare { rows: 0, cols: 0 });
-        }
-        self.grow(n);
-        self.components.split(src, ld, idx);
-        let ncomp = self.components.len();
+        let ncomp = self.split(src, ld, idx)?;
         // Schur forms of all components, and the Hurwitz test over all eigenvalues
         let mut tracker = HurwitzTracker::new();
-        self.eigenvalues.clear();
         let mut off = 0;
         for c in 0..ncomp {
-            let b0 = self.components.start(c);
-            let members = self.components.members(c);
-            let m = members.len();
-            let t = &mut self.t[off..off + m * m];
-            for (jj, &j) in members.iter().enumerate() {
-                for (ii, &i) in members.iter().enumerate() {
-                    t[jj * m + ii] = src[j * ld + i];
-                }
-            }
-            balance_slice(t, m, &mut self.s[b0..b0 + m]);
-            self.t_norm[c] = dense::frobenius(t);
-            let u = &mut self.u[off..off + m * m];
-            u.fill(0.0);
-            for i in 0..m {
-                u[i * m + i] = 1.0;
-            }
-            hessenberg::hessenberg(t, m, &mut self.reflector, &mut self.product, Some(&mut *u));
-            if !schur::hqr(t, m, max_iter_per_deflation, Some(&mut *u)) {
-                return Err(CouplingError::NoConvergence {
-                    what: "real Schur form",
-                    n: m,
-                    max_iterations: max_iter_per_deflation,
-                });
-            }
+            let m = self.load_balanced(src, ld, c, off);
+            self.schur_with_vectors(m, off, max_iter_per_deflation)?;
+            let t = &self.t[off..off + m * m];
             let eigenvalues = &mut self.eigenvalues;
             schur::for_each_eigenvalue(t, m, |s| {
                 tracker.push(s);
@@ -197,37 +169,17 @@ impl LyapunovWorkspace {
         self.shapes.clear();
         self.shapes_complete = false;
         self.fallbacks = 0;
-        let n = idx.len();
-        if n == 0 {
-            return Err(CouplingError::NotSquare { rows: 0, cols: 0 });
-        }
-        self.grow(n);
-        self.components.split(src, ld, idx);
-        let ncomp = self.components.len();
+        let ncomp = self.split(src, ld, idx)?;
         let mut tracker = HurwitzTracker::new();
-        self.eigenvalues.clear();
         self.eig_bounds.clear();
         let mut off = 0;
         for c in 0..ncomp {
-            let b0 = self.components.start(c);
-            let members = self.components.members(c);
-            let m = members.len();
+            let m = self.load_balanced(src, ld, c, off);
             let t = &mut self.t[off..off + m * m];
-            for (jj, &j) in members.iter().enumerate() {
-                for (ii, &i) in members.iter().enumerate() {
-                    t[jj * m + ii] = src[j * ld + i];
-                }
-            }
-            balance_slice(t, m, &mut self.s[b0..b0 + m]);
-            self.t_norm[c] = dense::frobenius(t);
             self.balanced[off..off + m * m].copy_from_slice(t);
             hessenberg::hessenberg(t, m, &mut self.reflector, &mut self.product, None);
             if !schur::hqr_eigenvalues(t, m, max_iter_per_deflation) {
-                return Err(CouplingError::NoConvergence {
-                    what: "real Schur form",
-                    n: m,
-                    max_iterations: max_iter_per_deflation,
-                });
+                return Err(no_schur_form(m, max_iter_per_deflation));
             }
             self.eig_bounds.push(self.eigenvalues.len());
             let eigenvalues = &mut self.eigenvalues;
@@ -274,7 +226,9 @@ impl LyapunovWorkspace {
                 Some(h) => h,
                 None => {
                     self.fallbacks += 1;
-                    self.schur_block(c, off, max_iter_per_deflation)?;
+                    // from the balanced block, kept
+                    self.t[off..off + m * m].copy_from_slice(&self.balanced[off..off + m * m]);
+                    self.schur_with_vectors(m, off, max_iter_per_deflation)?;
                     self.solve_component(off, m, b0, c)?
                 }
             };
@@ -284,12 +238,45 @@ impl LyapunovWorkspace {
         Ok(h_norm)
     }
 
-    /// The real Schur form of block `c` of the last split with its vectors, into `t` and
-    /// `u` at `off` (from its balanced form, kept).
-    fn schur_block(&mut self, c: usize, off: usize, max_iter_per_deflation: usize) -> Result<()> {
-        let m = self.components.members(c).len();
+    /// Grows the workspace for `src` on the states `idx` and splits it into its decoupled
+    /// blocks (none yet solved: the eigenvalues are cleared); the number of blocks.
+    fn split(&mut self, src: &[f64], ld: usize, idx: &[usize]) -> Result<usize> {
+        let n = idx.len();
+        if n == 0 {
+            return Err(CouplingError::NotSquare { rows: 0, cols: 0 });
+        }
+        self.grow(n);
+        self.components.split(src, ld, idx);
+        self.eigenvalues.clear();
+        Ok(self.components.len())
+    }
+
+    /// Copies block `c` of the last split out of `src` (leading dimension `ld`) into `t`
+    /// at `off`, balanced (its scales into `s`, `‖T‖_F` into `t_norm[c]`); its size.
+    fn load_balanced(&mut self, src: &[f64], ld: usize, c: usize, off: usize) -> usize {
+        let b0 = self.components.start(c);
+        let members = self.components.members(c);
+        let m = members.len();
         let t = &mut self.t[off..off + m * m];
-        t.copy_from_slice(&self.balanced[off..off + m * m]);
+        for (jj, &j) in members.iter().enumerate() {
+            for (ii, &i) in members.iter().enumerate() {
+                t[jj * m + ii] = src[j * ld + i];
+            }
+        }
+        balance_slice(t, m, &mut self.s[b0..b0 + m]);
+        self.t_norm[c] = dense::frobenius(t);
+        m
+    }
+
+    /// The real Schur form with its vectors of the balanced `m x m` block in `t` at `off`,
+    /// in place, the vectors into `u` at `off`.
+    fn schur_with_vectors(
+        &mut self,
+        m: usize,
+        off: usize,
+        max_iter_per_deflation: usize,
+    ) -> Result<()> {
+        let t = &mut self.t[off..off + m * m];
         let u = &mut self.u[off..off + m * m];
         u.fill(0.0);
         for i in 0..m {
@@ -297,11 +284,7 @@ impl LyapunovWorkspace {
         }
         hessenberg::hessenberg(t, m, &mut self.reflector, &mut self.product, Some(&mut *u));
         if !schur::hqr(t, m, max_iter_per_deflation, Some(&mut *u)) {
-            return Err(CouplingError::NoConvergence {
-                what: "real Schur form",
-                n: m,
-                max_iterations: max_iter_per_deflation,
-            });
+            return Err(no_schur_form(m, max_iter_per_deflation));
         }
         Ok(())
     }
@@ -386,6 +369,15 @@ impl LyapunovWorkspace {
     }
 }
 
+/// The error of a Schur iteration of an `m x m` block that hit its cap.
+fn no_schur_form(m: usize, max_iterations: usize) -> CouplingError {
+    CouplingError::NoConvergence {
+        what: "real Schur form",
+        n: m,
+        max_iterations,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -463,41 +455,44 @@ mod tests {
     #[test]
     fn the_modal_solve_is_taken_or_falls_back_and_agrees_with_kronecker() {
         let mut ws = LyapunovWorkspace::new();
-        // distinct oscillators: the modal solve is accepted
-        let (d, so) = second_order_form(
-            &diag(&[10.0, 1.0, 2.0, 0.5]),
-            &star(2.0, &[0.4, 0.3, 0.2]),
-            &star(50.0, &[20.0, 35.0, 12.0]),
-        );
         let idx: Vec<usize> = (0..8).collect();
-        let h = ws
-            .norm_of_second_order(d.as_slice(), 8, &idx, &so, 300)
+        let layout = |rates: &[f64], damping: &[f64]| {
+            second_order_form(
+                &diag(&[10.0, 1.0, 2.0, 0.5]),
+                &star(2.0, damping),
+                &star(50.0, rates),
+            )
+        };
+        // (matrix, layout, blocks expected on the Schur form)
+        let cases = [
+            // distinct oscillators: the modal solve is accepted
+            (layout(&[20.0, 35.0, 12.0], &[0.4, 0.3, 0.2]), 0),
+            // three identical oscillators (mass 1 each): a double eigenvalue, no basis of
+            // eigenvectors
+            {
+                let (d, so) = second_order_form(
+                    &diag(&[10.0, 1.0, 1.0, 1.0]),
+                    &star(2.0, &[0.4, 0.4, 0.4]),
+                    &star(50.0, &[20.0, 20.0, 20.0]),
+                );
+                ((d, so), 1)
+            },
+            // not of the second-order form at all (a dense Hurwitz matrix)
+            ((dense_hurwitz(8, 7), layout(&[1.0; 3], &[0.1; 3]).1), 1),
+        ];
+        for ((d, so), fallbacks) in cases {
+            let h = ws
+                .norm_of_second_order(d.as_slice(), 8, &idx, &so, 300)
+                .unwrap();
+            assert_eq!(ws.fallbacks, fallbacks);
+            let k = kronecker_norm(&d);
+            assert!((h - k).abs() <= 1e-11 * k, "{h} vs {k}");
+        }
+        // the eigenvectors of the accepted case are kept
+        let (d, so) = layout(&[20.0, 35.0, 12.0], &[0.4, 0.3, 0.2]);
+        ws.norm_of_second_order(d.as_slice(), 8, &idx, &so, 300)
             .unwrap();
-        assert_eq!(ws.fallbacks, 0);
         assert!(ws.shapes().is_some());
-        let k = kronecker_norm(&d);
-        assert!((h - k).abs() <= 1e-11 * k, "{h} vs {k}");
-        // three identical oscillators: a double eigenvalue, no basis of eigenvectors; the
-        // block goes to the Schur form
-        let (d, so) = second_order_form(
-            &diag(&[10.0, 1.0, 1.0, 1.0]),
-            &star(2.0, &[0.4, 0.4, 0.4]),
-            &star(50.0, &[20.0, 20.0, 20.0]),
-        );
-        let h = ws
-            .norm_of_second_order(d.as_slice(), 8, &idx, &so, 300)
-            .unwrap();
-        assert_eq!(ws.fallbacks, 1);
-        let k = kronecker_norm(&d);
-        assert!((h - k).abs() <= 1e-11 * k, "{h} vs {k}");
-        // not of the second-order form at all (a dense Hurwitz matrix): the Schur form
-        let d = dense_hurwitz(8, 7);
-        let h = ws
-            .norm_of_second_order(d.as_slice(), 8, &idx, &so, 300)
-            .unwrap();
-        assert_eq!(ws.fallbacks, 1);
-        let k = kronecker_norm(&d);
-        assert!((h - k).abs() <= 1e-11 * k, "{h} vs {k}");
     }
 
     proptest::proptest! {
