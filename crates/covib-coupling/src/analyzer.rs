@@ -165,7 +165,7 @@ impl Analyzer {
         ) {
             self.d_eigenvalues
                 .extend_from_slice(self.lyap.eigenvalues());
-            if let Some(shapes) = self.lyap.shapes() {
+            if let (true, Some(shapes)) = (self.with_shapes, self.lyap.shapes()) {
                 self.d_shapes.extend_from_slice(shapes);
             }
         }

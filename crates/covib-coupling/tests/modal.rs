@@ -82,6 +82,10 @@ proptest! {
             prop_assert!((a.shape.norm() - 1.0).abs() < 1e-12);
             prop_assert!((a.shape.dotc(&b.shape).norm() - 1.0).abs() <= 1e-8);
         }
+        // the shapes belong to that call only
+        let mut analyzer = analyzer;
+        analyzer.analyze(&asm, "basis", &["s0"]).unwrap();
+        prop_assert!(analyzer.eigenvector_shapes().is_none());
     }
 }
 

@@ -167,7 +167,6 @@ impl LyapunovWorkspace {
         max_iter_per_deflation: usize,
     ) -> Result<f64> {
         self.shapes.clear();
-        self.shapes_complete = false;
         self.fallbacks = 0;
         let ncomp = self.split(src, ld, idx)?;
         let mut tracker = HurwitzTracker::new();
@@ -194,7 +193,8 @@ impl LyapunovWorkspace {
         let nd = so.vel.len();
         self.shapes
             .resize(self.eigenvalues.len() * nd, Complex64::new(0.0, 0.0));
-        self.shapes_complete = true;
+        // the shapes count only if every block gave them and no block ended the call
+        let mut complete = true;
         let mut h_norm = 0.0_f64;
         let mut off = 0;
         for c in 0..ncomp {
@@ -221,7 +221,7 @@ impl LyapunovWorkspace {
                 ],
                 shapes,
             );
-            self.shapes_complete &= self.modal.shapes_found();
+            complete &= self.modal.shapes_found();
             let h = match modal {
                 Some(h) => h,
                 None => {
@@ -235,11 +235,13 @@ impl LyapunovWorkspace {
             h_norm = h_norm.max(h);
             off += m * m;
         }
+        self.shapes_complete = complete;
         Ok(h_norm)
     }
 
     /// Grows the workspace for `src` on the states `idx` and splits it into its decoupled
-    /// blocks (none yet solved: the eigenvalues are cleared); the number of blocks.
+    /// blocks (none yet solved: the eigenvalues and shapes are cleared); the number of
+    /// blocks.
     fn split(&mut self, src: &[f64], ld: usize, idx: &[usize]) -> Result<usize> {
         let n = idx.len();
         if n == 0 {
@@ -248,6 +250,7 @@ impl LyapunovWorkspace {
         self.grow(n);
         self.components.split(src, ld, idx);
         self.eigenvalues.clear();
+        self.shapes_complete = false;
         Ok(self.components.len())
     }
 
