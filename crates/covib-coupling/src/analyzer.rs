@@ -60,9 +60,6 @@ pub struct Analyzer {
     pub(crate) d_shapes: Vec<Complex64>,
     /// The states' second-order layout and the mass matrix, for the modal solve.
     second_order: SecondOrder,
-    /// Whether the current call solves `D_coupled` by the modal solve and keeps its
-    /// eigenvectors ([`Analyzer::analyze_with_shapes_into`]).
-    with_shapes: bool,
 }
 
 impl Analyzer {
@@ -136,17 +133,30 @@ impl Analyzer {
         sprung: &[&str],
         out: &mut Coefficients,
     ) -> Result<()> {
+        self.analyze_impl(asm, basis, sprung, out, false)
+    }
+
+    /// The body of [`Analyzer::analyze_into`] and, `with_shapes`,
+    /// [`Analyzer::analyze_with_shapes_into`].
+    fn analyze_impl(
+        &mut self,
+        asm: &Assembly,
+        basis: &str,
+        sprung: &[&str],
+        out: &mut Coefficients,
+        with_shapes: bool,
+    ) -> Result<()> {
         self.d_eigenvalues.clear();
         self.d_shapes.clear();
         self.prepare(asm, basis, sprung)?;
-        if self.with_shapes {
+        if with_shapes {
             self.fill_second_order(asm);
         }
         self.gamma_into(&mut out.gamma);
         out.lambda.clear();
         let ns = self.n_states();
         let cap = default_iteration_cap(ns);
-        let full = if self.with_shapes {
+        let full = if with_shapes {
             self.lyap.norm_of_second_order(
                 &self.d[..ns * ns],
                 ns,
@@ -165,7 +175,7 @@ impl Analyzer {
         ) {
             self.d_eigenvalues
                 .extend_from_slice(self.lyap.eigenvalues());
-            if let (true, Some(shapes)) = (self.with_shapes, self.lyap.shapes()) {
+            if let (true, Some(shapes)) = (with_shapes, self.lyap.shapes()) {
                 self.d_shapes.extend_from_slice(shapes);
             }
         }
@@ -197,10 +207,7 @@ impl Analyzer {
         sprung: &[&str],
         out: &mut Coefficients,
     ) -> Result<()> {
-        self.with_shapes = true;
-        let result = self.analyze_into(asm, basis, sprung, out);
-        self.with_shapes = false;
-        result
+        self.analyze_impl(asm, basis, sprung, out, true)
     }
 
     /// Checks the assembly, resolves the bodies and builds `D_coupled`.

@@ -68,7 +68,8 @@ struct Block {
     dvq: Vec<f64>,
     mass: Vec<f64>,
     /// The pencil matrix (real and imaginary parts) and its row order, the
-    /// inverse-iteration vector, `g = s φ − D_vv φ`, and two `p` vectors of workspace.
+    /// inverse-iteration vector `φ`, `g = s φ − D_vv φ`, and `t`: the solves' workspace,
+    /// then `s φ`.
     qr: Vec<f64>,
     qi: Vec<f64>,
     perm: Vec<usize>,
@@ -351,14 +352,17 @@ fn eigenvectors_impl(b: &mut Block, eigs: &[Complex64]) -> bool {
             phr.iter_mut().for_each(|v| *v *= r);
             phi.iter_mut().for_each(|v| *v *= r);
         }
-        // g = s φ − D_vv φ; y = (M φ, M g); z = (s φ, φ)
-        let (gr, gi) = (&mut b.gr[..p], &mut b.gi[..p]);
+        // t = s φ; g = s φ − D_vv φ; y = (M φ, M g); z = (t, φ)
+        let (tr, ti) = (&mut b.tr[..p], &mut b.ti[..p]);
         for i in 0..p {
-            (gr[i], gi[i]) = (
+            (tr[i], ti[i]) = (
                 s.re.mul_add(phr[i], -(s.im * phi[i])),
                 s.re.mul_add(phi[i], s.im * phr[i]),
             );
         }
+        let (gr, gi) = (&mut b.gr[..p], &mut b.gi[..p]);
+        gr.copy_from_slice(tr);
+        gi.copy_from_slice(ti);
         for j in 0..p {
             let (ur, ui) = (phr[j], phi[j]);
             for i in 0..p {
@@ -366,7 +370,6 @@ fn eigenvectors_impl(b: &mut Block, eigs: &[Complex64]) -> bool {
                 gi[i] = (-dvv[j * p + i]).mul_add(ui, gi[i]);
             }
         }
-        let (tr, ti) = (&mut b.tr[..p], &mut b.ti[..p]);
         let (mut cr, mut ci) = (0.0, 0.0);
         let (re, imc) = (col * m, (col + 1) * m);
         for a in 0..p {
@@ -374,10 +377,7 @@ fn eigenvectors_impl(b: &mut Block, eigs: &[Complex64]) -> bool {
             let ma = &mass[a * p..(a + 1) * p];
             let (mpr, mpi) = (dense::dot(ma, phr), dense::dot(ma, phi));
             let (mgr, mgi) = (dense::dot(ma, gr), dense::dot(ma, gi));
-            let (zvr, zvi) = (
-                s.re.mul_add(phr[a], -(s.im * phi[a])),
-                s.re.mul_add(phi[a], s.im * phr[a]),
-            );
+            let (zvr, zvi) = (tr[a], ti[a]);
             let (vp, dp) = (b.vel_pos[a], b.disp_pos[a]);
             (b.zb[re + vp], b.zb[re + dp]) = (zvr, phr[a]);
             (b.yb[re + vp], b.yb[re + dp]) = (mpr, mgr);
@@ -388,7 +388,6 @@ fn eigenvectors_impl(b: &mut Block, eigs: &[Complex64]) -> bool {
             // c += (M φ)_a (s φ)_a + (M g)_a φ_a
             cr += mpr.mul_add(zvr, -(mpi * zvi)) + mgr.mul_add(phr[a], -(mgi * phi[a]));
             ci += mpr.mul_add(zvi, mpi * zvr) + mgr.mul_add(phi[a], mgi * phr[a]);
-            (tr[a], ti[a]) = (phr[a], phi[a]);
         }
         let c = Complex64::new(cr, ci);
         if !(c.is_finite() && c.norm_sqr() > 0.0) {
@@ -396,7 +395,7 @@ fn eigenvectors_impl(b: &mut Block, eigs: &[Complex64]) -> bool {
         }
         let r = b.reps.len();
         for a in 0..p {
-            b.phis[r * p + a] = Complex64::new(tr[a], ti[a]);
+            b.phis[r * p + a] = Complex64::new(phr[a], phi[a]);
         }
         b.reps.push((col, pair, s, c));
         col += 1 + usize::from(pair);
