@@ -176,6 +176,65 @@ fn powertrain_table_has_the_energy_grid_statics_and_forces() {
     assert!(rows.iter().all(|l| l.matches('*').count() == 1), "{grid}");
 }
 
+/// The mount table prints a component below 1e-12 of the table's largest as 0 (round-off of
+/// a component that symmetry makes zero: the powertrain's mounts carry no load along u, where
+/// the solve leaves about 1e-18 of the largest), and every other one as the JSON's value to
+/// its four digits.
+#[test]
+fn mount_table_prints_round_off_as_zero() {
+    let path = example("powertrain.toml");
+    let t = stdout(&run(&["analyze", "--system", &path]));
+    let v = json(&["analyze", "--system", &path, "--format", "json"]);
+    let mounts = v["static"]["mounts"].as_object().unwrap();
+    let largest = |key: &str| {
+        mounts
+            .values()
+            .flat_map(|m| m[key].as_array().unwrap().iter())
+            .fold(0.0f64, |a, x| a.max(x.as_f64().unwrap().abs()))
+    };
+    let (def_max, force_max) = (largest("deformation_m"), largest("force_n"));
+    let table = t.split("mount deformation and force").nth(1).unwrap();
+    let mut zeroed = 0;
+    for (name, m) in mounts {
+        let line = table
+            .lines()
+            .find(|l| l.split_whitespace().next() == Some(name.as_str()))
+            .unwrap_or_else(|| panic!("no row for {name} in {table}"));
+        let cells: Vec<&str> = line[name.len()..]
+            .split(|c: char| c == ',' || c.is_whitespace())
+            .filter(|c| !c.is_empty())
+            .collect();
+        assert_eq!(cells.len(), 6, "{line}");
+        let values = m["deformation_m"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| (x, 1e3, def_max));
+        let values = values.chain(
+            m["force_n"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|x| (x, 1.0, force_max)),
+        );
+        for ((x, scale, max), cell) in values.zip(&cells) {
+            let x = x.as_f64().unwrap();
+            let shown: f64 = cell.parse().unwrap_or_else(|_| panic!("{cell} in {line}"));
+            if x.abs() <= 1e-12 * max {
+                assert_eq!(*cell, "0", "{line}");
+                zeroed += usize::from(x != 0.0);
+            } else {
+                assert!(
+                    (shown - scale * x).abs() <= 5e-4 * (scale * x).abs(),
+                    "{cell} vs {x} in {line}"
+                );
+            }
+        }
+    }
+    // the case the rule is for occurs in this example
+    assert!(zeroed > 0, "{table}");
+}
+
 const TWO_BODIES: &str = r#"
 [[body]]
 name = "a"

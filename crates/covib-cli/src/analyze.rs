@@ -216,17 +216,28 @@ fn statics_table(loaded: &Loaded, a: &Analysis) -> String {
         &["mount", "deformation u, v, w (mm)", "force u, v, w (N)"],
         &[false, true, true],
     );
-    let three = |v: &[f64; 3], scale: f64| {
+    // The same for a mount's component that symmetry makes zero (an inclined mount's axis
+    // across the load): below 1e-12 of the table's largest, it prints as 0.
+    let largest = |f: fn(&covib_system::MountLoad) -> &[f64; 3]| {
+        a.statics
+            .mounts
+            .iter()
+            .flat_map(|l| f(l).iter())
+            .fold(0.0f64, |m, x| m.max(x.abs()))
+    };
+    let def_floor = 1e-12 * largest(|l| &l.deformation_m);
+    let force_floor = 1e-12 * largest(|l| &l.force_n);
+    let three = |v: &[f64; 3], scale: f64, floor: f64| {
         v.iter()
-            .map(|x| covib_format::sig(scale * x, 4))
+            .map(|x| covib_format::sig(if x.abs() <= floor { 0.0 } else { scale * x }, 4))
             .collect::<Vec<_>>()
             .join(", ")
     };
     for (def, l) in loaded.model.mounts.iter().zip(&a.statics.mounts) {
         m.row(vec![
             def.name.clone(),
-            three(&l.deformation_m, 1e3),
-            three(&l.force_n, 1.0),
+            three(&l.deformation_m, 1e3, def_floor),
+            three(&l.force_n, 1.0, force_floor),
         ]);
     }
     format!(
