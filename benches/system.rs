@@ -1,9 +1,9 @@
 //! Criterion bench `system`: reading and building a system file, the whole analysis of a
 //! system, and the truck's design study through its file (the sampling stage of
 //! `covib study --samples 10000 --seed 1` on every core, and the study's own `γ → λ`
-//! network), with fixed seeds.
+//! network, and the formatting of its `samples.csv`), with fixed seeds.
 //! Run with `cargo bench -p covib-benches --bench system`.
-use covib_study::{StudyConfig, attenuation_network, sample};
+use covib_study::{StudyConfig, attenuation_network, csv_rows, sample};
 use covib_system::{Format, SystemModel, read};
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -75,6 +75,22 @@ fn study_sampling(c: &mut Criterion) {
     );
     g.bench_function("train_study_lambda_n10000_seed1", |bch| {
         bch.iter(|| attenuation_network(black_box(&samples), 1).unwrap())
+    });
+    // The lines of samples.csv for those samples (590 000 numbers, one core), and the same
+    // numbers by std's `{}`, whose bytes they are.
+    let (d, r) = (samples.variables.len(), samples.responses.len());
+    g.bench_function("samples_csv_rows_n10000", |bch| {
+        bch.iter(|| csv_rows(black_box(&samples.x), black_box(&samples.y), d, r))
+    });
+    g.bench_function("samples_csv_std_display_n10000", |bch| {
+        bch.iter(|| {
+            use std::fmt::Write;
+            let mut out = String::with_capacity(samples.x.len() * 20);
+            for v in black_box(&samples.x).iter().chain(&samples.y) {
+                let _ = write!(out, "{v},");
+            }
+            out
+        })
     });
     g.finish();
 }

@@ -13,6 +13,8 @@
 //! - [`round_sig`]: the rounding itself, as a number.
 //! - [`typed`]: a value quoted in a message, as a user would type it.
 //! - [`csv`]: RFC 4180 quoting of a field and a small in-memory CSV builder.
+//! - [`shortest()`]: the bytes of Rust's `{}` for an `f64` (shortest round trip), faster, for
+//!   files with many numbers (`samples.csv`).
 //!
 //! ```
 //! use covib_format::{sig, stable, pct};
@@ -22,6 +24,9 @@
 //! ```
 
 pub mod csv;
+mod shortest;
+
+pub use shortest::shortest;
 
 /// `x` rounded to `digits` significant digits (`digits ≥ 1`), as a number. Zero and
 /// non-finite values come back unchanged.

@@ -106,14 +106,14 @@ pub fn csv_rows(x: &[f64], y: &[f64], d: usize, r: usize) -> String {
 /// Rows per block of [`StudySamples::to_csv`]'s parallel formatting.
 const CSV_BLOCK_ROWS: usize = 256;
 
-/// One row of `samples.csv`: the design, then the responses, shortest round-trip floats.
+/// One row of `samples.csv`: the design, then the responses, shortest round-trip floats
+/// (the bytes of `{}`, by [`covib_format::shortest`]).
 fn csv_row(out: &mut String, xrow: &[f64], yrow: &[f64]) {
-    use std::fmt::Write;
     for (j, v) in xrow.iter().chain(yrow).enumerate() {
         if j > 0 {
             out.push(',');
         }
-        let _ = write!(out, "{v}");
+        covib_format::shortest(out, *v);
     }
     out.push('\n');
 }
