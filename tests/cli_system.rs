@@ -419,6 +419,9 @@ fn an_unstable_coupling_set_warns_in_analyze_and_stops_a_study() {
         err.contains("sample 0") && err.contains("eigenvalue"),
         "{err}"
     );
+    // samples.csv was being written when the study stopped: nothing of it is left, nor the
+    // folder the run created
+    assert!(!out.exists(), "{}", out.display());
 }
 
 #[test]

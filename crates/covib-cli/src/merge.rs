@@ -446,7 +446,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             };
             let skip_fit = settings["skip_fit"].as_bool().unwrap_or(false);
             let mut dir = RunDir::open(&args.out, "merge", crate::study::OUTPUTS)?;
-            let fit = crate::study::write_outputs(&mut dir, &samples, None, &config, skip_fit)?;
+            let fit = crate::study::write_outputs(&mut dir, &samples, false, &config, skip_fit)?;
             let done = dir.commit(&merged_info(&shards))?;
             crate::output::emit(&crate::summary::study(
                 &samples,

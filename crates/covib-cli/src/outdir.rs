@@ -320,42 +320,75 @@ impl RunDir {
     /// # Errors
     /// `name` is not one of the command's outputs (a bug), or the file cannot be written.
     pub fn write(&mut self, name: &str, contents: &[u8]) -> anyhow::Result<()> {
-        self.write_file(name, contents, None)
+        self.write_file(name, contents)
     }
 
-    /// As [`RunDir::write`], for contents whose SHA-256 (lowercase hex) the caller computed
-    /// while making them (`covib study` digests `samples.csv` while the study runs).
+    /// Starts one output file of the run that its caller writes piece by piece while it
+    /// makes the contents (`covib study` writes `samples.csv` while the study runs), into
+    /// the scratch folder like [`RunDir::write`]; [`RunDir::finish`] records it. A run that
+    /// fails before then leaves nothing: the scratch folder goes with the `RunDir`.
     ///
     /// # Errors
-    /// As [`RunDir::write`].
-    pub fn write_digested(
-        &mut self,
-        name: &str,
-        contents: &[u8],
-        sha256: String,
-    ) -> anyhow::Result<()> {
-        self.write_file(name, contents, Some(sha256))
+    /// `name` is not one of the command's outputs (a bug), or the file cannot be created.
+    pub fn stream(&mut self, name: &str) -> anyhow::Result<StreamedFile> {
+        self.check_declared(name)?;
+        let file = File::create(self.scratch().join(name))
+            .with_context(|| format!("cannot write {name} in {}", self.dir.display()))?;
+        Ok(StreamedFile {
+            name: name.to_string(),
+            file,
+            bytes: 0,
+            digest: sha2::Sha256::new(),
+            failed: None,
+        })
     }
 
-    fn write_file(
-        &mut self,
-        name: &str,
-        contents: &[u8],
-        sha256: Option<String>,
-    ) -> anyhow::Result<()> {
+    /// Syncs a file written by [`RunDir::stream`] and records it with its size and digest.
+    ///
+    /// # Errors
+    /// A write to it failed, or it cannot be synced.
+    pub fn finish(&mut self, f: StreamedFile) -> anyhow::Result<()> {
+        let StreamedFile {
+            name,
+            file,
+            bytes,
+            digest,
+            failed,
+        } = f;
+        let written = match failed {
+            Some(e) => Err(e),
+            None => file.sync_all(),
+        };
+        written.with_context(|| format!("cannot write {name} in {}", self.dir.display()))?;
+        self.record(&name, bytes, format!("{:x}", digest.finalize()));
+        Ok(())
+    }
+
+    fn check_declared(&self, name: &str) -> anyhow::Result<()> {
         if !self.outputs.iter().any(|o| o == name) || name == MANIFEST {
             bail!(
                 "internal error: `covib {}` does not declare the output file {name}",
                 self.command
             );
         }
+        Ok(())
+    }
+
+    fn record(&mut self, name: &str, bytes: u64, sha256: String) {
+        self.files.retain(|r| r.name != name);
+        self.files.push(FileRecord {
+            name: name.to_string(),
+            bytes,
+            sha256,
+        });
+    }
+
+    fn write_file(&mut self, name: &str, contents: &[u8]) -> anyhow::Result<()> {
+        self.check_declared(name)?;
         let path = self.scratch().join(name);
-        // the digest (unless given) on a second thread while this one writes and syncs
+        // the digest on a second thread while this one writes and syncs
         let (written, sha256) = std::thread::scope(|scope| {
-            let digest = scope.spawn(|| match sha256 {
-                Some(d) => d,
-                None => format!("{:x}", sha2::Sha256::digest(contents)),
-            });
+            let digest = scope.spawn(|| format!("{:x}", sha2::Sha256::digest(contents)));
             let written = File::create(&path).and_then(|mut f| {
                 f.write_all(contents)?;
                 f.sync_all()
@@ -365,12 +398,7 @@ impl RunDir {
         written.with_context(|| format!("cannot write {name} in {}", self.dir.display()))?;
         let sha256 =
             sha256.map_err(|_| anyhow::anyhow!("internal error: the digest of {name} failed"))?;
-        self.files.retain(|r| r.name != name);
-        self.files.push(FileRecord {
-            name: name.to_string(),
-            bytes: contents.len() as u64,
-            sha256,
-        });
+        self.record(name, contents.len() as u64, sha256);
         Ok(())
     }
 
@@ -469,6 +497,30 @@ impl RunDir {
             replaced,
             kept: self.kept.clone(),
         })
+    }
+}
+
+/// An output file being written piece by piece ([`RunDir::stream`]), digested as it goes.
+pub struct StreamedFile {
+    name: String,
+    file: File,
+    bytes: u64,
+    digest: sha2::Sha256,
+    /// The first write that failed; [`RunDir::finish`] reports it.
+    failed: Option<std::io::Error>,
+}
+
+impl StreamedFile {
+    /// Appends `piece` (after a failed write, nothing more is written).
+    pub fn write(&mut self, piece: &[u8]) {
+        if self.failed.is_some() {
+            return;
+        }
+        self.digest.update(piece);
+        self.bytes += piece.len() as u64;
+        if let Err(e) = self.file.write_all(piece) {
+            self.failed = Some(e);
+        }
     }
 }
 

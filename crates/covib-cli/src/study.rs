@@ -100,8 +100,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         ));
     }
     let mut dir = crate::outdir::RunDir::open(&args.out, "study", OUTPUTS)?;
-    let (samples, csv) = sample_with_progress(model, &loaded.values, &config)?;
-    let fit = write_outputs(&mut dir, &samples, Some(csv), &config, args.skip_fit)?;
+    let samples = sample_with_progress(model, &loaded.values, &config, &mut dir)?;
+    let fit = write_outputs(&mut dir, &samples, true, &config, args.skip_fit)?;
     let done = dir.commit(&identity)?;
     output::emit(&crate::summary::study(
         &samples,
@@ -111,16 +111,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     ))
 }
 
-/// `samples.csv` as made and digested while the study ran.
-pub struct StreamedCsv {
-    /// The file's text: [`StudySamples::to_csv`] of the study's samples.
-    text: String,
-    /// Its SHA-256, lowercase hex.
-    sha256: String,
-}
-
-/// Writes the study's files from its samples: `samples.csv` (from `csv` when the study
-/// streamed it, else formatted here), and unless `skip_fit` the contributions and the
+/// Writes the study's files from its samples: `samples.csv` (unless `csv_written`: the
+/// study wrote it while it ran), and unless `skip_fit` the contributions and the
 /// network (the single run and `covib merge` both end here).
 ///
 /// # Errors
@@ -128,15 +120,14 @@ pub struct StreamedCsv {
 pub fn write_outputs(
     dir: &mut crate::outdir::RunDir,
     samples: &StudySamples,
-    csv: Option<StreamedCsv>,
+    csv_written: bool,
     config: &StudyConfig,
     skip_fit: bool,
 ) -> anyhow::Result<Option<(study::ContributionStudy, covib_doe::TrainedNet)>> {
     let space = &samples.space;
     let d = space.dim();
-    match csv {
-        Some(csv) => dir.write_digested("samples.csv", csv.text.as_bytes(), csv.sha256)?,
-        None => dir.write("samples.csv", samples.to_csv().as_bytes())?,
+    if !csv_written {
+        dir.write("samples.csv", samples.to_csv().as_bytes())?;
     }
     if skip_fit {
         return Ok(None);
@@ -183,20 +174,18 @@ fn sample_with_progress(
     model: &covib_system::SystemModel,
     values: &[f64],
     config: &StudyConfig,
-) -> anyhow::Result<(StudySamples, StreamedCsv)> {
-    use sha2::Digest;
+    dir: &mut crate::outdir::RunDir,
+) -> anyhow::Result<StudySamples> {
     let space = StudySpace::of(model)?;
     let responses = space.responses();
     let (d, r) = (space.dim(), responses.len());
     let bar = Progress::counter("γ and λ of every sample", config.samples as u64, "samples");
-    // The workers format their samples' lines as they finish them; this thread joins the
-    // lines in sample order and digests them meanwhile, so that `samples.csv` is ready, and
-    // digested, when the last sample is.
+    // The workers format their samples' lines as they finish them; this thread writes the
+    // lines to `samples.csv` in sample order and digests them meanwhile, so that the file
+    // is written, and digested, when the last sample is done.
     let (tx, rx) = std::sync::mpsc::channel::<(usize, usize, String)>();
-    let mut text = study::csv_header(&space.names, &responses);
-    text.reserve(config.samples * (d + r) * 20);
-    let mut digest = sha2::Sha256::new();
-    digest.update(text.as_bytes());
+    let mut csv = dir.stream("samples.csv")?;
+    csv.write(study::csv_header(&space.names, &responses).as_bytes());
     let mut next = 0;
     let samples = std::thread::scope(|scope| {
         let bar = &bar;
@@ -218,8 +207,7 @@ fn sample_with_progress(
         for (first, count, lines) in rx {
             pending.insert(first, (count, lines));
             while let Some((count, lines)) = pending.remove(&next) {
-                digest.update(lines.as_bytes());
-                text.push_str(&lines);
+                csv.write(lines.as_bytes());
                 next += count;
             }
         }
@@ -234,8 +222,8 @@ fn sample_with_progress(
             samples.len()
         );
     }
-    let sha256 = format!("{:x}", digest.finalize());
-    Ok((samples, StreamedCsv { text, sha256 }))
+    dir.finish(csv)?;
+    Ok(samples)
 }
 
 fn contributions_csv(c: &study::ContributionStudy) -> String {
