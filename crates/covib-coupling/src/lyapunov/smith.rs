@@ -438,19 +438,43 @@ crate::simd::dispatch! {
     fn step_x(x: &mut [Lane], y: &[Lane]) -> (Lane, Lane) = step_x_impl;
 }
 
+/// Partial sums of [`step_x`]: entry `k` goes to sum `k mod SUMS`, so that the
+/// multiply-adds of consecutive entries do not wait for each other (one chain through all
+/// `m²` entries made the step a tenth of the solver's time).
+const SUMS: usize = 4;
+
 /// The body of [`step_x`].
 #[inline(always)]
 fn step_x_impl(x: &mut [Lane], y: &[Lane]) -> (Lane, Lane) {
-    let (mut diff2, mut norm2) = ([0.0; LANES], [0.0; LANES]);
-    for (x, y) in x.iter_mut().zip(y) {
+    let mut diff2 = [[0.0; LANES]; SUMS];
+    let mut norm2 = [[0.0; LANES]; SUMS];
+    let mut add = |x: &mut Lane, y: &Lane, k: usize| {
         let new: Lane = std::array::from_fn(|l| x[l] + y[l]);
         for l in 0..LANES {
-            diff2[l] = y[l].mul_add(y[l], diff2[l]);
-            norm2[l] = new[l].mul_add(new[l], norm2[l]);
+            diff2[k][l] = y[l].mul_add(y[l], diff2[k][l]);
+            norm2[k][l] = new[l].mul_add(new[l], norm2[k][l]);
         }
         *x = new;
+    };
+    let mut xs = x.chunks_exact_mut(SUMS);
+    let mut ys = y.chunks_exact(SUMS);
+    for (xc, yc) in (&mut xs).zip(&mut ys) {
+        for (k, (x, y)) in xc.iter_mut().zip(yc).enumerate() {
+            add(x, y, k);
+        }
     }
-    (diff2, norm2)
+    for (k, (x, y)) in xs
+        .into_remainder()
+        .iter_mut()
+        .zip(ys.remainder())
+        .enumerate()
+    {
+        add(x, y, k);
+    }
+    let total = |s: &[Lane; SUMS]| -> Lane {
+        std::array::from_fn(|l| (s[0][l] + s[1][l]) + (s[2][l] + s[3][l]))
+    };
+    (total(&diff2), total(&norm2))
 }
 
 /// Packs `D'` and `s` for [`SmithBatch::solve`] from an unbalanced matrix (tests only).
