@@ -7,6 +7,8 @@
 //!
 //! - [`gauss_jordan_inverse`] ([`gauss_jordan`]): in-place inverse by Gauss-Jordan elimination with partial
 //!   pivoting (Golub & Van Loan, *Matrix Computations*, 4th ed., §3.2 and §3.4);
+//! - [`max_eigenvalues_tridiagonal`] ([`tridiagonal`]): the largest eigenvalue of symmetric
+//!   tridiagonal matrices, Laguerre's descent of every lane in lock-step;
 //! - [`gemm_nt`] ([`gemm`]): `C = A Bᵀ`, register-tiled, optionally the upper triangle only of a
 //!   product known to be symmetric; [`gemm_nn`]: `C = A B` by the same tiles.
 
@@ -24,9 +26,11 @@ pub(crate) fn fma(a: Lane, b: Lane, c: Lane) -> Lane {
 
 mod gauss_jordan;
 mod gemm;
+mod tridiagonal;
 
 pub(crate) use gauss_jordan::gauss_jordan_inverse;
 pub(crate) use gemm::{gemm_nn, gemm_nt};
+pub(crate) use tridiagonal::max_eigenvalues_tridiagonal;
 
 /// Packs lane `l` of a lane matrix from the column-major `m x m` `src`.
 #[cfg(test)]

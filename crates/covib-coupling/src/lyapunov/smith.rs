@@ -39,7 +39,9 @@
 //! gives the exact verdict of the rule (and the error).
 
 use super::RESIDUAL_FACTOR;
-use crate::linalg::lanes::{LANES, Lane, gauss_jordan_inverse, gemm_nn, gemm_nt};
+use crate::linalg::lanes::{
+    LANES, Lane, gauss_jordan_inverse, gemm_nn, gemm_nt, max_eigenvalues_tridiagonal,
+};
 use crate::linalg::symmetric;
 
 /// The iteration cap per lane.
@@ -95,6 +97,10 @@ pub(crate) struct SmithBatch {
     diag: Vec<f64>,
     /// Subdiagonal of the tridiagonal form of `H`.
     offdiag: Vec<f64>,
+    /// The tridiagonal forms of all lanes, for their largest eigenvalues side by side.
+    diag_lanes: Vec<Lane>,
+    /// See `diag_lanes`.
+    offdiag_lanes: Vec<Lane>,
     /// Smith steps of the last [`SmithBatch::solve`] (all lanes step together).
     pub(crate) steps: usize,
 }
@@ -124,6 +130,8 @@ impl SmithBatch {
             for b in [&mut self.v, &mut self.p, &mut self.diag, &mut self.offdiag] {
                 b.resize(m, 0.0);
             }
+            self.diag_lanes.resize(m, [0.0; LANES]);
+            self.offdiag_lanes.resize(m, [0.0; LANES]);
         }
     }
 
@@ -234,6 +242,7 @@ impl SmithBatch {
             &self.inv_s[..m],
         );
         let mut unscaled = false;
+        let mut passed = [false; LANES];
         for l in 0..LANES {
             if l >= used {
                 out[l] = Outcome::Empty;
@@ -269,8 +278,27 @@ impl SmithBatch {
                 &mut self.diag,
                 &mut self.offdiag,
             );
-            let (d, e) = (&self.diag[..m], &self.offdiag[..m]);
-            let top = symmetric::max_eigenvalue_tridiagonal(d, e);
+            for i in 0..m {
+                self.diag_lanes[i][l] = self.diag[i];
+                self.offdiag_lanes[i][l] = self.offdiag[i];
+            }
+            passed[l] = true;
+        }
+        if !passed.contains(&true) {
+            return;
+        }
+        // the largest eigenvalues of all lanes at once, then H ≻ 0 lane by lane
+        let tops =
+            max_eigenvalues_tridiagonal(&self.diag_lanes[..m], &self.offdiag_lanes[..m], passed);
+        for l in 0..LANES {
+            if !passed[l] {
+                continue;
+            }
+            for i in 0..m {
+                self.diag[i] = self.diag_lanes[i][l];
+                self.offdiag[i] = self.offdiag_lanes[i][l];
+            }
+            let (d, e, top) = (&self.diag[..m], &self.offdiag[..m], tops[l]);
             let floor = 16.0 * m as f64 * f64::EPSILON * top;
             if top.is_finite() && top > 0.0 && symmetric::count_below(d, e, floor) == 0 {
                 out[l] = Outcome::Norm(top);
