@@ -213,7 +213,19 @@ impl Design {
     }
 
     /// The design in original units, row-major: `x_ij = lo_j + t_ij (hi_j − lo_j)`.
+    ///
+    /// # Errors
+    /// Invalid bounds, or not one per design variable.
     pub fn map_to(&self, bounds: &[Interval]) -> Result<Vec<f64>> {
+        self.clone().into_mapped(bounds)
+    }
+
+    /// As [`Design::map_to`], in the design's own buffer (no second `n·d` allocation: for
+    /// the truck study's 10 000 × 55 design its first touch cost as much as the design).
+    ///
+    /// # Errors
+    /// As [`Design::map_to`].
+    pub fn into_mapped(mut self, bounds: &[Interval]) -> Result<Vec<f64>> {
         check_bounds(bounds)?;
         if bounds.len() != self.d {
             return Err(DoeError::SizeMismatch {
@@ -222,11 +234,12 @@ impl Design {
                 got: bounds.len(),
             });
         }
-        Ok(self
-            .data
-            .chunks_exact(self.d)
-            .flat_map(|row| row.iter().zip(bounds).map(|(&t, b)| b.from_fraction(t)))
-            .collect())
+        for row in self.data.chunks_exact_mut(self.d) {
+            for (t, b) in row.iter_mut().zip(bounds) {
+                *t = b.from_fraction(*t);
+            }
+        }
+        Ok(self.data)
     }
 }
 

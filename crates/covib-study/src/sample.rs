@@ -215,7 +215,7 @@ pub fn sample_streaming(
 /// A zero sample count.
 pub fn design(space: &StudySpace, config: &StudyConfig) -> Result<Vec<f64>> {
     let design = latin_hypercube(config.samples, space.dim(), config.seed)?;
-    Ok(design.map_to(&space.bounds)?)
+    Ok(design.into_mapped(&space.bounds)?)
 }
 
 #[cfg(test)]
