@@ -332,14 +332,28 @@ impl RunDir {
     /// `name` is not one of the command's outputs (a bug), or the file cannot be created.
     pub fn stream(&mut self, name: &str) -> anyhow::Result<StreamedFile> {
         self.check_declared(name)?;
-        let file = File::create(self.scratch().join(name))
-            .with_context(|| format!("cannot write {name} in {}", self.dir.display()))?;
+        let context = || format!("cannot write {name} in {}", self.dir.display());
+        let file = File::create(self.scratch().join(name)).with_context(context)?;
+        // what is written goes to the disk while the rest is made, so that the final sync
+        // has little left to wait for
+        let early = file.try_clone().with_context(context)?;
+        let (tx, rx) = std::sync::mpsc::channel::<()>();
+        let syncer = std::thread::spawn(move || -> std::io::Result<()> {
+            while rx.recv().is_ok() {
+                // requests that came while the last sync ran are covered by this one
+                while rx.try_recv().is_ok() {}
+                early.sync_data()?;
+            }
+            Ok(())
+        });
         Ok(StreamedFile {
             name: name.to_string(),
             file,
             bytes: 0,
             digest: sha2::Sha256::new(),
             failed: None,
+            unsynced: 0,
+            syncer: Some((tx, syncer)),
         })
     }
 
@@ -354,10 +368,18 @@ impl RunDir {
             bytes,
             digest,
             failed,
+            syncer,
+            ..
         } = f;
+        let early = syncer.map_or(Ok(()), |(tx, handle)| {
+            drop(tx);
+            handle
+                .join()
+                .unwrap_or_else(|_| Err(std::io::Error::other("the writeback thread failed")))
+        });
         let written = match failed {
             Some(e) => Err(e),
-            None => file.sync_all(),
+            None => early.and_then(|()| file.sync_all()),
         };
         written.with_context(|| format!("cannot write {name} in {}", self.dir.display()))?;
         self.record(&name, bytes, format!("{:x}", digest.finalize()));
@@ -508,7 +530,17 @@ pub struct StreamedFile {
     digest: sha2::Sha256,
     /// The first write that failed; [`RunDir::finish`] reports it.
     failed: Option<std::io::Error>,
+    /// Bytes written since the writeback thread was last asked to sync.
+    unsynced: u64,
+    /// That thread (it syncs a second handle of the file) and its requests.
+    syncer: Option<(
+        std::sync::mpsc::Sender<()>,
+        std::thread::JoinHandle<std::io::Result<()>>,
+    )>,
 }
+
+/// How much [`StreamedFile::write`] lets accumulate before it asks for a sync.
+const WRITEBACK_BYTES: u64 = 1 << 20;
 
 impl StreamedFile {
     /// Appends `piece` (after a failed write, nothing more is written).
@@ -520,6 +552,15 @@ impl StreamedFile {
         self.bytes += piece.len() as u64;
         if let Err(e) = self.file.write_all(piece) {
             self.failed = Some(e);
+            return;
+        }
+        self.unsynced += piece.len() as u64;
+        if self.unsynced >= WRITEBACK_BYTES {
+            self.unsynced = 0;
+            if let Some((tx, _)) = &self.syncer {
+                // the thread only stops at `finish`, or with an error it reports there
+                let _ = tx.send(());
+            }
         }
     }
 }
