@@ -8,7 +8,8 @@
 //! - [`gauss_jordan_inverse`] ([`gauss_jordan`]): in-place inverse by Gauss-Jordan elimination with partial
 //!   pivoting (Golub & Van Loan, *Matrix Computations*, 4th ed., §3.2 and §3.4);
 //! - [`max_eigenvalues_tridiagonal`] ([`tridiagonal`]): the largest eigenvalue of symmetric
-//!   tridiagonal matrices, Laguerre's descent of every lane in lock-step;
+//!   tridiagonal matrices, Laguerre's descent of every lane in lock-step, and
+//!   [`counts_below_tridiagonal`], their Sturm counts;
 //! - [`gemm_nt`] ([`gemm`]): `C = A Bᵀ`, register-tiled, optionally the upper triangle only of a
 //!   product known to be symmetric; [`gemm_nn`]: `C = A B` by the same tiles.
 
@@ -30,7 +31,7 @@ mod tridiagonal;
 
 pub(crate) use gauss_jordan::gauss_jordan_inverse;
 pub(crate) use gemm::{gemm_nn, gemm_nt};
-pub(crate) use tridiagonal::max_eigenvalues_tridiagonal;
+pub(crate) use tridiagonal::{counts_below_tridiagonal, max_eigenvalues_tridiagonal};
 
 /// Packs lane `l` of a lane matrix from the column-major `m x m` `src`.
 #[cfg(test)]

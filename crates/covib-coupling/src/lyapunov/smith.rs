@@ -40,7 +40,8 @@
 
 use super::RESIDUAL_FACTOR;
 use crate::linalg::lanes::{
-    LANES, Lane, gauss_jordan_inverse, gemm_nn, gemm_nt, max_eigenvalues_tridiagonal,
+    LANES, Lane, counts_below_tridiagonal, gauss_jordan_inverse, gemm_nn, gemm_nt,
+    max_eigenvalues_tridiagonal,
 };
 use crate::linalg::symmetric;
 
@@ -290,17 +291,16 @@ impl SmithBatch {
         // the largest eigenvalues of all lanes at once, then H ≻ 0 lane by lane
         let tops =
             max_eigenvalues_tridiagonal(&self.diag_lanes[..m], &self.offdiag_lanes[..m], passed);
+        let floor: Lane = std::array::from_fn(|l| 16.0 * m as f64 * f64::EPSILON * tops[l]);
+        let below = counts_below_tridiagonal(
+            &self.diag_lanes[..m],
+            &self.offdiag_lanes[..m],
+            floor,
+            passed,
+        );
         for l in 0..LANES {
-            if !passed[l] {
-                continue;
-            }
-            for i in 0..m {
-                self.diag[i] = self.diag_lanes[i][l];
-                self.offdiag[i] = self.offdiag_lanes[i][l];
-            }
-            let (d, e, top) = (&self.diag[..m], &self.offdiag[..m], tops[l]);
-            let floor = 16.0 * m as f64 * f64::EPSILON * top;
-            if top.is_finite() && top > 0.0 && symmetric::count_below(d, e, floor) == 0 {
+            let top = tops[l];
+            if passed[l] && top.is_finite() && top > 0.0 && below[l] == 0 {
                 out[l] = Outcome::Norm(top);
             }
         }

@@ -8,6 +8,9 @@
 //! stops where that kernel would stop. A lane whose descent does not converge, and the
 //! cases the descent does not handle (`n ≤ 1`, a zero matrix), get the single-matrix kernel
 //! itself, which then bisects as before. The test checks every lane against it to the bit.
+//! [`counts_below_tridiagonal`] does the same for the Sturm count of the single-matrix
+//! `symmetric::count_below` (the `H ≻ 0` test after the largest eigenvalue), which its test
+//! holds it to.
 
 use super::{LANES, Lane};
 use crate::linalg::symmetric;
@@ -21,6 +24,54 @@ crate::simd::dispatch! {
     /// [`symmetric::max_eigenvalue_tridiagonal`] on that lane, bit for bit (`0` for a
     /// lane not used).
     pub(crate) fn max_eigenvalues_tridiagonal(d: &[Lane], e: &[Lane], used: [bool; LANES]) -> Lane = max_eigenvalues_impl;
+}
+
+crate::simd::dispatch! {
+    /// For each lane `l` with `used[l]`, the number of eigenvalues below `x[l]` of the
+    /// symmetric tridiagonal matrix with diagonal `d[..n]` and subdiagonal `e[..n − 1]`:
+    /// the single-matrix `symmetric::count_below` on that lane, with the same operations (its pivot
+    /// recurrence is one chain of divisions too), the lanes side by side (`0` for a lane
+    /// not used).
+    pub(crate) fn counts_below_tridiagonal(d: &[Lane], e: &[Lane], x: Lane, used: [bool; LANES]) -> [usize; LANES] = counts_below_impl;
+}
+
+/// The body of [`counts_below_tridiagonal`].
+#[inline(always)]
+fn counts_below_impl(d: &[Lane], e: &[Lane], x: Lane, used: [bool; LANES]) -> [usize; LANES] {
+    let n = d.len();
+    let mut count = [0usize; LANES];
+    if n == 0 {
+        return count;
+    }
+    let pivmin: Lane = std::array::from_fn(|l| {
+        let scale = d
+            .iter()
+            .chain(&e[..n - 1])
+            .fold(0.0_f64, |m, v| m.max(v[l].abs()));
+        f64::MIN_POSITIVE * scale.max(1.0)
+    });
+    let mut q: Lane = std::array::from_fn(|l| d[0][l] - x[l]);
+    for l in 0..LANES {
+        if q[l].abs() < pivmin[l] {
+            q[l] = -pivmin[l];
+        }
+        count[l] += (q[l] < 0.0) as usize;
+    }
+    for i in 1..n {
+        for l in 0..LANES {
+            q[l] = d[i][l] - x[l] - e[i - 1][l] * e[i - 1][l] / q[l];
+            if q[l].abs() < pivmin[l] {
+                q[l] = -pivmin[l];
+            }
+            count[l] += (q[l] < 0.0) as usize;
+        }
+    }
+    for l in 0..LANES {
+        if !used[l] {
+            count[l] = 0;
+        }
+    }
+    count
 }
 
 /// Where a lane's descent stands.
@@ -217,6 +268,27 @@ mod tests {
                     want.to_bits(),
                     "round {round} lane {l} n {n}"
                 );
+            }
+            // the Sturm counts at the largest eigenvalue's floor, just above and below it,
+            // and at a random point
+            let points: [Lane; 4] = [
+                std::array::from_fn(|l| 16.0 * n as f64 * f64::EPSILON * got[l]),
+                std::array::from_fn(|l| got[l] * (1.0 + 1e-12)),
+                std::array::from_fn(|l| got[l] * (1.0 - 1e-3)),
+                std::array::from_fn(|l| got[l] * rng.random_range(-1.0..1.0)),
+            ];
+            for x in points {
+                let counts = counts_below_tridiagonal(&d, &e, x, used);
+                for l in 0..LANES {
+                    let want = if used[l] {
+                        let dl: Vec<f64> = d.iter().map(|v| v[l]).collect();
+                        let el: Vec<f64> = e.iter().map(|v| v[l]).collect();
+                        symmetric::count_below(&dl, &el, x[l])
+                    } else {
+                        0
+                    };
+                    assert_eq!(counts[l], want, "round {round} lane {l} n {n} x {}", x[l]);
+                }
             }
         }
     }
