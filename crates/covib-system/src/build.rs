@@ -71,8 +71,21 @@ impl Eval<'_> {
     /// field reads a parameter whose value is NaN: one declared with a problem of its own
     /// ([`crate::Parameter::declared`], while a file with problems is read), already
     /// reported.
+    #[inline]
     fn get(&mut self, entry: Entry<'_>, f: &Field, rule: Option<Rule>) -> f64 {
         let v = f.expr.eval(self.values);
+        // the usual case, every value of every design: finite and within its rule
+        if v.is_finite() && rule.is_none_or(|(_, ok)| ok(v)) {
+            return v;
+        }
+        self.check(entry, f, rule, v)
+    }
+
+    /// [`Eval::get`]'s value `v` that is not finite or breaks `rule`: its problem, unless it
+    /// comes from a broken parameter.
+    #[cold]
+    #[inline(never)]
+    fn check(&mut self, entry: Entry<'_>, f: &Field, rule: Option<Rule>, v: f64) -> f64 {
         let reads_a_broken_parameter =
             || f.expr.parameters().iter().any(|&i| self.values[i].is_nan());
         let broken = if v.is_nan() && reads_a_broken_parameter() {
