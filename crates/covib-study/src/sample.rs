@@ -200,10 +200,15 @@ pub fn sample_streaming(
             on_chunk: &|done, y| on_rows(done.start, &x[done.start * d..done.end * d], y),
         },
     )?;
+    // the rows' designs, in the design's own buffer (no second copy of a 10 000 x 55
+    // design to allocate and fill after the last sample)
+    let mut x = x;
+    x.truncate(rows.end * d);
+    x.drain(..rows.start * d);
     Ok(StudySamples {
         variables: space.names.clone(),
         responses: space.responses(),
-        x: x[rows.start * d..rows.end * d].to_vec(),
+        x,
         y,
         space,
     })
