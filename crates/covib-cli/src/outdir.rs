@@ -582,6 +582,33 @@ impl Drop for RunDir {
 mod tests {
     use super::*;
 
+    /// A file written piece by piece, past several writeback syncs, lands whole, with the
+    /// size and the SHA-256 of its bytes in `run.json` (an independent digest of the file
+    /// read back); an undeclared name is refused.
+    #[test]
+    fn a_streamed_file_is_recorded_with_its_size_and_digest() {
+        let tmp = tempfile::tempdir().unwrap();
+        let out = OutArgs {
+            out: tmp.path().join("run"),
+            force: false,
+        };
+        let mut dir = RunDir::open(&out, "study", &["samples.csv"]).unwrap();
+        assert!(dir.stream("other.csv").is_err());
+        let mut f = dir.stream("samples.csv").unwrap();
+        let piece: Vec<u8> = (0..200_000u32).map(|i| b'a' + (i % 26) as u8).collect();
+        for _ in 0..17 {
+            f.write(&piece);
+        }
+        dir.finish(f).unwrap();
+        let done = dir.commit(&serde_json::json!({})).unwrap();
+        let bytes = std::fs::read(tmp.path().join("run/samples.csv")).unwrap();
+        assert_eq!(bytes.len(), 17 * piece.len());
+        assert!(bytes.chunks(piece.len()).all(|c| c == piece.as_slice()));
+        let rec = done.files.iter().find(|r| r.name == "samples.csv").unwrap();
+        assert_eq!(rec.bytes, bytes.len() as u64);
+        assert_eq!(rec.sha256, format!("{:x}", sha2::Sha256::digest(&bytes)));
+    }
+
     #[test]
     fn manifest_names_must_be_plain() {
         assert!(plain_name("samples.csv"));
