@@ -198,12 +198,17 @@ fn table(loaded: &Loaded, a: &Analysis) -> String {
     out
 }
 
+/// Round-off of a value that symmetry makes zero prints as 0 in the statics tables: `v`,
+/// or 0 where it is below 1e-12 of `largest`, the largest magnitude of its table.
+fn without_round_off(v: f64, largest: f64) -> f64 {
+    if v.abs() <= 1e-12 * largest { 0.0 } else { v }
+}
+
 fn statics_table(loaded: &Loaded, a: &Analysis) -> String {
     let mut q = Table::new(&["coordinate", "deflection"], &[false, true]);
-    // Round-off of a deflection that symmetry makes zero prints as 0.
-    let floor = 1e-12 * a.statics.displacement.amax();
+    let largest_deflection = a.statics.displacement.amax();
     for (k, v) in a.coordinates.iter().zip(a.statics.displacement.iter()) {
-        let v = if v.abs() <= floor { 0.0 } else { *v };
+        let v = without_round_off(*v, largest_deflection);
         let (_, dof) = modes_text::split(k);
         let cell = if dof.starts_with('r') {
             format!("{} mrad", covib_format::sig(1e3 * v, 4))
@@ -216,8 +221,7 @@ fn statics_table(loaded: &Loaded, a: &Analysis) -> String {
         &["mount", "deformation u, v, w (mm)", "force u, v, w (N)"],
         &[false, true, true],
     );
-    // The same for a mount's component that symmetry makes zero (an inclined mount's axis
-    // across the load): below 1e-12 of the table's largest, it prints as 0.
+    // the same for a mount's component along an axis across the load
     let largest = |f: fn(&covib_system::MountLoad) -> &[f64; 3]| {
         a.statics
             .mounts
@@ -225,19 +229,19 @@ fn statics_table(loaded: &Loaded, a: &Analysis) -> String {
             .flat_map(|l| f(l).iter())
             .fold(0.0f64, |m, x| m.max(x.abs()))
     };
-    let def_floor = 1e-12 * largest(|l| &l.deformation_m);
-    let force_floor = 1e-12 * largest(|l| &l.force_n);
-    let three = |v: &[f64; 3], scale: f64, floor: f64| {
+    let (largest_deformation, largest_force) =
+        (largest(|l| &l.deformation_m), largest(|l| &l.force_n));
+    let three = |v: &[f64; 3], scale: f64, largest: f64| {
         v.iter()
-            .map(|x| covib_format::sig(if x.abs() <= floor { 0.0 } else { scale * x }, 4))
+            .map(|x| covib_format::sig(scale * without_round_off(*x, largest), 4))
             .collect::<Vec<_>>()
             .join(", ")
     };
     for (def, l) in loaded.model.mounts.iter().zip(&a.statics.mounts) {
         m.row(vec![
             def.name.clone(),
-            three(&l.deformation_m, 1e3, def_floor),
-            three(&l.force_n, 1.0, force_floor),
+            three(&l.deformation_m, 1e3, largest_deformation),
+            three(&l.force_n, 1.0, largest_force),
         ]);
     }
     format!(

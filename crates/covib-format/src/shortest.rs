@@ -23,9 +23,7 @@
 /// `Display`), for every `f64`.
 pub fn shortest(out: &mut String, x: f64) {
     if !x.is_finite() || x == 0.0 {
-        use std::fmt::Write;
-        let _ = write!(out, "{x}");
-        return;
+        return display(out, x);
     }
     let mut buffer = zmij::Buffer::new();
     let text = buffer.format_finite(x);
@@ -37,9 +35,7 @@ pub fn shortest(out: &mut String, x: f64) {
     }
     let text = text.strip_prefix('-').unwrap_or(text);
     let Some((mut d, mut e)) = digits(text) else {
-        use std::fmt::Write;
-        let _ = write!(out, "{x}");
-        return;
+        return display(out, x);
     };
     if is_upper_tie(x.abs(), d, e) {
         d += 1;
@@ -52,6 +48,13 @@ pub fn shortest(out: &mut String, x: f64) {
         out.push('-');
     }
     layout(out, d, e);
+}
+
+/// `x` by `Display` itself: the cases [`shortest`] leaves to it (zero, non-finite values, and
+/// a `zmij` text of a form it does not expect).
+fn display(out: &mut String, x: f64) {
+    use std::fmt::Write;
+    let _ = write!(out, "{x}");
 }
 
 /// The decimal `d·10^e` of `zmij`'s text (`d` without trailing zeros), or `None` if the text
