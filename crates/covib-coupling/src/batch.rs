@@ -13,6 +13,8 @@
 //! Schur path of [`Analyzer::analyze`], which also gives the error where there is one. A
 //! design's results depend on that design only, not on the others in the batch.
 
+use std::ops::Range;
+
 use covib_mount::Assembly;
 
 use crate::analyzer::{Analyzer, Coefficients};
@@ -21,7 +23,7 @@ use crate::linalg::balancing::balance_slice;
 use crate::linalg::components::Components;
 use crate::linalg::lanes::LANES;
 use crate::lyapunov::default_iteration_cap;
-use crate::lyapunov::smith::{Outcome, SmithBatch};
+use crate::lyapunov::smith::{Outcome, SmithBatch, SmithSingle};
 
 /// One subsystem waiting for the Smith solver.
 #[derive(Debug, Clone, Copy)]
@@ -68,6 +70,8 @@ pub(crate) struct BatchWorkspace {
     inv_scale: Vec<f64>,
     /// The Smith solver.
     smith: SmithBatch,
+    /// The Smith solver of one matrix ([`Analyzer::analyze_into`]).
+    single: SmithSingle,
     /// Matrices of the last batch the Schur path solved (handed back by the Smith solver).
     handed_back: usize,
     /// Smith steps summed over the last batch's lane groups, and the
@@ -75,7 +79,58 @@ pub(crate) struct BatchWorkspace {
     steps: (usize, usize),
 }
 
+impl BatchWorkspace {
+    /// Empties the queues (keeping their capacity).
+    fn clear(&mut self) {
+        self.problems.clear();
+        self.data.clear();
+        self.matrices.clear();
+        self.prepared.clear();
+        self.handed_back = 0;
+        self.steps = (0, 0);
+        for bucket in &mut self.by_size {
+            bucket.clear();
+        }
+    }
+}
+
 impl Analyzer {
+    /// The body of [`Analyzer::analyze_into`]: one design by the road of
+    /// [`Analyzer::analyze_batch`], its subsystems through the single-matrix Smith solver,
+    /// which gives each the bits it gets in a batch; so `λ_i` are the batch's to the bit.
+    pub(crate) fn analyze_one(
+        &mut self,
+        asm: &Assembly,
+        basis: &str,
+        sprung: &[&str],
+        out: &mut Coefficients,
+    ) -> Result<()> {
+        self.d_eigenvalues.clear();
+        self.d_shapes.clear();
+        self.prepare(asm, basis, sprung)?;
+        self.gamma_into(&mut out.gamma);
+        out.lambda.clear();
+        let mut ws = std::mem::take(&mut self.batch);
+        ws.clear();
+        self.queue_design(&mut ws, 0);
+        for m in 1..ws.by_size.len() {
+            for &p in &ws.by_size[m] {
+                let Problem { matrix, offset } = ws.problems[p];
+                let d = &ws.data[offset..offset + m * m];
+                let s = &ws.data[offset + m * m..offset + m * m + m];
+                let slot = &mut ws.matrices[matrix];
+                match ws.single.solve(m, d, s) {
+                    Outcome::Norm(h) => slot.norm = slot.norm.max(h),
+                    _ => slot.fallback = true,
+                }
+            }
+        }
+        let count = self.n_couplings() + 1;
+        let settled = self.settle_design(&mut ws, 0..count, &mut out.lambda);
+        self.batch = ws;
+        settled
+    }
+
     /// `γ_i` and `λ_i` of every assembly of `asms` (basis `basis`, sprung bodies `sprung`,
     /// the same names for all), into `out[k]` for `asms[k]`: the batched fast path for
     /// design studies.
@@ -101,15 +156,7 @@ impl Analyzer {
             out.push(Ok(Coefficients::default()));
         }
         let mut ws = std::mem::take(&mut self.batch);
-        ws.problems.clear();
-        ws.data.clear();
-        ws.matrices.clear();
-        ws.prepared.clear();
-        ws.handed_back = 0;
-        ws.steps = (0, 0);
-        for bucket in &mut ws.by_size {
-            bucket.clear();
-        }
+        ws.clear();
         // prepare every design and queue its subsystems
         for (k, asm) in asms.iter().enumerate() {
             if let Err(e) = self.prepare(asm, basis, sprung) {
@@ -125,58 +172,7 @@ impl Analyzer {
                 self.gamma_into(&mut c.gamma);
                 c.lambda.clear();
             }
-            let ns = self.n_states();
-            for which in 0..=self.n_couplings() {
-                if which > 0 {
-                    self.build_removed(which - 1);
-                }
-                let matrix = ws.matrices.len();
-                ws.matrices.push(MatrixSlot {
-                    design: k,
-                    which,
-                    norm: 0.0,
-                    fallback: false,
-                });
-                let src = self.matrix(which);
-                ws.components.split(src, ns, &self.idx_all);
-                if which == 0 {
-                    ws.scale.clear();
-                    ws.scale.resize(ns, 1.0);
-                    ws.inv_scale.clear();
-                    ws.inv_scale.resize(ns, 1.0);
-                }
-                for c in 0..ws.components.len() {
-                    let members = ws.components.members(c);
-                    let m = members.len();
-                    let offset = ws.data.len();
-                    // entry (i, j) times s_j / s_i, exact (powers of two): D_coupled's
-                    // scale factors for a block of D_coupled − A_i, still 1 for D_coupled
-                    let (scale, inv_scale) = (&ws.scale, &ws.inv_scale);
-                    for &j in members {
-                        let col = &src[j * ns..(j + 1) * ns];
-                        let sj = scale[j];
-                        ws.data
-                            .extend(members.iter().map(|&i| col[i] * sj * inv_scale[i]));
-                    }
-                    if which == 0 {
-                        // D_coupled's blocks balanced, their scale factors kept per state
-                        ws.data.resize(offset + m * m + m, 0.0);
-                        let (t, s) = ws.data[offset..].split_at_mut(m * m);
-                        balance_slice(t, m, s);
-                        for (&i, &si) in members.iter().zip(s.iter()) {
-                            ws.scale[i] = si;
-                            ws.inv_scale[i] = 1.0 / si;
-                        }
-                    } else {
-                        ws.data.extend(members.iter().map(|&i| ws.scale[i]));
-                    }
-                    if ws.by_size.len() <= m {
-                        ws.by_size.resize(m + 1, Vec::new());
-                    }
-                    ws.by_size[m].push(ws.problems.len());
-                    ws.problems.push(Problem { matrix, offset });
-                }
-            }
+            self.queue_design(&mut ws, k);
         }
         // the Smith solver, LANES subsystems of one size at a time
         let mut outcome = [Outcome::Empty; LANES];
@@ -208,58 +204,121 @@ impl Analyzer {
             let count = sprung.len() + 1;
             let slots = first..first + count;
             first += count;
-            if ws.matrices[slots.start..slots.end]
-                .iter()
-                .any(|m| m.fallback)
-            {
-                // rebuild this design's matrices and solve the handed-back ones (the
-                // preparation succeeded once on the same input; an error is kept anyway)
+            if ws.matrices[slots.clone()].iter().any(|m| m.fallback) {
+                // rebuild this design's matrices for the handed-back ones (the preparation
+                // succeeded once on the same input; an error is kept anyway)
                 if let Err(e) = self.prepare(&asms[design], basis, sprung) {
                     out[design] = Err(e);
                     continue;
                 }
-                let ns = self.n_states();
-                let cap = default_iteration_cap(ns);
-                for idx in slots.clone() {
-                    let slot = ws.matrices[idx];
-                    if !slot.fallback {
-                        continue;
-                    }
-                    if slot.which > 0 {
-                        self.build_removed(slot.which - 1);
-                    }
-                    let src = if slot.which == 0 {
-                        &self.d[..ns * ns]
-                    } else {
-                        &self.d_removed[..ns * ns]
-                    };
-                    match self.lyap.norm_of_submatrix(src, ns, &self.idx_all, cap) {
-                        Ok(h) => {
-                            ws.matrices[idx].norm = h;
-                            ws.matrices[idx].fallback = false;
-                            ws.handed_back += 1;
-                        }
-                        Err(e) => {
-                            // the first failing matrix in the order of `analyze`
-                            out[design] = Err(e);
-                            break;
-                        }
-                    }
-                }
             }
-            if let Ok(c) = &mut out[design] {
-                let h_full = ws.matrices[slots.start].norm;
-                c.lambda.extend(
-                    ws.matrices[slots.start + 1..slots.end]
-                        .iter()
-                        .map(|m| h_full / m.norm),
-                );
+            let settled = match &mut out[design] {
+                Ok(c) => self.settle_design(&mut ws, slots, &mut c.lambda),
+                Err(_) => Ok(()),
+            };
+            if let Err(e) = settled {
+                out[design] = Err(e);
             }
         }
         self.batch = ws;
         // the eigenvalues of an earlier `analyze_into` belong to no design of this batch
         self.d_eigenvalues.clear();
         self.d_shapes.clear();
+    }
+
+    /// Queues the matrices of the prepared design `k` (`D_coupled`, then every
+    /// `D_coupled − A_i`) and their subsystems, balanced, into `ws`.
+    fn queue_design(&mut self, ws: &mut BatchWorkspace, k: usize) {
+        let ns = self.n_states();
+        for which in 0..=self.n_couplings() {
+            if which > 0 {
+                self.build_removed(which - 1);
+            }
+            let matrix = ws.matrices.len();
+            ws.matrices.push(MatrixSlot {
+                design: k,
+                which,
+                norm: 0.0,
+                fallback: false,
+            });
+            let src = self.matrix(which);
+            ws.components.split(src, ns, &self.idx_all);
+            if which == 0 {
+                ws.scale.clear();
+                ws.scale.resize(ns, 1.0);
+                ws.inv_scale.clear();
+                ws.inv_scale.resize(ns, 1.0);
+            }
+            for c in 0..ws.components.len() {
+                let members = ws.components.members(c);
+                let m = members.len();
+                let offset = ws.data.len();
+                // entry (i, j) times s_j / s_i, exact (powers of two): D_coupled's
+                // scale factors for a block of D_coupled − A_i, still 1 for D_coupled
+                let (scale, inv_scale) = (&ws.scale, &ws.inv_scale);
+                for &j in members {
+                    let col = &src[j * ns..(j + 1) * ns];
+                    let sj = scale[j];
+                    ws.data
+                        .extend(members.iter().map(|&i| col[i] * sj * inv_scale[i]));
+                }
+                if which == 0 {
+                    // D_coupled's blocks balanced, their scale factors kept per state
+                    ws.data.resize(offset + m * m + m, 0.0);
+                    let (t, s) = ws.data[offset..].split_at_mut(m * m);
+                    balance_slice(t, m, s);
+                    for (&i, &si) in members.iter().zip(s.iter()) {
+                        ws.scale[i] = si;
+                        ws.inv_scale[i] = 1.0 / si;
+                    }
+                } else {
+                    ws.data.extend(members.iter().map(|&i| ws.scale[i]));
+                }
+                if ws.by_size.len() <= m {
+                    ws.by_size.resize(m + 1, Vec::new());
+                }
+                ws.by_size[m].push(ws.problems.len());
+                ws.problems.push(Problem { matrix, offset });
+            }
+        }
+    }
+
+    /// The matrices `ws.matrices[slots]` of the design `self` is prepared with: those the
+    /// Smith solver handed back solved whole by the Schur path (the first error in the
+    /// order of the matrices is the design's), then `λ_i` onto `lambda` (eq 28).
+    fn settle_design(
+        &mut self,
+        ws: &mut BatchWorkspace,
+        slots: Range<usize>,
+        lambda: &mut Vec<f64>,
+    ) -> Result<()> {
+        let ns = self.n_states();
+        let cap = default_iteration_cap(ns);
+        for idx in slots.clone() {
+            let slot = ws.matrices[idx];
+            if !slot.fallback {
+                continue;
+            }
+            if slot.which > 0 {
+                self.build_removed(slot.which - 1);
+            }
+            let src = if slot.which == 0 {
+                &self.d[..ns * ns]
+            } else {
+                &self.d_removed[..ns * ns]
+            };
+            let h = self.lyap.norm_of_submatrix(src, ns, &self.idx_all, cap)?;
+            ws.matrices[idx].norm = h;
+            ws.matrices[idx].fallback = false;
+            ws.handed_back += 1;
+        }
+        let h_full = ws.matrices[slots.start].norm;
+        lambda.extend(
+            ws.matrices[slots.start + 1..slots.end]
+                .iter()
+                .map(|m| h_full / m.norm),
+        );
+        Ok(())
     }
 }
 

@@ -1,8 +1,10 @@
-//! `Analyzer::analyze_batch` against the single-design `Analyzer::analyze` (the Schur
-//! path) and against covib-testkit's Kronecker-form solve of eq 29: the same `γ_i` to the
-//! bit, `λ_i` within 1e-11 relative; a design's results independent of the rest of its
-//! batch and of the order; designs the Smith solver hands back (undamped, unstable, damped
-//! near the rule's limit) and designs that cannot be prepared get `analyze`'s verdict.
+//! `Analyzer::analyze_batch` against the single-design `Analyzer::analyze` (the same Smith
+//! solver on one matrix at a time: the same `γ_i` and `λ_i` to the bit), against
+//! `Analyzer::analyze_schur_into` (the Schur path) and covib-testkit's Kronecker-form solve
+//! of eq 29 (`λ_i` within 1e-11 relative); a design's results independent of the rest of
+//! its batch and of the order; designs the Smith solver hands back (undamped, unstable,
+//! damped near the rule's limit) and designs that cannot be prepared get the verdict of
+//! `analyze` and of the Schur path.
 
 mod common;
 
@@ -31,6 +33,18 @@ fn single(asm: &Assembly, basis: &str, sprung: &[&str]) -> Outcome {
         .map_err(|e| e.to_string())
 }
 
+fn schur(asm: &Assembly, basis: &str, sprung: &[&str]) -> Outcome {
+    let mut out = Coefficients::default();
+    Analyzer::new()
+        .analyze_schur_into(asm, basis, sprung, &mut out)
+        .map(|()| out)
+        .map_err(|e| e.to_string())
+}
+
+fn bits(v: &[f64]) -> Vec<u64> {
+    v.iter().map(|x| x.to_bits()).collect()
+}
+
 fn assert_close(got: &[f64], want: &[f64], tol: f64, what: &str) {
     assert_eq!(got.len(), want.len(), "{what}");
     for (g, w) in got.iter().zip(want) {
@@ -46,8 +60,8 @@ enum Tol {
     Conditioning,
 }
 
-/// Checks a batch against `analyze`, design by design, and the first `oracle` designs
-/// against the Kronecker solve too (it costs `O(n⁶)`).
+/// Checks a batch against `analyze` (to the bit) and the Schur path, design by design, and
+/// the first `oracle` designs against the Kronecker solve too (it costs `O(n⁶)`).
 fn check_batch(asms: &[Assembly], basis: &str, sprung: &[&str], oracle: usize, tol: Tol) {
     let got = batch(asms, basis, sprung);
     assert_eq!(got.len(), asms.len());
@@ -58,11 +72,12 @@ fn check_batch(asms: &[Assembly], basis: &str, sprung: &[&str], oracle: usize, t
             (Tol::Conditioning, Some(kron)) => kron.conditioning_tolerance().max(1e-11),
             (Tol::Conditioning, None) => panic!("design {k}: the conditioning needs the oracle"),
         };
-        let want = single(asm, basis, sprung).unwrap();
+        let alone = single(asm, basis, sprung).unwrap();
         let got = got.as_ref().unwrap();
-        let g: Vec<u64> = got.gamma.iter().map(|v| v.to_bits()).collect();
-        let w: Vec<u64> = want.gamma.iter().map(|v| v.to_bits()).collect();
-        assert_eq!(g, w, "design {k}: γ");
+        assert_eq!(bits(&got.gamma), bits(&alone.gamma), "design {k}: γ");
+        assert_eq!(bits(&got.lambda), bits(&alone.lambda), "design {k}: λ");
+        let want = schur(asm, basis, sprung).unwrap();
+        assert_eq!(bits(&got.gamma), bits(&want.gamma), "design {k}: γ");
         assert_close(
             &got.lambda,
             &want.lambda,
@@ -173,9 +188,10 @@ fn results_do_not_depend_on_the_rest_of_the_batch() {
     }
 }
 
-/// Designs the Smith solver must hand back get `analyze`'s verdict: an undamped truck (not
-/// asymptotically stable: `analyze` errs), a truck damped near the rule's limit, a design
-/// whose mass matrix is singular (it cannot be prepared), among good designs.
+/// Designs the Smith solver must hand back get the Schur path's verdict, alone and in a
+/// batch: an undamped truck (not asymptotically stable: an error), a truck damped near the
+/// rule's limit, a design whose mass matrix is singular (it cannot be prepared), among good
+/// designs.
 #[test]
 fn handed_back_and_failing_designs_get_the_verdict_of_analyze() {
     let mut singular = truck();
@@ -191,13 +207,22 @@ fn handed_back_and_failing_designs_get_the_verdict_of_analyze() {
     let sprung = ["cab", "carriage"];
     let got = batch(&asms, "chassis", &sprung);
     for (k, (asm, got)) in asms.iter().zip(&got).enumerate() {
-        match (single(asm, "chassis", &sprung), got) {
-            (Err(want), Err(got)) => assert_eq!(got, &want, "design {k}"),
+        let alone = single(asm, "chassis", &sprung);
+        match (schur(asm, "chassis", &sprung), got) {
+            (Err(want), Err(got)) => {
+                assert_eq!(got, &want, "design {k}");
+                assert_eq!(alone.as_ref().unwrap_err(), &want, "design {k}");
+            }
             (Ok(want), Ok(got)) => {
                 assert_eq!(got.gamma, want.gamma, "design {k}");
                 assert_close(&got.lambda, &want.lambda, 1e-11, &format!("design {k}"));
+                assert_eq!(
+                    bits(&got.lambda),
+                    bits(&alone.unwrap().lambda),
+                    "design {k}"
+                );
             }
-            (want, got) => panic!("design {k}: batch {got:?}, analyze {want:?}"),
+            (want, got) => panic!("design {k}: batch {got:?}, Schur path {want:?}"),
         }
     }
     assert!(got[1].is_err() && got[3].is_err() && got[5].is_err());

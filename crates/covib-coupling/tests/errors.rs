@@ -3,10 +3,10 @@
 
 mod common;
 
-use common::{assembly, random_layout, truck_with, two_mass};
+use common::{KroneckerNorms, assembly, random_layout, truck_with, two_mass};
 use covib_coupling::{
-    Analyzer, CouplingError, LyapunovWorkspace, StateSpace, inspection_matrix, inspection_norm,
-    spectral_norm_spd,
+    Analyzer, Coefficients, CouplingError, LyapunovWorkspace, StateSpace, inspection_matrix,
+    inspection_norm, spectral_norm_spd,
 };
 use covib_testkit::kronecker_norm;
 use nalgebra::DMatrix;
@@ -239,12 +239,21 @@ fn stiff_but_stable_systems_pass() {
         .inspection_norm(ss.d_coupled())
         .unwrap();
     assert!((fast - want).abs() <= 1e-9 * want, "{fast} vs {want}");
+    // λ against the Kronecker solve's: the Schur path within 6e-11, the Smith path (of
+    // studies, and of `analyze`) within 4e-9, the reference path within 8e-9 (measured);
+    // the spread of nine decades costs the Smith iteration digits, 1e-8 holds all three
+    let sprung = ["cab", "carriage"];
+    let kron = KroneckerNorms::of(&asm, "chassis", &sprung).lambda();
     let reference = ss.attenuation_coefficients().unwrap();
-    let fast = Analyzer::new()
-        .analyze(&asm, "chassis", &["cab", "carriage"])
+    let smith = Analyzer::new().analyze(&asm, "chassis", &sprung).unwrap();
+    let mut schur = Coefficients::default();
+    Analyzer::new()
+        .analyze_schur_into(&asm, "chassis", &sprung, &mut schur)
         .unwrap();
-    for (f, r) in fast.lambda.iter().zip(&reference) {
-        assert!((f - r).abs() <= 1e-8 * r, "{f} vs {r}");
+    for lambda in [&reference, &smith.lambda, &schur.lambda] {
+        for (f, k) in lambda.iter().zip(&kron) {
+            assert!((f - k).abs() <= 1e-8 * k, "{f} vs {k}");
+        }
     }
     // 1000 km out (an overdamped eigenvalue of −2.3e13, old margin −3.4e5, next to a mode
     // with real part −2.13): stable on both paths. The spread of thirteen decades costs

@@ -18,7 +18,11 @@ use rand_chacha::ChaCha8Rng;
 /// λ and the modes by the modal solve, and λ by the per-design Schur path.
 fn both_paths(asm: &Assembly, basis: &str, sprung: &[&str]) -> (Coefficients, Vec<f64>, Analyzer) {
     let mut analyzer = Analyzer::new();
-    let schur = analyzer.analyze(asm, basis, sprung).unwrap().lambda;
+    let mut schur = Coefficients::default();
+    analyzer
+        .analyze_schur_into(asm, basis, sprung, &mut schur)
+        .unwrap();
+    let schur = schur.lambda;
     let mut modal = Coefficients::default();
     analyzer
         .analyze_with_shapes_into(asm, basis, sprung, &mut modal)

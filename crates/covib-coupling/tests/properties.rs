@@ -5,7 +5,9 @@
 mod common;
 
 use common::{KroneckerNorms, random_hurwitz, random_layout};
-use covib_coupling::{Analyzer, LyapunovWorkspace, StateSpace, inspection_matrix, inspection_norm};
+use covib_coupling::{
+    Analyzer, Coefficients, LyapunovWorkspace, StateSpace, inspection_matrix, inspection_norm,
+};
 use covib_mount::Assembly;
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
@@ -145,7 +147,7 @@ proptest! {
         // subsystems) give the same modes; none are claimed after a batch
         let mut analyzer = Analyzer::new();
         prop_assert!(analyzer.eigenvalues().is_none());
-        let _ = analyzer.analyze(&asm, "s1", &["basis", "s0"]);
+        let _ = analyzer.analyze_schur_into(&asm, "s1", &["basis", "s0"], &mut Coefficients::default());
         let shared = ss.modes_from_eigenvalues(analyzer.eigenvalues().unwrap());
         prop_assert_eq!(shared.len(), modes.len());
         for (a, b) in shared.iter().zip(&modes) {

@@ -11,7 +11,8 @@
 //! - [`symmetric`]: the largest eigenvalue of a symmetric matrix;
 //! - [`split_lu`]: complex LU on split real and imaginary parts (the modal solve's inverse
 //!   iteration);
-//! - [`lanes`]: kernels on several matrices of one size at once, one per SIMD lane.
+//! - [`lanes`]: kernels on several matrices of one size at once, one per SIMD lane;
+//! - [`quads`]: their counterparts on one matrix, four rows to a SIMD register.
 //!
 //! [`crate::lyapunov`] puts them together. Each kernel that matters for speed is compiled
 //! twice and picked at run time ([`crate::simd`]), with the same bits either way.
@@ -23,6 +24,7 @@ pub(crate) mod dense;
 pub(crate) mod hessenberg;
 pub(crate) mod householder;
 pub(crate) mod lanes;
+pub(crate) mod quads;
 pub(crate) mod schur;
 pub(crate) mod split_lu;
 pub(crate) mod symmetric;

@@ -1,63 +1,14 @@
-//! The batched fast path: `‖H(D)‖₂` of [`LANES`] balanced matrices of one size at once, by
-//! the squared Smith iteration after a Cayley transform, every step a dense product whose
-//! control flow does not depend on the data, so that the matrices run in the lanes of one
-//! SIMD register.
-//!
-//! **Squared Smith iteration** (Smith 1968, "Matrix equation XA + BX = C", SIAM J. Appl.
-//! Math. 16; Penzl 1999, "A cyclic low-rank Smith method for large sparse Lyapunov
-//! equations", SIAM J. Sci. Comput. 21). With `D = S D' S⁻¹` balanced and `H' = S H S`,
-//! `A X + X Aᵀ + Q = 0` for `A = D'ᵀ`, `Q = S²` is eq 29 for `X = H'`. For a shift `p > 0`
-//! the Cayley transform `B = (pI − A)⁻¹ (pI + A) = 2p (pI − A)⁻¹ − I` turns it into the
-//! Stein equation `X = B X Bᵀ + Q_p`, `Q_p = 2p (pI − A)⁻¹ Q (pI − A)⁻ᵀ` (expand
-//! `(pI − A) X (pI − A)ᵀ − (pI + A) X (pI + A)ᵀ = −2p (A X + X Aᵀ) = 2p Q`). For a Hurwitz
-//! `A` every eigenvalue `(p + μ)/(p − μ)` of `B` lies inside the unit circle, so
-//! `X = Σ_k B^k Q_p (Bᵀ)^k`, and the squared iteration `X ← X + B X Bᵀ`, `B ← B²` sums
-//! twice as many terms at every step: the term added at step `k` shrinks like
-//! `ρ(B)^(2^k)`. The shift is `p = ‖D'‖_F/√m`, a typical eigenvalue modulus of the
-//! balanced matrix. The iteration stops when the relative size `δ = ‖B X Bᵀ‖_F/‖X‖_F` of
-//! the term just added satisfies `δ² ≤ 1e-3·ε` (the next term, about `δ²‖X‖`, would be
-//! below round-off) or `δ ≤ 100ε`. One inverse (Gauss-Jordan, `n³` multiply-adds) starts
-//! it; a step costs three products (`B X`, the symmetric `(B X) Bᵀ` and `B²`: `2.5 n³`).
-//! Truck matrices take about 10 steps at 18 states. (The Newton iteration of the matrix
-//! sign function, which this replaces, took 11 steps with an inverse in each.)
-//!
-//! **Checks**, per lane, on the original equation: with `P' = H' D'`, the residual
-//! `R' = P' + P'ᵀ + S²` must meet `‖R'‖_F ≤ 64·n·ε·(‖D'‖_F ‖H'‖_F + ‖S²‖_F)` (the bound of
-//! the Schur path), and the stability rule of [`super::hurwitz`] (every eigenvalue with a
-//! damping ratio above `sin δ = √ε`) is *proved* from `H` itself, without eigenvalues:
-//! rotating the spectrum by `δ`, `e^{iδ} D` is Hurwitz exactly when every eigenvalue of `D`
-//! has a damping ratio above `sin δ`, and by Lyapunov's theorem it is Hurwitz if some
-//! `P ≻ 0` makes `(e^{iδ}D)ᴴ P + P e^{iδ}D ≺ 0`. With `P = H` that matrix is
-//! `cos δ (−I + R) + i sin δ K`, `R = DᵀH + HD + I` and `K = HD − DᵀH` skew, which is
-//! negative definite when `sin δ ‖K‖₂ < cos δ (1 − ‖R‖₂)`; the check asks for
-//! `√ε ‖K‖_F/√2 < (1 − ‖R‖_F)/2` (`‖K‖₂ ≤ ‖K‖_F/√2` for a skew `K`; the factor 2 covers
-//! the rounding of `R` and `K`) and for `H ≻ 0` (no eigenvalue of its tridiagonal form
-//! below `16·n·ε·‖H‖₂`). For a normal `D`, `‖K‖₂ ≈ 1/ζ_min`: the check fails only near
-//! the rule's limit. A lane whose `pI − A` is singular, that does not converge within
-//! [`MAX_STEPS`] (for a `D` that is not Hurwitz the terms do not shrink) or that fails a
-//! check is reported as [`Outcome::Fallback`], and the caller solves it by the Schur path, which
-//! gives the exact verdict of the rule (and the error).
+//! [`SmithBatch`]: the squared Smith solver on [`LANES`] matrices of one size at once, one
+//! per SIMD lane (the module docs of [`super`]).
 
-use super::RESIDUAL_FACTOR;
+use super::{
+    CheckSums, MAX_STEPS, Outcome, Progress, SUMS, accepted, definiteness_floor, progress,
+};
 use crate::linalg::lanes::{
     LANES, Lane, counts_below_tridiagonal, gauss_jordan_inverse, gemm_nn, gemm_nt,
     max_eigenvalues_tridiagonal,
 };
 use crate::linalg::symmetric;
-
-/// The iteration cap per lane.
-pub(crate) const MAX_STEPS: usize = 64;
-
-/// What became of one lane.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) enum Outcome {
-    /// `‖H(D)‖₂`, every check passed.
-    Norm(f64),
-    /// Not converged, or a check failed: solve this one by the Schur path.
-    Fallback,
-    /// An unused lane.
-    Empty,
-}
 
 /// Reusable buffers of the batched Smith solver (no allocation once grown).
 #[derive(Debug, Clone, Default)]
@@ -184,10 +135,10 @@ impl SmithBatch {
         );
         gemm_nt(&mut self.q, &self.w, &self.w, m, true);
         scale(&mut self.q[..mm], two_p);
-        let mut state = [Lane3::Running; LANES];
+        let mut state = [Progress::Running; LANES];
         for l in 0..LANES {
             if !ok[l] {
-                state[l] = Lane3::Failed;
+                state[l] = Progress::Failed;
             }
         }
         self.steps = 0;
@@ -199,21 +150,18 @@ impl SmithBatch {
             let (diff2, norm2) = step_x(&mut self.q[..mm], &self.qn[..mm]);
             let mut running = false;
             for l in 0..LANES {
-                if state[l] != Lane3::Running {
+                if state[l] != Progress::Running {
                     continue;
                 }
-                let delta = (diff2[l] / norm2[l]).sqrt();
-                if !delta.is_finite() {
-                    state[l] = Lane3::Failed;
-                    continue;
-                }
-                if delta * delta <= 1e-3 * f64::EPSILON || delta <= 100.0 * f64::EPSILON {
-                    state[l] = Lane3::Converged;
-                    for (dst, src) in self.q_done[..mm].iter_mut().zip(&self.q[..mm]) {
-                        dst[l] = src[l];
+                state[l] = progress(diff2[l], norm2[l]);
+                match state[l] {
+                    Progress::Converged => {
+                        for (dst, src) in self.q_done[..mm].iter_mut().zip(&self.q[..mm]) {
+                            dst[l] = src[l];
+                        }
                     }
-                } else {
-                    running = true;
+                    Progress::Running => running = true,
+                    Progress::Failed => {}
                 }
             }
             if !running {
@@ -227,7 +175,13 @@ impl SmithBatch {
     }
 
     /// The residual, the stability certificate and `‖H‖₂` of every converged lane.
-    fn check(&mut self, m: usize, used: usize, state: &[Lane3; LANES], out: &mut [Outcome; LANES]) {
+    fn check(
+        &mut self,
+        m: usize,
+        used: usize,
+        state: &[Progress; LANES],
+        out: &mut [Outcome; LANES],
+    ) {
         let mm = m * m;
         // H' = X (q_done), P' = H' D' (D'ᵀ is a0: gemm_nt gives Σ_k H'[i,k] D'ᵀ[j,k])
         gemm_nt(&mut self.qn, &self.q_done, &self.a0, m, false);
@@ -235,7 +189,7 @@ impl SmithBatch {
         for (inv, s) in self.inv_s[..m].iter_mut().zip(&self.s[..m]) {
             *inv = std::array::from_fn(|l| 1.0 / s[l]);
         }
-        let [r2_bal, r2, k2, h2, d2, s4] = residual_sums(
+        let sums = residual_sums(
             &self.qn[..mm],
             &self.q_done[..mm],
             &self.a0[..mm],
@@ -250,16 +204,10 @@ impl SmithBatch {
                 continue;
             }
             out[l] = Outcome::Fallback;
-            if state[l] != Lane3::Converged {
+            if state[l] != Progress::Converged {
                 continue;
             }
-            let bound = RESIDUAL_FACTOR
-                * m as f64
-                * f64::EPSILON
-                * (d2[l].sqrt() * h2[l].sqrt() + s4[l].sqrt());
-            let residual_ok = r2_bal[l].sqrt() <= bound;
-            let certified = f64::EPSILON.sqrt() * (k2[l] * 0.5).sqrt() < 0.5 * (1.0 - r2[l].sqrt());
-            if !(residual_ok && certified) {
+            if !sums[l].pass(m) {
                 continue;
             }
             // H = S⁻¹ H' S⁻¹ (all lanes at once, the first time), its largest eigenvalue,
@@ -291,7 +239,7 @@ impl SmithBatch {
         // the largest eigenvalues of all lanes at once, then H ≻ 0 lane by lane
         let tops =
             max_eigenvalues_tridiagonal(&self.diag_lanes[..m], &self.offdiag_lanes[..m], passed);
-        let floor: Lane = std::array::from_fn(|l| 16.0 * m as f64 * f64::EPSILON * tops[l]);
+        let floor: Lane = std::array::from_fn(|l| definiteness_floor(m, tops[l]));
         let below = counts_below_tridiagonal(
             &self.diag_lanes[..m],
             &self.offdiag_lanes[..m],
@@ -299,9 +247,8 @@ impl SmithBatch {
             passed,
         );
         for l in 0..LANES {
-            let top = tops[l];
-            if passed[l] && top.is_finite() && top > 0.0 && below[l] == 0 {
-                out[l] = Outcome::Norm(top);
+            if passed[l] {
+                out[l] = accepted(tops[l], below[l]);
             }
         }
     }
@@ -315,21 +262,10 @@ impl SmithBatch {
     }
 }
 
-/// Where a lane's iteration stands.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Lane3 {
-    Running,
-    Converged,
-    Failed,
-}
-
 crate::simd::dispatch! {
-    /// The squared Frobenius norms of the checks, per lane, from `P' = H' D'` (`p`),
-    /// `H'` (`h`), `D'ᵀ` (`a0`), the scale factors `s` and their reciprocals `inv_s`: the
-    /// residual `R' = P' + P'ᵀ + S²` balanced and in the original coordinates (entry
-    /// `(i, j)` over `s_i s_j`, exact), `K = P' − P'ᵀ` in the original coordinates, `H'`,
-    /// `D'` and `S²`, in that order.
-    fn residual_sums(p: &[Lane], h: &[Lane], a0: &[Lane], s: &[Lane], inv_s: &[Lane]) -> [Lane; 6] = residual_sums_impl;
+    /// The sums of the checks ([`CheckSums`]) of every lane, from `P' = H' D'` (`p`), `H'`
+    /// (`h`), `D'ᵀ` (`a0`), the scale factors `s` and their reciprocals `inv_s`.
+    fn residual_sums(p: &[Lane], h: &[Lane], a0: &[Lane], s: &[Lane], inv_s: &[Lane]) -> [CheckSums; LANES] = residual_sums_impl;
 }
 
 /// The body of [`residual_sums`].
@@ -340,36 +276,28 @@ fn residual_sums_impl(
     a0: &[Lane],
     s: &[Lane],
     inv_s: &[Lane],
-) -> [Lane; 6] {
+) -> [CheckSums; LANES] {
     let m = s.len();
-    let (mut r2_bal, mut r2, mut k2, mut h2, mut d2, mut s4) = (
-        [0.0; LANES],
-        [0.0; LANES],
-        [0.0; LANES],
-        [0.0; LANES],
-        [0.0; LANES],
-        [0.0; LANES],
-    );
+    let mut sums = [CheckSums::default(); LANES];
     for j in 0..m {
         for i in 0..m {
             let (p_ij, p_ji) = (p[j * m + i], p[i * m + j]);
             let (h, d) = (h[j * m + i], a0[j * m + i]);
-            for l in 0..LANES {
-                let s2 = if i == j { s[i][l] * s[i][l] } else { 0.0 };
-                let r = p_ij[l] + p_ji[l] + s2;
-                let k = p_ij[l] - p_ji[l];
-                // to the original coordinates: entry (i, j) over s_i s_j (exact)
-                let w = inv_s[i][l] * inv_s[j][l];
-                r2_bal[l] += r * r;
-                r2[l] += (r * w) * (r * w);
-                k2[l] += (k * w) * (k * w);
-                h2[l] += h[l] * h[l];
-                d2[l] += d[l] * d[l];
-                s4[l] += s2 * s2;
+            for (l, sums) in sums.iter_mut().enumerate() {
+                sums.add(
+                    i == j,
+                    p_ij[l],
+                    p_ji[l],
+                    h[l],
+                    d[l],
+                    s[i][l],
+                    inv_s[i][l],
+                    inv_s[j][l],
+                );
             }
         }
     }
-    [r2_bal, r2, k2, h2, d2, s4]
+    sums
 }
 
 /// `A = D'ᵀ` and the scale factors of every lane from its `(D', s)` (`D'` column-major
@@ -463,13 +391,8 @@ fn unscale_impl(h_bal: &[Lane], inv_s: &[Lane], h: &mut [Lane]) {
 
 crate::simd::dispatch! {
     /// `X ← X + Y` in every lane; returns `‖Y‖_F²` and `‖X_new‖_F²` per lane.
-    fn step_x(x: &mut [Lane], y: &[Lane]) -> (Lane, Lane) = step_x_impl;
+    pub(super) fn step_x(x: &mut [Lane], y: &[Lane]) -> (Lane, Lane) = step_x_impl;
 }
-
-/// Partial sums of [`step_x`]: entry `k` goes to sum `k mod SUMS`, so that the
-/// multiply-adds of consecutive entries do not wait for each other (one chain through all
-/// `m²` entries made the step a tenth of the solver's time).
-const SUMS: usize = 4;
 
 /// The body of [`step_x`].
 #[inline(always)]
@@ -505,16 +428,9 @@ fn step_x_impl(x: &mut [Lane], y: &[Lane]) -> (Lane, Lane) {
     (total(&diff2), total(&norm2))
 }
 
-/// Packs `D'` and `s` for [`SmithBatch::solve`] from an unbalanced matrix (tests only).
-#[cfg(test)]
-pub(crate) fn balanced(d: &nalgebra::DMatrix<f64>) -> (Vec<f64>, Vec<f64>) {
-    let mut db = d.clone();
-    let s = crate::linalg::balancing::balance(&mut db);
-    (db.as_slice().to_vec(), s)
-}
-
 #[cfg(test)]
 mod tests {
+    use super::super::balanced;
     use super::*;
     use covib_testkit::{dense_hurwitz, kronecker_norm};
     use nalgebra::DMatrix;
