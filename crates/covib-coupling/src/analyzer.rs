@@ -9,7 +9,10 @@
 //! rest (and further, such as the roll and the bounce-pitch motions of a vehicle that is
 //! symmetric left to right), each solved on its own, and `‖H‖₂` is the largest of their
 //! norms; when `S_i` interacts with another sprung body, the blocks stay joined, as they
-//! must.
+//! must. Each subsystem is solved by the squared Smith iteration ([`crate::lyapunov`]),
+//! one at a time in [`Analyzer::analyze_into`] and four at a time in
+//! [`Analyzer::analyze_batch`], with the same bits, and by the real Schur form where the
+//! Smith solver hands it back (and everywhere in [`Analyzer::analyze_schur_into`]).
 
 // Index loops mirror the textbook (LAPACK) formulation of these kernels.
 #![allow(clippy::needless_range_loop)]
@@ -52,7 +55,8 @@ pub struct Analyzer {
     /// The buffers of [`Analyzer::analyze_batch`].
     pub(crate) batch: crate::batch::BatchWorkspace,
     /// The eigenvalues of `D_coupled` from the Schur forms of the last
-    /// [`Analyzer::analyze_into`] when they were all computed, else empty (a state matrix
+    /// [`Analyzer::analyze_schur_into`] (or modal solve) when they were all computed, else
+    /// empty (a state matrix
     /// has at least one state; see [`Analyzer::eigenvalues`]).
     pub(crate) d_eigenvalues: Vec<Complex64>,
     /// The displacement part of the eigenvector of each of `d_eigenvalues` (the modal
@@ -68,7 +72,7 @@ impl Analyzer {
         Self::default()
     }
 
-    /// `D_coupled` as last built by [`Analyzer::analyze_into`], column-major with
+    /// `D_coupled` as last built by any analysis of one design, column-major with
     /// [`Analyzer::n_states`] rows (states in listed order, as in [`crate::StateSpace`]).
     pub fn d_coupled(&self) -> &[f64] {
         let n = self.n_states();
@@ -81,11 +85,13 @@ impl Analyzer {
     }
 
     /// The eigenvalues of `D_coupled` (in no particular order, a pair as both members), as
-    /// the last [`Analyzer::analyze_into`] found them on its way to `‖H(D_coupled)‖₂`: from
-    /// the real Schur forms of `D_coupled`'s decoupled subsystems, each balanced. Also after
-    /// that call failed because `D_coupled` is not asymptotically stable (or a residual
-    /// check failed); `None` if no call got as far as the Schur forms, or an iteration hit
-    /// its cap. Hand them to [`crate::StateSpace::modes_from_eigenvalues`] of the same
+    /// the last [`Analyzer::analyze_schur_into`] or [`Analyzer::analyze_with_shapes_into`]
+    /// found them on its way to `‖H(D_coupled)‖₂`: from the real Schur forms of
+    /// `D_coupled`'s decoupled subsystems, each balanced. Also after that call failed
+    /// because `D_coupled` is not asymptotically stable (or a residual check failed);
+    /// `None` if no call got as far as the Schur forms, or an iteration hit its cap, and
+    /// after [`Analyzer::analyze_into`] and [`Analyzer::analyze_batch`] (the Smith solver
+    /// finds no eigenvalues). Hand them to [`crate::StateSpace::modes_from_eigenvalues`] of the same
     /// assembly to skip a second eigen-analysis.
     pub fn eigenvalues(&self) -> Option<&[Complex64]> {
         (!self.d_eigenvalues.is_empty()).then_some(self.d_eigenvalues.as_slice())

@@ -80,6 +80,42 @@ pub(crate) struct BatchWorkspace {
 }
 
 impl BatchWorkspace {
+    /// The queued subsystems, [`LANES`] of one size at a time: by the lanes of the batched
+    /// Smith solver, or (`one_at_a_time`) each alone by the single-matrix solver, which
+    /// gives the same bits. Marks each matrix with its largest norm, or as handed back.
+    fn solve_queued(&mut self, one_at_a_time: bool) {
+        let mut outcome = [Outcome::Empty; LANES];
+        for m in 1..self.by_size.len() {
+            let bucket = std::mem::take(&mut self.by_size[m]);
+            for chunk in bucket.chunks(LANES) {
+                let mut problems: [(&[f64], &[f64]); LANES] = [(&[], &[]); LANES];
+                for (slot, &p) in problems.iter_mut().zip(chunk) {
+                    let o = self.problems[p].offset;
+                    *slot = (
+                        &self.data[o..o + m * m],
+                        &self.data[o + m * m..o + m * m + m],
+                    );
+                }
+                let problems = &problems[..chunk.len()];
+                if one_at_a_time {
+                    self.single.solve_group(m, problems, &mut outcome);
+                } else {
+                    self.smith.solve(m, problems, &mut outcome);
+                    self.steps.0 += self.smith.steps;
+                    self.steps.1 += 1;
+                }
+                for (&p, result) in chunk.iter().zip(&outcome) {
+                    let slot = &mut self.matrices[self.problems[p].matrix];
+                    match *result {
+                        Outcome::Norm(h) => slot.norm = slot.norm.max(h),
+                        _ => slot.fallback = true,
+                    }
+                }
+            }
+            self.by_size[m] = bucket;
+        }
+    }
+
     /// Empties the queues (keeping their capacity).
     fn clear(&mut self) {
         self.problems.clear();
@@ -113,18 +149,7 @@ impl Analyzer {
         let mut ws = std::mem::take(&mut self.batch);
         ws.clear();
         self.queue_design(&mut ws, 0);
-        for m in 1..ws.by_size.len() {
-            for &p in &ws.by_size[m] {
-                let Problem { matrix, offset } = ws.problems[p];
-                let d = &ws.data[offset..offset + m * m];
-                let s = &ws.data[offset + m * m..offset + m * m + m];
-                let slot = &mut ws.matrices[matrix];
-                match ws.single.solve(m, d, s) {
-                    Outcome::Norm(h) => slot.norm = slot.norm.max(h),
-                    _ => slot.fallback = true,
-                }
-            }
-        }
+        ws.solve_queued(true);
         let count = self.n_couplings() + 1;
         let settled = self.settle_design(&mut ws, 0..count, &mut out.lambda);
         self.batch = ws;
@@ -174,29 +199,7 @@ impl Analyzer {
             }
             self.queue_design(&mut ws, k);
         }
-        // the Smith solver, LANES subsystems of one size at a time
-        let mut outcome = [Outcome::Empty; LANES];
-        for m in 1..ws.by_size.len() {
-            let bucket = std::mem::take(&mut ws.by_size[m]);
-            for chunk in bucket.chunks(LANES) {
-                let mut problems: [(&[f64], &[f64]); LANES] = [(&[], &[]); LANES];
-                for (slot, &p) in problems.iter_mut().zip(chunk) {
-                    let o = ws.problems[p].offset;
-                    *slot = (&ws.data[o..o + m * m], &ws.data[o + m * m..o + m * m + m]);
-                }
-                ws.smith.solve(m, &problems[..chunk.len()], &mut outcome);
-                ws.steps.0 += ws.smith.steps;
-                ws.steps.1 += 1;
-                for (&p, result) in chunk.iter().zip(&outcome) {
-                    let slot = &mut ws.matrices[ws.problems[p].matrix];
-                    match *result {
-                        Outcome::Norm(h) => slot.norm = slot.norm.max(h),
-                        _ => slot.fallback = true,
-                    }
-                }
-            }
-            ws.by_size[m] = bucket;
-        }
+        ws.solve_queued(false);
         // the matrices the Smith solver handed back, whole, by the Schur path; then λ
         let mut first = 0;
         while first < ws.matrices.len() {

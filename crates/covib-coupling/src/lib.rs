@@ -85,9 +85,16 @@
 //! every `D` is first split into the connected components of its zero pattern (exactly
 //! decoupled subsystems: `S_i` and the rest in `D_coupled − A_i` when `S_i` touches only
 //! the basis; in a vehicle that is symmetric left to right, also the roll motions), each
-//! solved on its own by the crate's own small-matrix kernels (Hessenberg reduction and
-//! Francis double-shift QR on contiguous storage), `‖H‖₂` being the largest of the blocks'
-//! norms. Both paths balance `D` first (a diagonal power-of-two similarity): SI state
+//! solved on its own, `‖H‖₂` being the largest of the blocks' norms.
+//! [`Analyzer::analyze_into`] and [`Analyzer::analyze_batch`] solve each block by the
+//! squared Smith iteration after a Cayley transform (dense products of fixed control
+//! flow): one design's blocks one matrix at a time, four rows to a SIMD register, or a
+//! batch's blocks four matrices at a time, one per lane, with the same operations on each
+//! matrix either way, so that a design gets the same bits alone and in a study. A block
+//! whose residual or stability certificate fails goes to the crate's own Schur path
+//! (Hessenberg reduction and Francis double-shift QR on contiguous storage, then
+//! Bartels-Stewart), which [`Analyzer::analyze_schur_into`] takes for every block and
+//! which gives the verdict and the error where there is one. Both paths balance `D` first (a diagonal power-of-two similarity): SI state
 //! matrices are badly scaled, and unbalanced solves were off by up to 8e-8 on truck
 //! matrices. Tests hold the two paths to `1e-10` relative and to an independent Kronecker
 //! solve.
@@ -108,8 +115,8 @@
 //! balanced equation; otherwise (nearly repeated eigenvalues, whose eigenvectors are no
 //! basis; a block not of the second-order form) the block is solved on its Schur form.
 //! λ from the modal solve agrees with the Schur path's to rounding (about `1e-13` relative
-//! on the examples), not to the bit; a study's per-design path, `covib sweep` and the batch
-//! path's fallback keep the Schur form.
+//! on the examples), not to the bit; studies, `covib sweep` and [`Analyzer::analyze_into`]
+//! take the Smith solver, and its fallback the Schur form.
 //!
 //! Units are whatever the assembly uses (SI in this project); γ and λ depend on them.
 //!

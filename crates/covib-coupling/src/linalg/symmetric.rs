@@ -130,8 +130,9 @@ crate::simd::dispatch! {
 /// The number of eigenvalues below `x` of the symmetric tridiagonal matrix with diagonal
 /// `d` and subdiagonal `e[..n − 1]`: the negative pivots of `T − xI = L D Lᵀ` (Sylvester's
 /// law of inertia; a zero pivot is replaced by `−pivmin`, as in LAPACK's `dstebz`). The
-/// batch counts several matrices at once (`lanes::counts_below_tridiagonal`, held to this
-/// one by its test); the single-matrix solver calls this one.
+/// fast path counts several matrices at once (`lanes::counts_below_tridiagonal`, held to
+/// this one by its test).
+#[cfg(test)]
 pub(crate) fn count_below(d: &[f64], e: &[f64], x: f64) -> usize {
     let n = d.len();
     if n == 0 {

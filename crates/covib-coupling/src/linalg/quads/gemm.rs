@@ -108,9 +108,12 @@ fn gemm_tiles<const NN: bool>(c: &mut [Lane], a: &[Lane], b: &[Lane], m: usize, 
         tile_column::<TILE_J, NN>(c, a, b, m, j0, quads_to(j0 + TILE_J));
         j0 += TILE_J;
     }
-    while j0 < m {
+    if j0 + 2 <= m {
+        tile_column::<2, NN>(c, a, b, m, j0, quads_to(j0 + 2));
+        j0 += 2;
+    }
+    if j0 < m {
         tile_column::<1, NN>(c, a, b, m, j0, quads_to(j0 + 1));
-        j0 += 1;
     }
     if upper_only {
         mirror_upper(c, m);

@@ -6,7 +6,7 @@
 use super::{
     CheckSums, MAX_STEPS, Outcome, Progress, SUMS, accepted, definiteness_floor, progress,
 };
-use crate::linalg::lanes::{LANES, Lane};
+use crate::linalg::lanes::{LANES, Lane, counts_below_tridiagonal, max_eigenvalues_tridiagonal};
 use crate::linalg::quads::{gauss_jordan_inverse, gemm_nn, gemm_nt, get, quads, set, splat};
 use crate::linalg::symmetric;
 
@@ -41,7 +41,12 @@ pub(crate) struct SmithSingle {
     diag: Vec<f64>,
     /// Subdiagonal of the tridiagonal form of `H`.
     offdiag: Vec<f64>,
-    /// Smith steps of the last [`SmithSingle::solve`].
+    /// The tridiagonal forms of the problems of one [`SmithSingle::solve_group`], for
+    /// their largest eigenvalues side by side.
+    diag_lanes: Vec<Lane>,
+    /// See `diag_lanes`.
+    offdiag_lanes: Vec<Lane>,
+    /// Smith steps of the last problem of the last [`SmithSingle::solve_group`].
     pub(crate) steps: usize,
 }
 
@@ -75,15 +80,55 @@ impl SmithSingle {
             ] {
                 b.resize(m, 0.0);
             }
+            self.diag_lanes.resize(m, [0.0; LANES]);
+            self.offdiag_lanes.resize(m, [0.0; LANES]);
         }
     }
 
-    /// `‖H(D)‖₂` of one problem of size `m`: `d` the balanced `m x m` column-major `D'`, `s`
-    /// its scale factors (`D = S D' S⁻¹`); never [`Outcome::Empty`]. The outcome of
-    /// [`super::SmithBatch::solve`] for the same problem in any lane, to the bit.
-    pub(crate) fn solve(&mut self, m: usize, d: &[f64], s: &[f64]) -> Outcome {
-        assert!(m > 0 && d.len() == m * m && s.len() == m);
+    /// `‖H(D)‖₂` for up to [`LANES`] problems of size `m`, as [`super::SmithBatch::solve`]
+    /// (the same arguments and the same outcomes, to the bit): each problem's iteration
+    /// and checks alone, then the largest eigenvalues of their tridiagonal forms side by
+    /// side (the lock-step descent of the batch, whose lanes do the single-matrix
+    /// operations).
+    pub(crate) fn solve_group(
+        &mut self,
+        m: usize,
+        problems: &[(&[f64], &[f64])],
+        out: &mut [Outcome; LANES],
+    ) {
+        assert!(problems.len() <= LANES && m > 0);
         self.grow(m);
+        let mut passed = [false; LANES];
+        for (l, &(d, s)) in problems.iter().enumerate() {
+            out[l] = Outcome::Fallback;
+            if self.tridiagonal(m, d, s) {
+                for i in 0..m {
+                    self.diag_lanes[i][l] = self.diag[i];
+                    self.offdiag_lanes[i][l] = self.offdiag[i];
+                }
+                passed[l] = true;
+            }
+        }
+        out[problems.len()..].fill(Outcome::Empty);
+        if !passed.contains(&true) {
+            return;
+        }
+        let (diag, offdiag) = (&self.diag_lanes[..m], &self.offdiag_lanes[..m]);
+        let tops = max_eigenvalues_tridiagonal(diag, offdiag, passed);
+        let floor: Lane = std::array::from_fn(|l| definiteness_floor(m, tops[l]));
+        let below = counts_below_tridiagonal(diag, offdiag, floor, passed);
+        for l in 0..LANES {
+            if passed[l] {
+                out[l] = accepted(tops[l], below[l]);
+            }
+        }
+    }
+
+    /// The iteration and the checks of one problem `(d, s)`: `d` the balanced `m x m`
+    /// column-major `D'`, `s` its scale factors (`D = S D' S⁻¹`); `true` when they passed,
+    /// with the tridiagonal form of `H` in `diag` and `offdiag`.
+    fn tridiagonal(&mut self, m: usize, d: &[f64], s: &[f64]) -> bool {
+        assert!(m > 0 && d.len() == m * m && s.len() == m);
         let q = quads(m);
         let len = q * m;
         // A = D'ᵀ (padding zero), the shift p = ‖D'‖_F/√m, pI − A
@@ -92,7 +137,7 @@ impl SmithSingle {
         self.a0[..len].copy_from_slice(a);
         self.steps = 0;
         if !gauss_jordan_inverse(inv, m, &mut self.piv, &mut self.f) {
-            return Outcome::Fallback;
+            return false;
         }
         // B = 2p (pI − A)⁻¹ − I into a; G = (pI − A)⁻¹ S into w; X₀ = 2p G Gᵀ into q
         let two_p = 2.0 * p;
@@ -114,14 +159,12 @@ impl SmithSingle {
             gemm_nn(&mut self.w, &self.a, &self.a, m);
             std::mem::swap(&mut self.a, &mut self.w);
         }
-        if state != Progress::Converged {
-            return Outcome::Fallback;
-        }
-        self.check(m, s)
+        state == Progress::Converged && self.check(m, s)
     }
 
-    /// The residual, the stability certificate and `‖H‖₂` of the converged `X = H'`.
-    fn check(&mut self, m: usize, s: &[f64]) -> Outcome {
+    /// The residual and the stability certificate of the converged `X = H'`; where they
+    /// pass, the tridiagonal form of `H`.
+    fn check(&mut self, m: usize, s: &[f64]) -> bool {
         let q = quads(m);
         // P' = H' D' (D'ᵀ is a0: gemm_nt gives Σ_k H'[i,k] D'ᵀ[j,k])
         gemm_nt(&mut self.qn, &self.q, &self.a0, m, false);
@@ -131,7 +174,7 @@ impl SmithSingle {
         let inv_s = &self.inv_s[..m];
         let (p, h_bal, a0) = (&self.qn[..q * m], &self.q[..q * m], &self.a0[..q * m]);
         if !check_sums(p, h_bal, a0, s, inv_s).pass(m) {
-            return Outcome::Fallback;
+            return false;
         }
         // H = S⁻¹ H' S⁻¹, its largest eigenvalue, and H ≻ 0
         unscale(h_bal, inv_s, &mut self.h[..m * m]);
@@ -143,10 +186,7 @@ impl SmithSingle {
             &mut self.diag,
             &mut self.offdiag,
         );
-        let (diag, offdiag) = (&self.diag[..m], &self.offdiag[..m]);
-        let top = symmetric::max_eigenvalue_tridiagonal(diag, offdiag);
-        let below = symmetric::count_below(diag, offdiag, definiteness_floor(m, top));
-        accepted(top, below)
+        true
     }
 }
 
@@ -378,15 +418,21 @@ mod tests {
                 packed.iter().map(|(d, s)| (&d[..], &s[..])).collect();
             let mut out = [Outcome::Empty; LANES];
             batch.solve(m, &problems, &mut out);
-            for (l, (d, s)) in packed.iter().enumerate() {
-                let got = single.solve(m, d, s);
-                let (Outcome::Norm(a), Outcome::Norm(b)) = (got, out[l]) else {
-                    panic!("m = {m}, lane {l}: {got:?} vs {:?}", out[l])
-                };
-                assert_eq!(a.to_bits(), b.to_bits(), "m = {m}, lane {l}");
+            let mut group = [Outcome::Fallback; LANES];
+            single.solve_group(m, &problems, &mut group);
+            for l in 0..LANES {
+                let mut alone = [Outcome::Fallback; LANES];
+                single.solve_group(m, &problems[l..l + 1], &mut alone);
+                assert_eq!(alone[1..], [Outcome::Empty; LANES - 1]);
+                for got in [group[l], alone[0]] {
+                    let (Outcome::Norm(a), Outcome::Norm(b)) = (got, out[l]) else {
+                        panic!("m = {m}, lane {l}: {got:?} vs {:?}", out[l])
+                    };
+                    assert_eq!(a.to_bits(), b.to_bits(), "m = {m}, lane {l}");
+                }
                 // alone in a batch: the same steps
-                let mut alone = [Outcome::Empty; LANES];
-                batch.solve(m, &problems[l..l + 1], &mut alone);
+                let mut one = [Outcome::Empty; LANES];
+                batch.solve(m, &problems[l..l + 1], &mut one);
                 assert_eq!(single.steps, batch.steps, "m = {m}, lane {l}");
             }
         }
@@ -398,10 +444,18 @@ mod tests {
         undamped[(3, 1)] = 1.0;
         for d in [undamped, DMatrix::<f64>::identity(4, 4)] {
             let (db, s) = balanced(&d);
-            assert_eq!(single.solve(4, &db, &s), Outcome::Fallback);
+            let good = balanced(&dense_hurwitz(4, 3));
+            let problems = [(&good.0[..], &good.1[..]), (&db[..], &s[..])];
+            let mut got = [Outcome::Empty; LANES];
+            single.solve_group(4, &problems, &mut got);
+            assert!(matches!(got[0], Outcome::Norm(_)));
+            assert_eq!(
+                got[1..],
+                [Outcome::Fallback, Outcome::Empty, Outcome::Empty]
+            );
             let mut out = [Outcome::Empty; LANES];
-            batch.solve(4, &[(&db[..], &s[..])], &mut out);
-            assert_eq!(out[0], Outcome::Fallback);
+            batch.solve(4, &problems, &mut out);
+            assert_eq!(out, got);
         }
     }
 }
