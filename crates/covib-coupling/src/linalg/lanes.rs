@@ -7,6 +7,8 @@
 //!
 //! - [`gauss_jordan_inverse`] ([`gauss_jordan`]): in-place inverse by Gauss-Jordan elimination with partial
 //!   pivoting (Golub & Van Loan, *Matrix Computations*, 4th ed., §3.2 and §3.4);
+//! - [`tridiagonalize`] ([`householder`]): the Householder tridiagonalization of symmetric
+//!   matrices, the scalar kernel's operations in every lane;
 //! - [`max_eigenvalues_tridiagonal`] ([`tridiagonal`]): the largest eigenvalue of symmetric
 //!   tridiagonal matrices, Laguerre's descent of every lane in lock-step, and
 //!   [`counts_below_tridiagonal`], their Sturm counts;
@@ -27,10 +29,12 @@ pub(crate) fn fma(a: Lane, b: Lane, c: Lane) -> Lane {
 
 mod gauss_jordan;
 mod gemm;
+mod householder;
 mod tridiagonal;
 
 pub(crate) use gauss_jordan::gauss_jordan_inverse;
 pub(crate) use gemm::{gemm_nn, gemm_nt};
+pub(crate) use householder::tridiagonalize;
 pub(crate) use tridiagonal::{counts_below_tridiagonal, max_eigenvalues_tridiagonal};
 
 /// Packs lane `l` of a lane matrix from the column-major `m x m` `src`.

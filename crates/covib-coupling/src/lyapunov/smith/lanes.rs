@@ -6,9 +6,8 @@ use super::{
 };
 use crate::linalg::lanes::{
     LANES, Lane, counts_below_tridiagonal, gauss_jordan_inverse, gemm_nn, gemm_nt,
-    max_eigenvalues_tridiagonal,
+    max_eigenvalues_tridiagonal, tridiagonalize,
 };
-use crate::linalg::symmetric;
 
 /// Reusable buffers of the batched Smith solver (no allocation once grown).
 #[derive(Debug, Clone, Default)]
@@ -39,16 +38,12 @@ pub(crate) struct SmithBatch {
     neg_identity: Vec<f64>,
     /// Scale factors `1`, of an unused lane.
     ones: Vec<f64>,
-    /// `H` of one lane, for its tridiagonalization.
-    h: Vec<f64>,
-    /// Householder vector and product of the tridiagonalization.
-    v: Vec<f64>,
+    /// Householder vectors and products of the tridiagonalization.
+    v: Vec<Lane>,
     /// See `v`.
-    p: Vec<f64>,
-    /// Diagonal of the tridiagonal form of `H`.
-    diag: Vec<f64>,
-    /// Subdiagonal of the tridiagonal form of `H`.
-    offdiag: Vec<f64>,
+    p: Vec<Lane>,
+    /// One lane's column, for the tridiagonalization's rare scaled norm.
+    x: Vec<f64>,
     /// The tridiagonal forms of all lanes, for their largest eigenvalues side by side.
     diag_lanes: Vec<Lane>,
     /// See `diag_lanes`.
@@ -72,18 +67,21 @@ impl SmithBatch {
             ] {
                 b.resize(mm, [0.0; LANES]);
             }
-            self.h.resize(mm, 0.0);
         }
         if self.s.len() < m {
             self.piv.resize(m, [0; LANES]);
             self.gj_work.resize(2 * m, [0.0; LANES]);
             self.s.resize(m, [1.0; LANES]);
             self.inv_s.resize(m, [1.0; LANES]);
-            for b in [&mut self.v, &mut self.p, &mut self.diag, &mut self.offdiag] {
-                b.resize(m, 0.0);
+            for b in [
+                &mut self.v,
+                &mut self.p,
+                &mut self.diag_lanes,
+                &mut self.offdiag_lanes,
+            ] {
+                b.resize(m, [0.0; LANES]);
             }
-            self.diag_lanes.resize(m, [0.0; LANES]);
-            self.offdiag_lanes.resize(m, [0.0; LANES]);
+            self.x.resize(m, 0.0);
         }
     }
 
@@ -196,7 +194,6 @@ impl SmithBatch {
             &self.s[..m],
             &self.inv_s[..m],
         );
-        let mut unscaled = false;
         let mut passed = [false; LANES];
         for l in 0..LANES {
             if l >= used {
@@ -207,35 +204,24 @@ impl SmithBatch {
             if state[l] != Progress::Converged {
                 continue;
             }
-            if !sums[l].pass(m) {
-                continue;
-            }
-            // H = S⁻¹ H' S⁻¹ (all lanes at once, the first time), its largest eigenvalue,
-            // and H ≻ 0
-            if !unscaled {
-                unscale(&self.q_done[..mm], &self.inv_s[..m], &mut self.w[..mm]);
-                unscaled = true;
-            }
-            for (h, x) in self.h[..mm].iter_mut().zip(&self.w[..mm]) {
-                *h = x[l];
-            }
-            symmetric::tridiagonalize(
-                &mut self.h,
-                m,
-                &mut self.v,
-                &mut self.p,
-                &mut self.diag,
-                &mut self.offdiag,
-            );
-            for i in 0..m {
-                self.diag_lanes[i][l] = self.diag[i];
-                self.offdiag_lanes[i][l] = self.offdiag[i];
-            }
-            passed[l] = true;
+            passed[l] = sums[l].pass(m);
         }
         if !passed.contains(&true) {
             return;
         }
+        // H = S⁻¹ H' S⁻¹ and its tridiagonal form, the lanes that passed side by side; then
+        // the largest eigenvalues and H ≻ 0
+        unscale(&self.q_done[..mm], &self.inv_s[..m], &mut self.w[..mm]);
+        tridiagonalize(
+            &mut self.w,
+            m,
+            passed,
+            &mut self.v,
+            &mut self.p,
+            &mut self.x,
+            &mut self.diag_lanes,
+            &mut self.offdiag_lanes,
+        );
         // the largest eigenvalues of all lanes at once, then H ≻ 0 lane by lane
         let tops =
             max_eigenvalues_tridiagonal(&self.diag_lanes[..m], &self.offdiag_lanes[..m], passed);

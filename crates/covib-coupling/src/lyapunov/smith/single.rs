@@ -6,9 +6,10 @@
 use super::{
     CheckSums, MAX_STEPS, Outcome, Progress, SUMS, accepted, definiteness_floor, progress,
 };
-use crate::linalg::lanes::{LANES, Lane, counts_below_tridiagonal, max_eigenvalues_tridiagonal};
+use crate::linalg::lanes::{
+    LANES, Lane, counts_below_tridiagonal, max_eigenvalues_tridiagonal, tridiagonalize,
+};
 use crate::linalg::quads::{gauss_jordan_inverse, gemm_nn, gemm_nt, get, quads, set, splat};
-use crate::linalg::symmetric;
 
 /// Reusable buffers of the single-matrix Smith solver (no allocation once grown).
 #[derive(Debug, Clone, Default)]
@@ -31,16 +32,15 @@ pub(crate) struct SmithSingle {
     piv: Vec<usize>,
     /// Reciprocals of the scale factors (exact: powers of two).
     inv_s: Vec<f64>,
-    /// `H`, column-major, for its tridiagonalization.
-    h: Vec<f64>,
-    /// Householder vector and product of the tridiagonalization.
-    v: Vec<f64>,
+    /// `H` of the problems of one [`SmithSingle::solve_group`], one per lane, column-major,
+    /// for their tridiagonalization side by side.
+    h: Vec<Lane>,
+    /// Householder vectors and products of the tridiagonalization.
+    v: Vec<Lane>,
     /// See `v`.
-    p: Vec<f64>,
-    /// Diagonal of the tridiagonal form of `H`.
-    diag: Vec<f64>,
-    /// Subdiagonal of the tridiagonal form of `H`.
-    offdiag: Vec<f64>,
+    p: Vec<Lane>,
+    /// One lane's column, for the tridiagonalization's rare scaled norm.
+    x: Vec<f64>,
     /// The tridiagonal forms of the problems of one [`SmithSingle::solve_group`], for
     /// their largest eigenvalues side by side.
     diag_lanes: Vec<Lane>,
@@ -66,30 +66,29 @@ impl SmithSingle {
             }
         }
         if self.h.len() < m * m {
-            self.h.resize(m * m, 0.0);
+            self.h.resize(m * m, [0.0; LANES]);
         }
         if self.piv.len() < m {
             self.f.resize(quads(m), [0.0; LANES]);
             self.piv.resize(m, 0);
+            self.inv_s.resize(m, 0.0);
+            self.x.resize(m, 0.0);
             for b in [
-                &mut self.inv_s,
                 &mut self.v,
                 &mut self.p,
-                &mut self.diag,
-                &mut self.offdiag,
+                &mut self.diag_lanes,
+                &mut self.offdiag_lanes,
             ] {
-                b.resize(m, 0.0);
+                b.resize(m, [0.0; LANES]);
             }
-            self.diag_lanes.resize(m, [0.0; LANES]);
-            self.offdiag_lanes.resize(m, [0.0; LANES]);
         }
     }
 
     /// `‖H(D)‖₂` for up to [`LANES`] problems of size `m`, as [`super::SmithBatch::solve`]
     /// (the same arguments and the same outcomes, to the bit): each problem's iteration
-    /// and checks alone, then the largest eigenvalues of their tridiagonal forms side by
-    /// side (the lock-step descent of the batch, whose lanes do the single-matrix
-    /// operations).
+    /// and checks alone, then the tridiagonal forms of their `H` and the largest
+    /// eigenvalues side by side, by the batch's lane kernels (whose lanes do the
+    /// single-matrix operations).
     pub(crate) fn solve_group(
         &mut self,
         m: usize,
@@ -101,18 +100,22 @@ impl SmithSingle {
         let mut passed = [false; LANES];
         for (l, &(d, s)) in problems.iter().enumerate() {
             out[l] = Outcome::Fallback;
-            if self.tridiagonal(m, d, s) {
-                for i in 0..m {
-                    self.diag_lanes[i][l] = self.diag[i];
-                    self.offdiag_lanes[i][l] = self.offdiag[i];
-                }
-                passed[l] = true;
-            }
+            passed[l] = self.converge(m, d, s, l);
         }
         out[problems.len()..].fill(Outcome::Empty);
         if !passed.contains(&true) {
             return;
         }
+        tridiagonalize(
+            &mut self.h,
+            m,
+            passed,
+            &mut self.v,
+            &mut self.p,
+            &mut self.x,
+            &mut self.diag_lanes,
+            &mut self.offdiag_lanes,
+        );
         let (diag, offdiag) = (&self.diag_lanes[..m], &self.offdiag_lanes[..m]);
         let tops = max_eigenvalues_tridiagonal(diag, offdiag, passed);
         let floor: Lane = std::array::from_fn(|l| definiteness_floor(m, tops[l]));
@@ -126,8 +129,8 @@ impl SmithSingle {
 
     /// The iteration and the checks of one problem `(d, s)`: `d` the balanced `m x m`
     /// column-major `D'`, `s` its scale factors (`D = S D' S⁻¹`); `true` when they passed,
-    /// with the tridiagonal form of `H` in `diag` and `offdiag`.
-    fn tridiagonal(&mut self, m: usize, d: &[f64], s: &[f64]) -> bool {
+    /// with `H` in lane `l` of `h`.
+    fn converge(&mut self, m: usize, d: &[f64], s: &[f64], l: usize) -> bool {
         assert!(m > 0 && d.len() == m * m && s.len() == m);
         let q = quads(m);
         let len = q * m;
@@ -159,12 +162,12 @@ impl SmithSingle {
             gemm_nn(&mut self.w, &self.a, &self.a, m);
             std::mem::swap(&mut self.a, &mut self.w);
         }
-        state == Progress::Converged && self.check(m, s)
+        state == Progress::Converged && self.check(m, s, l)
     }
 
     /// The residual and the stability certificate of the converged `X = H'`; where they
-    /// pass, the tridiagonal form of `H`.
-    fn check(&mut self, m: usize, s: &[f64]) -> bool {
+    /// pass, `H` into lane `l` of `h`.
+    fn check(&mut self, m: usize, s: &[f64], l: usize) -> bool {
         let q = quads(m);
         // P' = H' D' (D'ᵀ is a0: gemm_nt gives Σ_k H'[i,k] D'ᵀ[j,k])
         gemm_nt(&mut self.qn, &self.q, &self.a0, m, false);
@@ -176,16 +179,8 @@ impl SmithSingle {
         if !check_sums(p, h_bal, a0, s, inv_s).pass(m) {
             return false;
         }
-        // H = S⁻¹ H' S⁻¹, its largest eigenvalue, and H ≻ 0
-        unscale(h_bal, inv_s, &mut self.h[..m * m]);
-        symmetric::tridiagonalize(
-            &mut self.h,
-            m,
-            &mut self.v,
-            &mut self.p,
-            &mut self.diag,
-            &mut self.offdiag,
-        );
+        // H = S⁻¹ H' S⁻¹
+        unscale(h_bal, inv_s, &mut self.h[..m * m], l);
         true
     }
 }
@@ -263,19 +258,19 @@ fn check_sums_impl(p: &[Lane], h: &[Lane], a0: &[Lane], s: &[f64], inv_s: &[f64]
 }
 
 crate::simd::dispatch! {
-    /// `H = S⁻¹ H' S⁻¹` into the column-major `h` from the quad matrix `h_bal`: entry
-    /// `(i, j)` times `inv_s_i inv_s_j`.
-    fn unscale(h_bal: &[Lane], inv_s: &[f64], h: &mut [f64]) = unscale_impl;
+    /// `H = S⁻¹ H' S⁻¹` into lane `l` of the column-major lane matrix `h` from the quad
+    /// matrix `h_bal`: entry `(i, j)` times `inv_s_i inv_s_j`.
+    fn unscale(h_bal: &[Lane], inv_s: &[f64], h: &mut [Lane], l: usize) = unscale_impl;
 }
 
 /// The body of [`unscale`].
 #[inline(always)]
-fn unscale_impl(h_bal: &[Lane], inv_s: &[f64], h: &mut [f64]) {
+fn unscale_impl(h_bal: &[Lane], inv_s: &[f64], h: &mut [Lane], l: usize) {
     let m = inv_s.len();
     let q = quads(m);
     for j in 0..m {
         for i in 0..m {
-            h[j * m + i] = get(h_bal, q, i, j) * (inv_s[i] * inv_s[j]);
+            h[j * m + i][l] = get(h_bal, q, i, j) * (inv_s[i] * inv_s[j]);
         }
     }
 }
