@@ -32,8 +32,8 @@ crate::simd::dispatch! {
     /// Householder tridiagonalization `T = Qᵀ A Q` of the symmetric `n x n` column-major `a`
     /// (destroyed): the diagonal of `T` to `d[..n]`, its subdiagonal to `e[..n − 1]`. `v`
     /// and `p` are workspace of `n` entries. The Smith solvers tridiagonalize several
-    /// matrices at once (`lanes::tridiagonalize`, held to this one by its test).
-    #[cfg(test)]
+    /// matrices at once (`lanes::tridiagonalize`, held to this one by its test, and
+    /// calling it for a single matrix).
     pub(crate) fn tridiagonalize(a: &mut [f64], n: usize, v: &mut [f64], p: &mut [f64], d: &mut [f64], e: &mut [f64]) = tridiagonalize_impl;
 }
 

@@ -6,12 +6,15 @@
 
 use super::{LANES, Lane, fma};
 use crate::linalg::householder::{column_norm, sign};
+use crate::linalg::symmetric;
 
 crate::simd::dispatch! {
     /// `T = Qᵀ A Q` of each lane `l` with `used[l]` of the symmetric `n x n` lane matrix
     /// `a` (destroyed): its diagonal to `d[..n]` and subdiagonal to `e[..n − 1]`, the
     /// numbers of `symmetric::tridiagonalize` on that lane, bit for bit (lanes not used
-    /// get garbage). `v` and `p` are workspace of `n` lane entries, `x` of `n` numbers.
+    /// get garbage). With one lane used, that kernel itself runs on it (it is vectorized
+    /// down the rows: the lanes would do four matrices' work for one). `v` and `p` are
+    /// workspace of `n` lane entries, `x` of `n² + 4n` numbers.
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn tridiagonalize(a: &mut [Lane], n: usize, used: [bool; LANES], v: &mut [Lane], p: &mut [Lane], x: &mut [f64], d: &mut [Lane], e: &mut [Lane]) = tridiagonalize_impl;
 }
@@ -30,6 +33,21 @@ fn tridiagonalize_impl(
     e: &mut [Lane],
 ) {
     if n == 0 {
+        return;
+    }
+    if let Some(l) = only_lane(used) {
+        let (h, rest) = x[..n * n + 4 * n].split_at_mut(n * n);
+        let (sv, rest) = rest.split_at_mut(n);
+        let (sp, rest) = rest.split_at_mut(n);
+        let (sd, se) = rest.split_at_mut(n);
+        for (h, a) in h.iter_mut().zip(&a[..n * n]) {
+            *h = a[l];
+        }
+        symmetric::tridiagonalize(h, n, sv, sp, sd, se);
+        for i in 0..n {
+            d[i][l] = sd[i];
+            e[i][l] = se[i];
+        }
         return;
     }
     // the start of a sum of floats (the empty sum), as the scalar kernel's sums start
@@ -119,6 +137,16 @@ fn tridiagonalize_impl(
         e[n - 2] = a[(n - 2) * n + n - 1];
     }
     d[n - 1] = a[(n - 1) * n + n - 1];
+}
+
+/// The lane `l` when it is the only one with `used[l]`.
+#[inline(always)]
+fn only_lane(used: [bool; LANES]) -> Option<usize> {
+    let mut lanes = (0..LANES).filter(|&l| used[l]);
+    match (lanes.next(), lanes.next()) {
+        (Some(l), None) => Some(l),
+        _ => None,
+    }
 }
 
 /// `c − v_i w_j − w_i v_j` as the scalar kernel rounds it: `(−v_i)·w_j + ((−w_i)·v_j + c)`.
@@ -213,12 +241,16 @@ mod tests {
             for (mats, used) in [
                 ([&dense, &tridiagonal, &blocks, &tiny], [true; LANES]),
                 ([&tiny, &dense, &dense, &blocks], [true, true, false, true]),
+                (
+                    [&blocks, &dense, &tiny, &dense],
+                    [false, false, true, false],
+                ),
             ] {
                 let mut a: Vec<Lane> = (0..n * n)
                     .map(|k| std::array::from_fn(|l| mats[l][k]))
                     .collect();
                 let (mut v, mut p) = (vec![[0.0; LANES]; n], vec![[0.0; LANES]; n]);
-                let mut x = vec![0.0; n];
+                let mut x = vec![0.0; n * n + 4 * n];
                 let (mut d, mut e) = (vec![[0.0; LANES]; n], vec![[0.0; LANES]; n]);
                 tridiagonalize(&mut a, n, used, &mut v, &mut p, &mut x, &mut d, &mut e);
                 for l in (0..LANES).filter(|&l| used[l]) {

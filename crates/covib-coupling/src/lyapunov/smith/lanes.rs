@@ -42,7 +42,7 @@ pub(crate) struct SmithBatch {
     v: Vec<Lane>,
     /// See `v`.
     p: Vec<Lane>,
-    /// One lane's column, for the tridiagonalization's rare scaled norm.
+    /// Scalar workspace of the tridiagonalization (`m² + 4m`).
     x: Vec<f64>,
     /// The tridiagonal forms of all lanes, for their largest eigenvalues side by side.
     diag_lanes: Vec<Lane>,
@@ -81,7 +81,7 @@ impl SmithBatch {
             ] {
                 b.resize(m, [0.0; LANES]);
             }
-            self.x.resize(m, 0.0);
+            self.x.resize(m * m + 4 * m, 0.0);
         }
     }
 

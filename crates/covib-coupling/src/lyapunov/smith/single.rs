@@ -39,7 +39,7 @@ pub(crate) struct SmithSingle {
     v: Vec<Lane>,
     /// See `v`.
     p: Vec<Lane>,
-    /// One lane's column, for the tridiagonalization's rare scaled norm.
+    /// Scalar workspace of the tridiagonalization (`m² + 4m`).
     x: Vec<f64>,
     /// The tridiagonal forms of the problems of one [`SmithSingle::solve_group`], for
     /// their largest eigenvalues side by side.
@@ -72,7 +72,7 @@ impl SmithSingle {
             self.f.resize(quads(m), [0.0; LANES]);
             self.piv.resize(m, 0);
             self.inv_s.resize(m, 0.0);
-            self.x.resize(m, 0.0);
+            self.x.resize(m * m + 4 * m, 0.0);
             for b in [
                 &mut self.v,
                 &mut self.p,
