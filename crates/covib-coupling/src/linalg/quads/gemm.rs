@@ -3,25 +3,30 @@
 use super::{get, quads, splat};
 use crate::linalg::lanes::{LANES, Lane, fma};
 
-crate::simd::dispatch! {
+crate::simd::dispatch_wide! {
     /// `C = A Bᵀ` for the `m x m` quad matrices `a`, `b` into `c`, each entry summed over
     /// `k` in ascending order by one multiply-add each from zero (the bits of
     /// `lanes::gemm_nt` on one lane). With `upper_only`, only the entries on and above the
     /// diagonal are computed and the lower triangle is mirrored (for a product known to be
     /// symmetric).
-    pub(crate) fn gemm_nt(c: &mut [Lane], a: &[Lane], b: &[Lane], m: usize, upper_only: bool) = gemm_nt_impl;
+    pub(crate) fn gemm_nt(c: &mut [Lane], a: &[Lane], b: &[Lane], m: usize, upper_only: bool) = gemm_nt_wide, gemm_nt_impl;
 }
 
-crate::simd::dispatch! {
+crate::simd::dispatch_wide! {
     /// `C = A B` for the `m x m` quad matrices `a`, `b` into `c`, each entry summed over `k`
     /// in ascending order (the bits of `lanes::gemm_nn` on one lane).
-    pub(crate) fn gemm_nn(c: &mut [Lane], a: &[Lane], b: &[Lane], m: usize) = gemm_nn_impl;
+    pub(crate) fn gemm_nn(c: &mut [Lane], a: &[Lane], b: &[Lane], m: usize) = gemm_nn_wide, gemm_nn_impl;
 }
 
-/// Quads and columns of the main register tile: twelve accumulators, three quads of `A`
-/// and one broadcast entry of `B` fill the sixteen AVX2 registers.
+/// Quads and columns of the main register tile of the AVX2 build: twelve accumulators,
+/// three quads of `A` and one broadcast entry of `B` fill its sixteen registers.
 const TILE_Q: usize = 3;
 const TILE_J: usize = 4;
+
+/// The same for the AVX-512 build, whose 32 registers hold five quads (two 512-bit halves
+/// and a 256-bit one) of `TILE_J_WIDE` columns: a whole column of the 18-state matrices.
+const TILE_Q_WIDE: usize = 5;
+const TILE_J_WIDE: usize = 4;
 
 /// `C[q0.., j0..] = Σ_k A[q0.., k] B[j0.., k]` for `TQ` quads of `TJ` columns, in
 /// registers (with `NN`, `Σ_k A[q0.., k] B[k, j0..]`).
@@ -54,9 +59,10 @@ fn tile<const TQ: usize, const TJ: usize, const NN: bool>(
     }
 }
 
-/// Quads `0..q_end` of the `TJ` columns from `j0`: whole tiles, then the rest.
+/// Quads `0..q_end` of the `TJ` columns from `j0`: whole tiles of `TQ` quads, then the
+/// rest.
 #[inline(always)]
-fn tile_column<const TJ: usize, const NN: bool>(
+fn tile_column<const TQ: usize, const TJ: usize, const NN: bool>(
     c: &mut [Lane],
     a: &[Lane],
     b: &[Lane],
@@ -64,12 +70,16 @@ fn tile_column<const TJ: usize, const NN: bool>(
     j0: usize,
     q_end: usize,
 ) {
+    // the remainders below cover up to four quads
+    const { assert!(TQ >= 1 && TQ <= 5) };
     let mut q0 = 0;
-    while q0 + TILE_Q <= q_end {
-        tile::<TILE_Q, TJ, NN>(c, a, b, m, q0, j0);
-        q0 += TILE_Q;
+    while q0 + TQ <= q_end {
+        tile::<TQ, TJ, NN>(c, a, b, m, q0, j0);
+        q0 += TQ;
     }
     match q_end - q0 {
+        4 => tile::<4, TJ, NN>(c, a, b, m, q0, j0),
+        3 => tile::<3, TJ, NN>(c, a, b, m, q0, j0),
         2 => tile::<2, TJ, NN>(c, a, b, m, q0, j0),
         1 => tile::<1, TJ, NN>(c, a, b, m, q0, j0),
         _ => {}
@@ -79,19 +89,38 @@ fn tile_column<const TJ: usize, const NN: bool>(
 /// The body of [`gemm_nt`].
 #[inline(always)]
 fn gemm_nt_impl(c: &mut [Lane], a: &[Lane], b: &[Lane], m: usize, upper_only: bool) {
-    gemm_tiles::<false>(c, a, b, m, upper_only);
+    gemm_tiles::<false, TILE_Q, TILE_J>(c, a, b, m, upper_only);
 }
 
 /// The body of [`gemm_nn`].
 #[inline(always)]
 fn gemm_nn_impl(c: &mut [Lane], a: &[Lane], b: &[Lane], m: usize) {
-    gemm_tiles::<true>(c, a, b, m, false);
+    gemm_tiles::<true, TILE_Q, TILE_J>(c, a, b, m, false);
 }
 
-/// Both products by column tiles: `A Bᵀ`, or `A B` with `NN`; `upper_only` as in
-/// [`gemm_nt`].
+/// The body of [`gemm_nt`]'s AVX-512 build.
 #[inline(always)]
-fn gemm_tiles<const NN: bool>(c: &mut [Lane], a: &[Lane], b: &[Lane], m: usize, upper_only: bool) {
+fn gemm_nt_wide(c: &mut [Lane], a: &[Lane], b: &[Lane], m: usize, upper_only: bool) {
+    gemm_tiles::<false, TILE_Q_WIDE, TILE_J_WIDE>(c, a, b, m, upper_only);
+}
+
+/// The body of [`gemm_nn`]'s AVX-512 build.
+#[inline(always)]
+fn gemm_nn_wide(c: &mut [Lane], a: &[Lane], b: &[Lane], m: usize) {
+    gemm_tiles::<true, TILE_Q_WIDE, TILE_J_WIDE>(c, a, b, m, false);
+}
+
+/// Both products by column tiles of `TQ` quads and `TJ` columns (then four, two and one
+/// columns): `A Bᵀ`, or `A B` with `NN`; `upper_only` as in [`gemm_nt`]. The tiling does
+/// not change an entry's operations.
+#[inline(always)]
+fn gemm_tiles<const NN: bool, const TQ: usize, const TJ: usize>(
+    c: &mut [Lane],
+    a: &[Lane],
+    b: &[Lane],
+    m: usize,
+    upper_only: bool,
+) {
     let q = quads(m);
     let (c, a, b) = (&mut c[..q * m], &a[..q * m], &b[..q * m]);
     // quads needed for the columns up to j_end: all, or (upper triangle) those that reach
@@ -104,16 +133,20 @@ fn gemm_tiles<const NN: bool>(c: &mut [Lane], a: &[Lane], b: &[Lane], m: usize, 
         }
     };
     let mut j0 = 0;
-    while j0 + TILE_J <= m {
-        tile_column::<TILE_J, NN>(c, a, b, m, j0, quads_to(j0 + TILE_J));
-        j0 += TILE_J;
+    while j0 + TJ <= m {
+        tile_column::<TQ, TJ, NN>(c, a, b, m, j0, quads_to(j0 + TJ));
+        j0 += TJ;
+    }
+    if TJ > 4 && j0 + 4 <= m {
+        tile_column::<TQ, 4, NN>(c, a, b, m, j0, quads_to(j0 + 4));
+        j0 += 4;
     }
     if j0 + 2 <= m {
-        tile_column::<2, NN>(c, a, b, m, j0, quads_to(j0 + 2));
+        tile_column::<TQ, 2, NN>(c, a, b, m, j0, quads_to(j0 + 2));
         j0 += 2;
     }
     if j0 < m {
-        tile_column::<1, NN>(c, a, b, m, j0, quads_to(j0 + 1));
+        tile_column::<TQ, 1, NN>(c, a, b, m, j0, quads_to(j0 + 1));
     }
     if upper_only {
         mirror_upper(c, m);
@@ -141,13 +174,24 @@ mod tests {
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
-    /// Every product equals lane 0 of the lane kernel's to the bit, for every size up to 14
-    /// (each remainder of the tiles) and the systems' sizes; padding stays zero even where
-    /// the output buffer held garbage.
+    /// Every product equals lane 0 of the lane kernel's to the bit, for every size up to 22
+    /// (each remainder of both builds' tiles) and the systems' sizes, in every build this
+    /// CPU runs (AVX-512, AVX2/FMA, baseline); padding stays zero even where the output
+    /// buffer held garbage.
     #[test]
     fn products_equal_one_lane_of_the_lane_kernels() {
+        for (avx2, baseline) in [(false, false), (true, false), (false, true)] {
+            crate::simd::FORCE_AVX2.with(|f| f.set(avx2));
+            crate::simd::FORCE_BASELINE.with(|f| f.set(baseline));
+            products_in_this_build();
+        }
+        crate::simd::FORCE_AVX2.with(|f| f.set(false));
+        crate::simd::FORCE_BASELINE.with(|f| f.set(false));
+    }
+
+    fn products_in_this_build() {
         let mut rng = ChaCha8Rng::seed_from_u64(3);
-        for m in (1..=14).chain([18, 36, 60]) {
+        for m in (1..=22).chain([36, 60]) {
             let mm = m * m;
             let a: Vec<f64> = (0..mm).map(|_| rng.random_range(-1.0..1.0)).collect();
             let b: Vec<f64> = (0..mm).map(|_| rng.random_range(-1.0..1.0)).collect();
