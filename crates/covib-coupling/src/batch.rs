@@ -8,7 +8,9 @@
 //! of the truck's study (200 designs) their `‖H‖₂` and Smith steps came out as with
 //! balancing of their own. The subsystems are then grouped by size, and each group
 //! is solved [`LANES`] at a time by the squared Smith solver of [`crate::lyapunov`], one
-//! subsystem per SIMD lane. A matrix one of whose subsystems the Smith solver hands back
+//! subsystem per SIMD lane; from 24 states on, where the CPU has AVX-512, one subsystem at
+//! a time by the single-matrix solver instead (the same bits; its products' wide build is
+//! then the faster: 14 % at 36 states, 36 % at 60). A matrix one of whose subsystems the Smith solver hands back
 //! (not converged, residual above its bound, stability not proved) is solved whole by the
 //! Schur path of [`Analyzer::analyze`], which also gives the error where there is one. A
 //! design's results depend on that design only, not on the others in the batch.
@@ -24,6 +26,10 @@ use crate::linalg::components::Components;
 use crate::linalg::lanes::LANES;
 use crate::lyapunov::default_iteration_cap;
 use crate::lyapunov::smith::{Outcome, SmithBatch, SmithSingle};
+
+/// The smallest subsystem that a batch solves one matrix at a time where the CPU has
+/// AVX-512 (the quad products' wide build then beats four lanes of AVX2).
+const SINGLE_FROM: usize = 24;
 
 /// One subsystem waiting for the Smith solver.
 #[derive(Debug, Clone, Copy)]
@@ -97,7 +103,7 @@ impl BatchWorkspace {
                     );
                 }
                 let problems = &problems[..chunk.len()];
-                if one_at_a_time {
+                if one_at_a_time || (m >= SINGLE_FROM && crate::simd::has_avx512()) {
                     self.single.solve_group(m, problems, &mut outcome);
                 } else {
                     self.smith.solve(m, problems, &mut outcome);
@@ -328,6 +334,40 @@ impl Analyzer {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A batch of chains with subsystems of 36 states gives the same bits whether they go
+    /// through the lanes (no AVX-512) or one at a time (with it, on a CPU that has it).
+    #[test]
+    fn large_subsystems_get_the_same_bits_either_way() {
+        let (basis, sprung) = covib_testkit::systems::chain_names(6);
+        let sprung: Vec<&str> = sprung.iter().map(String::as_str).collect();
+        let asms: Vec<Assembly> = (0..5)
+            .map(|s| covib_testkit::systems::body_chain(6, 40 + s))
+            .collect();
+        let run = |avx2: bool| {
+            crate::simd::FORCE_AVX2.with(|f| f.set(avx2));
+            let mut out = Vec::new();
+            let mut an = Analyzer::new();
+            an.analyze_batch(&asms, &basis, &sprung, &mut out);
+            crate::simd::FORCE_AVX2.with(|f| f.set(false));
+            let sizes = an
+                .batch
+                .by_size
+                .iter()
+                .enumerate()
+                .filter(|(_, b)| !b.is_empty());
+            let largest = sizes.map(|(m, _)| m).max().unwrap();
+            let bits: Vec<u64> = out
+                .into_iter()
+                .flat_map(|r| r.unwrap().lambda)
+                .map(f64::to_bits)
+                .collect();
+            (largest, bits)
+        };
+        let (largest, lanes) = run(true);
+        assert!(largest >= SINGLE_FROM, "{largest} states");
+        assert_eq!(run(false).1, lanes);
+    }
 
     /// How many subsystems of seeded body chains the Smith solver hands back, per size
     /// (tuning only: `cargo test -p covib-coupling --release -- --ignored --nocapture
