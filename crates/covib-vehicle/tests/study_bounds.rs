@@ -5,7 +5,8 @@
 //! `D_coupled − A_i`) agrees with an independent solve of eq 29 through its Kronecker form
 //! `(I⊗Dᵀ + Dᵀ⊗I) vec(H) = −vec(I)` (dense LU, no Schur form), to 1e-11 relative; and so do
 //! the `λ_i` of the batched path (`Analyzer::analyze_batch`, the squared Smith solver)
-//! for batches of such configurations.
+//! for batches of such configurations, and of each configuration alone (`Analyzer::analyze`,
+//! the same solver one matrix at a time: the batch's bits).
 
 use covib_coupling::{Analyzer, LyapunovWorkspace};
 use covib_testkit::kronecker_norm;
@@ -75,7 +76,7 @@ proptest! {
         let asms: Vec<_> = configs.iter().map(|p| covib_vehicle::truck::assemble(p).unwrap()).collect();
         let mut out = Vec::new();
         Analyzer::new().analyze_batch(&asms, "chassis", &["cab", "carriage"], &mut out);
-        for (p, got) in configs.iter().zip(&out) {
+        for ((p, asm), got) in configs.iter().zip(&asms).zip(&out) {
             let d = state_space(p).unwrap().d_coupled().clone();
             let norm = |idx: Vec<usize>| {
                 let m = idx.len();
@@ -89,6 +90,9 @@ proptest! {
             for (g, w) in got.iter().zip([cab, car]) {
                 prop_assert!((g - w).abs() <= 1e-11 * w, "batch {g} vs Kronecker {w}");
             }
+            let alone = Analyzer::new().analyze(asm, "chassis", &["cab", "carriage"]).unwrap();
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            prop_assert_eq!(bits(&alone.lambda), bits(got), "alone vs in the batch");
         }
     }
 }
