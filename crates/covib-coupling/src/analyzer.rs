@@ -128,24 +128,6 @@ impl Analyzer {
         Ok(out)
     }
 
-    /// As [`Analyzer::analyze`], writing into `out` (whose vectors are reused): the Smith
-    /// solver of [`Analyzer::analyze_batch`] on one matrix at a time, with the same Schur
-    /// path for the matrices it hands back, so `λ_i` are the numbers a batch gives this
-    /// design, to the bit. No eigenvalues are kept ([`Analyzer::eigenvalues`] is `None`
-    /// after it).
-    ///
-    /// # Errors
-    /// As [`Analyzer::analyze`].
-    pub fn analyze_into(
-        &mut self,
-        asm: &Assembly,
-        basis: &str,
-        sprung: &[&str],
-        out: &mut Coefficients,
-    ) -> Result<()> {
-        self.analyze_one(asm, basis, sprung, out)
-    }
-
     /// As [`Analyzer::analyze_into`], every `‖H‖₂` on the real Schur forms of the
     /// matrices' decoupled subsystems instead (the path [`Analyzer::analyze_into`] falls
     /// back to), which keeps the eigenvalues of `D_coupled` ([`Analyzer::eigenvalues`]).
@@ -164,7 +146,7 @@ impl Analyzer {
         self.analyze_impl(asm, basis, sprung, out, false)
     }
 
-    /// The body of [`Analyzer::analyze_into`] and, `with_shapes`,
+    /// The body of [`Analyzer::analyze_schur_into`] and, `with_shapes`,
     /// [`Analyzer::analyze_with_shapes_into`].
     fn analyze_impl(
         &mut self,

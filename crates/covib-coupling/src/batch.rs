@@ -137,10 +137,15 @@ impl BatchWorkspace {
 }
 
 impl Analyzer {
-    /// The body of [`Analyzer::analyze_into`]: one design by the road of
-    /// [`Analyzer::analyze_batch`], its subsystems through the single-matrix Smith solver,
-    /// which gives each the bits it gets in a batch; so `λ_i` are the batch's to the bit.
-    pub(crate) fn analyze_one(
+    /// As [`Analyzer::analyze`], writing into `out` (whose vectors are reused): the Smith
+    /// solver of [`Analyzer::analyze_batch`] on one matrix at a time, with the same Schur
+    /// path for the matrices it hands back, so `λ_i` are the numbers a batch gives this
+    /// design, to the bit. No eigenvalues are kept ([`Analyzer::eigenvalues`] is `None`
+    /// after it).
+    ///
+    /// # Errors
+    /// As [`Analyzer::analyze`].
+    pub fn analyze_into(
         &mut self,
         asm: &Assembly,
         basis: &str,

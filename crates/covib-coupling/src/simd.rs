@@ -86,17 +86,11 @@ macro_rules! dispatch_wide {
                 // SAFETY: the CPU executes these instructions (checked just above).
                 return unsafe { avx512($($arg),*) };
             }
-            #[cfg(target_arch = "x86_64")]
-            if crate::simd::has_avx2_fma() {
-                #[target_feature(enable = "avx2,fma")]
-                #[inline(never)]
-                fn avx2_fma($($arg: $ty),*) $(-> $ret)? {
-                    $body($($arg),*)
-                }
-                // SAFETY: the CPU executes AVX2 and FMA instructions (checked just above).
-                return unsafe { avx2_fma($($arg),*) };
+            // the AVX2/FMA and baseline builds, as for every kernel
+            crate::simd::dispatch! {
+                fn narrow($($arg: $ty),*) $(-> $ret)? = $body;
             }
-            $body($($arg),*)
+            narrow($($arg),*)
         }
     };
 }

@@ -1,29 +1,14 @@
 //! [`SmithBatch`]: the squared Smith solver on [`LANES`] matrices of one size at once, one
 //! per SIMD lane (the module docs of [`super`]).
 
-use super::{
-    CheckSums, MAX_STEPS, Outcome, Progress, SUMS, accepted, definiteness_floor, progress,
-};
-use crate::linalg::lanes::{
-    LANES, Lane, counts_below_tridiagonal, gauss_jordan_inverse, gemm_nn, gemm_nt,
-    max_eigenvalues_tridiagonal, tridiagonalize,
-};
+use super::{CheckSums, Iterates, MAX_STEPS, NormsOfH, Outcome, Progress, SUMS, progress};
+use crate::linalg::lanes::{LANES, Lane, gauss_jordan_inverse, gemm_nn, gemm_nt};
 
 /// Reusable buffers of the batched Smith solver (no allocation once grown).
 #[derive(Debug, Clone, Default)]
 pub(crate) struct SmithBatch {
-    /// `D'ᵀ` at first; then `B_k = B^(2^k)`.
-    a: Vec<Lane>,
-    /// `D'ᵀ`, for the residual.
-    a0: Vec<Lane>,
-    /// `pI − A`, inverted in place.
-    inv: Vec<Lane>,
-    /// `X_k`, starting from `Q_p`.
-    q: Vec<Lane>,
-    /// `(pI − A)⁻¹ S`, then `B_k X_k` and `B_k²`.
-    w: Vec<Lane>,
-    /// `B_k X_k B_kᵀ`; later `P' = H' D'`.
-    qn: Vec<Lane>,
+    /// The matrices of the iteration.
+    it: Iterates,
     /// `X` of each lane at its convergence: `H'`.
     q_done: Vec<Lane>,
     /// Pivot rows of the Gauss-Jordan inverse.
@@ -38,16 +23,8 @@ pub(crate) struct SmithBatch {
     neg_identity: Vec<f64>,
     /// Scale factors `1`, of an unused lane.
     ones: Vec<f64>,
-    /// Householder vectors and products of the tridiagonalization.
-    v: Vec<Lane>,
-    /// See `v`.
-    p: Vec<Lane>,
-    /// Scalar workspace of the tridiagonalization (`m² + 4m`).
-    x: Vec<f64>,
-    /// The tridiagonal forms of all lanes, for their largest eigenvalues side by side.
-    diag_lanes: Vec<Lane>,
-    /// See `diag_lanes`.
-    offdiag_lanes: Vec<Lane>,
+    /// The checks' last part (`H` to `‖H‖₂`).
+    norms: NormsOfH,
     /// Smith steps of the last [`SmithBatch::solve`] (all lanes step together).
     pub(crate) steps: usize,
 }
@@ -55,33 +32,15 @@ pub(crate) struct SmithBatch {
 impl SmithBatch {
     fn grow(&mut self, m: usize) {
         let mm = m * m;
-        if self.a.len() < mm {
-            for b in [
-                &mut self.a,
-                &mut self.a0,
-                &mut self.inv,
-                &mut self.q,
-                &mut self.w,
-                &mut self.qn,
-                &mut self.q_done,
-            ] {
-                b.resize(mm, [0.0; LANES]);
-            }
+        self.it.grow(mm);
+        if self.q_done.len() < mm {
+            self.q_done.resize(mm, [0.0; LANES]);
         }
         if self.s.len() < m {
             self.piv.resize(m, [0; LANES]);
             self.gj_work.resize(2 * m, [0.0; LANES]);
             self.s.resize(m, [1.0; LANES]);
             self.inv_s.resize(m, [1.0; LANES]);
-            for b in [
-                &mut self.v,
-                &mut self.p,
-                &mut self.diag_lanes,
-                &mut self.offdiag_lanes,
-            ] {
-                b.resize(m, [0.0; LANES]);
-            }
-            self.x.resize(m * m + 4 * m, 0.0);
         }
     }
 
@@ -115,24 +74,30 @@ impl SmithBatch {
                 .copied()
                 .unwrap_or((&self.neg_identity[..], &self.ones[..]))
         });
-        pack_transposed(&mut self.a[..mm], &mut self.s[..m], &sources);
-        self.a0[..mm].copy_from_slice(&self.a[..mm]);
+        pack_transposed(&mut self.it.a[..mm], &mut self.s[..m], &sources);
+        self.it.a0[..mm].copy_from_slice(&self.it.a[..mm]);
         // the shift p = ‖D'‖_F/√m per lane, and pI − A into inv
-        let p = shifted(&self.a[..mm], &mut self.inv[..mm], m);
+        let p = shifted(&self.it.a[..mm], &mut self.it.inv[..mm], m);
         let mut ok = [true; LANES];
-        gauss_jordan_inverse(&mut self.inv, m, &mut self.piv, &mut self.gj_work, &mut ok);
+        gauss_jordan_inverse(
+            &mut self.it.inv,
+            m,
+            &mut self.piv,
+            &mut self.gj_work,
+            &mut ok,
+        );
         // B = (pI − A)⁻¹ (pI + A) = 2p (pI − A)⁻¹ − I into a; G = (pI − A)⁻¹ S into w;
         // X₀ = 2p G Gᵀ into q
         let two_p: Lane = std::array::from_fn(|l| 2.0 * p[l]);
         cayley(
-            &self.inv[..mm],
+            &self.it.inv[..mm],
             &self.s[..m],
             two_p,
-            &mut self.a[..mm],
-            &mut self.w[..mm],
+            &mut self.it.a[..mm],
+            &mut self.it.w[..mm],
         );
-        gemm_nt(&mut self.q, &self.w, &self.w, m, true);
-        scale(&mut self.q[..mm], two_p);
+        gemm_nt(&mut self.it.q, &self.it.w, &self.it.w, m, true);
+        scale(&mut self.it.q[..mm], two_p);
         let mut state = [Progress::Running; LANES];
         for l in 0..LANES {
             if !ok[l] {
@@ -143,9 +108,9 @@ impl SmithBatch {
         for _ in 0..MAX_STEPS {
             self.steps += 1;
             // Y = B X Bᵀ (X symmetric: B X = B Xᵀ), X ← X + Y
-            gemm_nt(&mut self.w, &self.a, &self.q, m, false);
-            gemm_nt(&mut self.qn, &self.w, &self.a, m, true);
-            let (diff2, norm2) = step_x(&mut self.q[..mm], &self.qn[..mm]);
+            gemm_nt(&mut self.it.w, &self.it.a, &self.it.q, m, false);
+            gemm_nt(&mut self.it.qn, &self.it.w, &self.it.a, m, true);
+            let (diff2, norm2) = step_x(&mut self.it.q[..mm], &self.it.qn[..mm]);
             let mut running = false;
             for l in 0..LANES {
                 if state[l] != Progress::Running {
@@ -154,7 +119,7 @@ impl SmithBatch {
                 state[l] = progress(diff2[l], norm2[l]);
                 match state[l] {
                     Progress::Converged => {
-                        for (dst, src) in self.q_done[..mm].iter_mut().zip(&self.q[..mm]) {
+                        for (dst, src) in self.q_done[..mm].iter_mut().zip(&self.it.q[..mm]) {
                             dst[l] = src[l];
                         }
                     }
@@ -166,8 +131,8 @@ impl SmithBatch {
                 break;
             }
             // B ← B²
-            gemm_nn(&mut self.w, &self.a, &self.a, m);
-            std::mem::swap(&mut self.a, &mut self.w);
+            gemm_nn(&mut self.it.w, &self.it.a, &self.it.a, m);
+            std::mem::swap(&mut self.it.a, &mut self.it.w);
         }
         self.check(m, problems.len(), &state, out);
     }
@@ -182,15 +147,15 @@ impl SmithBatch {
     ) {
         let mm = m * m;
         // H' = X (q_done), P' = H' D' (D'ᵀ is a0: gemm_nt gives Σ_k H'[i,k] D'ᵀ[j,k])
-        gemm_nt(&mut self.qn, &self.q_done, &self.a0, m, false);
+        gemm_nt(&mut self.it.qn, &self.q_done, &self.it.a0, m, false);
         // 1/s, exact (powers of two)
         for (inv, s) in self.inv_s[..m].iter_mut().zip(&self.s[..m]) {
             *inv = std::array::from_fn(|l| 1.0 / s[l]);
         }
         let sums = residual_sums(
-            &self.qn[..mm],
+            &self.it.qn[..mm],
             &self.q_done[..mm],
-            &self.a0[..mm],
+            &self.it.a0[..mm],
             &self.s[..m],
             &self.inv_s[..m],
         );
@@ -211,39 +176,15 @@ impl SmithBatch {
         }
         // H = S⁻¹ H' S⁻¹ and its tridiagonal form, the lanes that passed side by side; then
         // the largest eigenvalues and H ≻ 0
-        unscale(&self.q_done[..mm], &self.inv_s[..m], &mut self.w[..mm]);
-        tridiagonalize(
-            &mut self.w,
-            m,
-            passed,
-            &mut self.v,
-            &mut self.p,
-            &mut self.x,
-            &mut self.diag_lanes,
-            &mut self.offdiag_lanes,
-        );
-        // the largest eigenvalues of all lanes at once, then H ≻ 0 lane by lane
-        let tops =
-            max_eigenvalues_tridiagonal(&self.diag_lanes[..m], &self.offdiag_lanes[..m], passed);
-        let floor: Lane = std::array::from_fn(|l| definiteness_floor(m, tops[l]));
-        let below = counts_below_tridiagonal(
-            &self.diag_lanes[..m],
-            &self.offdiag_lanes[..m],
-            floor,
-            passed,
-        );
-        for l in 0..LANES {
-            if passed[l] {
-                out[l] = accepted(tops[l], below[l]);
-            }
-        }
+        unscale(&self.q_done[..mm], &self.inv_s[..m], &mut self.it.w[..mm]);
+        self.norms.outcomes(&mut self.it.w, m, passed, out);
     }
 
     /// Lane `l` of the packed `D'ᵀ`, column-major (tests only).
     #[cfg(test)]
     fn lane_a0(&self, m: usize, l: usize) -> Vec<f64> {
         let mut out = vec![0.0; m * m];
-        crate::linalg::lanes::unpack(&mut out, l, &self.a0[..m * m]);
+        crate::linalg::lanes::unpack(&mut out, l, &self.it.a0[..m * m]);
         out
     }
 }
@@ -347,8 +288,8 @@ fn cayley_impl(inv: &[Lane], s: &[Lane], two_p: Lane, b: &mut [Lane], g: &mut [L
 }
 
 crate::simd::dispatch! {
-    /// `x ← c·x` in every lane.
-    fn scale(x: &mut [Lane], c: Lane) = scale_impl;
+    /// `x ← c·x` in every lane (also of a quad matrix, `c` splat).
+    pub(super) fn scale(x: &mut [Lane], c: Lane) = scale_impl;
 }
 
 /// The body of [`scale`].

@@ -42,8 +42,9 @@
 //! gives the exact verdict of the rule (and the error).
 
 use super::RESIDUAL_FACTOR;
-#[cfg(doc)]
-use crate::linalg::lanes::LANES;
+use crate::linalg::lanes::{
+    LANES, Lane, counts_below_tridiagonal, max_eigenvalues_tridiagonal, tridiagonalize,
+};
 
 mod lanes;
 mod single;
@@ -166,6 +167,100 @@ pub(crate) fn accepted(top: f64, below: usize) -> Outcome {
         Outcome::Norm(top)
     } else {
         Outcome::Fallback
+    }
+}
+
+/// The matrices of the iteration, in either solver's layout ([`LANES`] matrices of `m²`
+/// lane entries, or one matrix of `⌈m/4⌉·m` quads). Reusable (no allocation once grown).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Iterates {
+    /// `D'ᵀ` at first; then `B_k = B^(2^k)`.
+    pub(crate) a: Vec<Lane>,
+    /// `D'ᵀ`, for the residual.
+    pub(crate) a0: Vec<Lane>,
+    /// `pI − A`, inverted in place.
+    pub(crate) inv: Vec<Lane>,
+    /// `X_k`, starting from `Q_p`; at convergence `H'` (one matrix).
+    pub(crate) q: Vec<Lane>,
+    /// `(pI − A)⁻¹ S`, then `B_k X_k` and `B_k²`.
+    pub(crate) w: Vec<Lane>,
+    /// `B_k X_k B_kᵀ`; later `P' = H' D'`.
+    pub(crate) qn: Vec<Lane>,
+}
+
+impl Iterates {
+    /// Grows every matrix to `len` entries.
+    pub(crate) fn grow(&mut self, len: usize) {
+        if self.a.len() < len {
+            for b in [
+                &mut self.a,
+                &mut self.a0,
+                &mut self.inv,
+                &mut self.q,
+                &mut self.w,
+                &mut self.qn,
+            ] {
+                b.resize(len, [0.0; LANES]);
+            }
+        }
+    }
+}
+
+/// The checks' last part, shared by both solvers: from the `H` of up to [`LANES`] matrices
+/// that passed the residual and the certificate, one per lane, their tridiagonal forms,
+/// largest eigenvalues and inertia side by side ([`crate::linalg::lanes`]), and so their
+/// outcomes. Reusable buffers (no allocation once grown).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct NormsOfH {
+    /// Householder vectors and products of the tridiagonalization.
+    v: Vec<Lane>,
+    /// See `v`.
+    p: Vec<Lane>,
+    /// Scalar workspace of the tridiagonalization (`m² + 4m`).
+    x: Vec<f64>,
+    /// The tridiagonal forms, for their largest eigenvalues side by side.
+    diag: Vec<Lane>,
+    /// See `diag`.
+    offdiag: Vec<Lane>,
+}
+
+impl NormsOfH {
+    /// The outcome of each lane `l` with `passed[l]` into `out[l]` (the others untouched),
+    /// from the `m x m` column-major lane matrix `h` of their `H` (destroyed): `‖H‖₂`, or
+    /// [`Outcome::Fallback`] where `H` is not positive definite ([`accepted`]).
+    pub(crate) fn outcomes(
+        &mut self,
+        h: &mut [Lane],
+        m: usize,
+        passed: [bool; LANES],
+        out: &mut [Outcome; LANES],
+    ) {
+        if self.v.len() < m {
+            for b in [&mut self.v, &mut self.p, &mut self.diag, &mut self.offdiag] {
+                b.resize(m, [0.0; LANES]);
+            }
+            self.x.resize(m * m + 4 * m, 0.0);
+        }
+        let (diag, offdiag) = (&mut self.diag[..m], &mut self.offdiag[..m]);
+        tridiagonalize(
+            h,
+            m,
+            passed,
+            &mut self.v,
+            &mut self.p,
+            &mut self.x,
+            diag,
+            offdiag,
+        );
+        // the largest eigenvalues of all lanes at once, then H ≻ 0
+        let tops = max_eigenvalues_tridiagonal(diag, offdiag, passed);
+        let floor: Lane = std::array::from_fn(|l| definiteness_floor(m, tops[l]));
+        let below = counts_below_tridiagonal(diag, offdiag, floor, passed);
+        for l in 0..LANES {
+            if passed[l] {
+                out[l] = accepted(tops[l], below[l]);
+            }
+        }
     }
 }
 

@@ -3,29 +3,16 @@
 //! full. Every step is [`super::SmithBatch`]'s on one lane, in the same order: the same
 //! bits (the module docs of [`super`]; the tests hold it to that).
 
-use super::{
-    CheckSums, MAX_STEPS, Outcome, Progress, SUMS, accepted, definiteness_floor, progress,
-};
-use crate::linalg::lanes::{
-    LANES, Lane, counts_below_tridiagonal, max_eigenvalues_tridiagonal, tridiagonalize,
-};
+use super::lanes::scale;
+use super::{CheckSums, Iterates, MAX_STEPS, NormsOfH, Outcome, Progress, SUMS, progress};
+use crate::linalg::lanes::{LANES, Lane};
 use crate::linalg::quads::{gauss_jordan_inverse, gemm_nn, gemm_nt, get, quads, set, splat};
 
 /// Reusable buffers of the single-matrix Smith solver (no allocation once grown).
 #[derive(Debug, Clone, Default)]
 pub(crate) struct SmithSingle {
-    /// `D'ᵀ` at first; then `B_k = B^(2^k)`.
-    a: Vec<Lane>,
-    /// `D'ᵀ`, for the residual.
-    a0: Vec<Lane>,
-    /// `pI − A`, inverted in place.
-    inv: Vec<Lane>,
-    /// `X_k`, starting from `Q_p`; at convergence `H'`.
-    q: Vec<Lane>,
-    /// `(pI − A)⁻¹ S`, then `B_k X_k` and `B_k²`.
-    w: Vec<Lane>,
-    /// `B_k X_k B_kᵀ`; later `P' = H' D'`.
-    qn: Vec<Lane>,
+    /// The matrices of the iteration.
+    it: Iterates,
     /// Column `k` during the inverse.
     f: Vec<Lane>,
     /// Pivot rows of the inverse.
@@ -35,36 +22,15 @@ pub(crate) struct SmithSingle {
     /// `H` of the problems of one [`SmithSingle::solve_group`], one per lane, column-major,
     /// for their tridiagonalization side by side.
     h: Vec<Lane>,
-    /// Householder vectors and products of the tridiagonalization.
-    v: Vec<Lane>,
-    /// See `v`.
-    p: Vec<Lane>,
-    /// Scalar workspace of the tridiagonalization (`m² + 4m`).
-    x: Vec<f64>,
-    /// The tridiagonal forms of the problems of one [`SmithSingle::solve_group`], for
-    /// their largest eigenvalues side by side.
-    diag_lanes: Vec<Lane>,
-    /// See `diag_lanes`.
-    offdiag_lanes: Vec<Lane>,
+    /// The checks' last part (`H` to `‖H‖₂`).
+    norms: NormsOfH,
     /// Smith steps of the last problem of the last [`SmithSingle::solve_group`].
     pub(crate) steps: usize,
 }
 
 impl SmithSingle {
     fn grow(&mut self, m: usize) {
-        let len = quads(m) * m;
-        if self.a.len() < len {
-            for b in [
-                &mut self.a,
-                &mut self.a0,
-                &mut self.inv,
-                &mut self.q,
-                &mut self.w,
-                &mut self.qn,
-            ] {
-                b.resize(len, [0.0; LANES]);
-            }
-        }
+        self.it.grow(quads(m) * m);
         if self.h.len() < m * m {
             self.h.resize(m * m, [0.0; LANES]);
         }
@@ -72,15 +38,6 @@ impl SmithSingle {
             self.f.resize(quads(m), [0.0; LANES]);
             self.piv.resize(m, 0);
             self.inv_s.resize(m, 0.0);
-            self.x.resize(m * m + 4 * m, 0.0);
-            for b in [
-                &mut self.v,
-                &mut self.p,
-                &mut self.diag_lanes,
-                &mut self.offdiag_lanes,
-            ] {
-                b.resize(m, [0.0; LANES]);
-            }
         }
     }
 
@@ -106,25 +63,7 @@ impl SmithSingle {
         if !passed.contains(&true) {
             return;
         }
-        tridiagonalize(
-            &mut self.h,
-            m,
-            passed,
-            &mut self.v,
-            &mut self.p,
-            &mut self.x,
-            &mut self.diag_lanes,
-            &mut self.offdiag_lanes,
-        );
-        let (diag, offdiag) = (&self.diag_lanes[..m], &self.offdiag_lanes[..m]);
-        let tops = max_eigenvalues_tridiagonal(diag, offdiag, passed);
-        let floor: Lane = std::array::from_fn(|l| definiteness_floor(m, tops[l]));
-        let below = counts_below_tridiagonal(diag, offdiag, floor, passed);
-        for l in 0..LANES {
-            if passed[l] {
-                out[l] = accepted(tops[l], below[l]);
-            }
-        }
+        self.norms.outcomes(&mut self.h, m, passed, out);
     }
 
     /// The iteration and the checks of one problem `(d, s)`: `d` the balanced `m x m`
@@ -135,32 +74,32 @@ impl SmithSingle {
         let q = quads(m);
         let len = q * m;
         // A = D'ᵀ (padding zero), the shift p = ‖D'‖_F/√m, pI − A
-        let (a, inv) = (&mut self.a[..len], &mut self.inv[..len]);
+        let (a, inv) = (&mut self.it.a[..len], &mut self.it.inv[..len]);
         let p = pack_shifted(d, m, a, inv);
-        self.a0[..len].copy_from_slice(a);
+        self.it.a0[..len].copy_from_slice(a);
         self.steps = 0;
         if !gauss_jordan_inverse(inv, m, &mut self.piv, &mut self.f) {
             return false;
         }
         // B = 2p (pI − A)⁻¹ − I into a; G = (pI − A)⁻¹ S into w; X₀ = 2p G Gᵀ into q
         let two_p = 2.0 * p;
-        cayley(inv, s, two_p, a, &mut self.w[..len]);
-        gemm_nt(&mut self.q, &self.w, &self.w, m, true);
-        scale(&mut self.q[..len], two_p);
+        cayley(inv, s, two_p, a, &mut self.it.w[..len]);
+        gemm_nt(&mut self.it.q, &self.it.w, &self.it.w, m, true);
+        scale(&mut self.it.q[..len], splat(two_p));
         let mut state = Progress::Running;
         for _ in 0..MAX_STEPS {
             self.steps += 1;
             // Y = B X Bᵀ (X symmetric: B X = B Xᵀ), X ← X + Y
-            gemm_nt(&mut self.w, &self.a, &self.q, m, false);
-            gemm_nt(&mut self.qn, &self.w, &self.a, m, true);
-            let (diff2, norm2) = step_x(&mut self.q[..len], &self.qn[..len], m);
+            gemm_nt(&mut self.it.w, &self.it.a, &self.it.q, m, false);
+            gemm_nt(&mut self.it.qn, &self.it.w, &self.it.a, m, true);
+            let (diff2, norm2) = step_x(&mut self.it.q[..len], &self.it.qn[..len], m);
             state = progress(diff2, norm2);
             if state != Progress::Running {
                 break;
             }
             // B ← B²
-            gemm_nn(&mut self.w, &self.a, &self.a, m);
-            std::mem::swap(&mut self.a, &mut self.w);
+            gemm_nn(&mut self.it.w, &self.it.a, &self.it.a, m);
+            std::mem::swap(&mut self.it.a, &mut self.it.w);
         }
         state == Progress::Converged && self.check(m, s, l)
     }
@@ -170,12 +109,16 @@ impl SmithSingle {
     fn check(&mut self, m: usize, s: &[f64], l: usize) -> bool {
         let q = quads(m);
         // P' = H' D' (D'ᵀ is a0: gemm_nt gives Σ_k H'[i,k] D'ᵀ[j,k])
-        gemm_nt(&mut self.qn, &self.q, &self.a0, m, false);
+        gemm_nt(&mut self.it.qn, &self.it.q, &self.it.a0, m, false);
         for (inv, s) in self.inv_s[..m].iter_mut().zip(s) {
             *inv = 1.0 / s;
         }
         let inv_s = &self.inv_s[..m];
-        let (p, h_bal, a0) = (&self.qn[..q * m], &self.q[..q * m], &self.a0[..q * m]);
+        let (p, h_bal, a0) = (
+            &self.it.qn[..q * m],
+            &self.it.q[..q * m],
+            &self.it.a0[..q * m],
+        );
         if !check_sums(p, h_bal, a0, s, inv_s).pass(m) {
             return false;
         }
@@ -213,19 +156,6 @@ fn pack_shifted_impl(d: &[f64], m: usize, a: &mut [Lane], inv: &mut [Lane]) -> f
         set(inv, q, j, j, p - get(a, q, j, j));
     }
     p
-}
-
-crate::simd::dispatch! {
-    /// `x ← c·x`.
-    fn scale(x: &mut [Lane], c: f64) = scale_impl;
-}
-
-/// The body of [`scale`].
-#[inline(always)]
-fn scale_impl(x: &mut [Lane], c: f64) {
-    for x in x {
-        *x = std::array::from_fn(|l| c * x[l]);
-    }
 }
 
 crate::simd::dispatch! {
