@@ -56,8 +56,7 @@ pub struct Analyzer {
     pub(crate) batch: crate::batch::BatchWorkspace,
     /// The eigenvalues of `D_coupled` from the Schur forms of the last
     /// [`Analyzer::analyze_schur_into`] (or modal solve) when they were all computed, else
-    /// empty (a state matrix
-    /// has at least one state; see [`Analyzer::eigenvalues`]).
+    /// empty (a state matrix has at least one state; see [`Analyzer::eigenvalues`]).
     pub(crate) d_eigenvalues: Vec<Complex64>,
     /// The displacement part of the eigenvector of each of `d_eigenvalues` (the modal
     /// path's), when every block of `D_coupled` gave them; empty otherwise.
@@ -91,8 +90,8 @@ impl Analyzer {
     /// because `D_coupled` is not asymptotically stable (or a residual check failed);
     /// `None` if no call got as far as the Schur forms, or an iteration hit its cap, and
     /// after [`Analyzer::analyze_into`] and [`Analyzer::analyze_batch`] (the Smith solver
-    /// finds no eigenvalues). Hand them to [`crate::StateSpace::modes_from_eigenvalues`] of the same
-    /// assembly to skip a second eigen-analysis.
+    /// finds no eigenvalues). Hand them to [`crate::StateSpace::modes_from_eigenvalues`] of
+    /// the same assembly to skip a second eigen-analysis.
     pub fn eigenvalues(&self) -> Option<&[Complex64]> {
         (!self.d_eigenvalues.is_empty()).then_some(self.d_eigenvalues.as_slice())
     }

@@ -10,9 +10,10 @@
 //! is solved [`LANES`] at a time by the squared Smith solver of [`crate::lyapunov`], one
 //! subsystem per SIMD lane; from 24 states on, where the CPU has AVX-512, one subsystem at
 //! a time by the single-matrix solver instead (the same bits; its products' wide build is
-//! then the faster: 14 % at 36 states, 36 % at 60). A matrix one of whose subsystems the Smith solver hands back
-//! (not converged, residual above its bound, stability not proved) is solved whole by the
-//! Schur path of [`Analyzer::analyze`], which also gives the error where there is one. A
+//! then the faster: 14 % at 36 states, 36 % at 60). A matrix one of whose subsystems the
+//! Smith solver hands back (not converged, residual above its bound, stability not proved)
+//! is solved whole by the Schur path of [`Analyzer::analyze_schur_into`], which also gives
+//! the error where there is one. A
 //! design's results depend on that design only, not on the others in the batch.
 
 use std::ops::Range;

@@ -94,9 +94,9 @@
 //! whose residual or stability certificate fails goes to the crate's own Schur path
 //! (Hessenberg reduction and Francis double-shift QR on contiguous storage, then
 //! Bartels-Stewart), which [`Analyzer::analyze_schur_into`] takes for every block and
-//! which gives the verdict and the error where there is one. Both paths balance `D` first (a diagonal power-of-two similarity): SI state
-//! matrices are badly scaled, and unbalanced solves were off by up to 8e-8 on truck
-//! matrices. Tests hold the two paths to `1e-10` relative and to an independent Kronecker
+//! which gives the verdict and the error where there is one. Both paths balance `D` first
+//! (a diagonal power-of-two similarity): SI state matrices are badly scaled, and
+//! unbalanced solves were off by up to 8e-8 on truck matrices. Tests hold the two paths to `1e-10` relative and to an independent Kronecker
 //! solve.
 //!
 //! # The modal solve
